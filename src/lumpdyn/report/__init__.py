@@ -1,0 +1,1 @@
+"""Figures (matplotlib PNG, plotly) and the self-contained HTML report."""

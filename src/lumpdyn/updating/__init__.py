@@ -1,0 +1,1 @@
+"""Test planning (shaker points, sensor sets) and model updating against identified modes."""
