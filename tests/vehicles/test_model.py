@@ -33,7 +33,9 @@ def test_no_mechanism_and_seven_soft_dofs(opts):
     f = solve_modal(built.model, n_modes=12).frequencies_hz
     assert f[0] > 1.0  # no rigid-body motion or mechanism left
     n_soft = 7 + (opts["arb"] in ("front", "rear")) + 2 * (opts["arb"] == "both")
-    assert f[n_soft - 1] < 30.0 and f[n_soft] > 80.0  # a clear gap above the sprung, hop and bar modes
+    assert f[n_soft - 1] < 30.0  # the sprung, hop and bar modes
+    # then a clear gap, or nothing: without bars the rigid links leave exactly these DOFs
+    assert (f.size == n_soft == 7) if opts["arb"] == "none" else f[n_soft] > 80.0
 
 
 def test_mirror_symmetry_of_the_tables():
@@ -51,11 +53,13 @@ def test_mirror_symmetry_of_the_tables():
 
 
 def test_rigid_links_are_rigid(data):
-    """Doubling the rigid-element modulus moves no soft frequency by 1e-4 relative."""
+    """The rigid elements are exact links, the limit of the elastic rods: the thesis's elastic rods
+    (E = data.rigid, and twice that) move no soft frequency by 1e-4 relative from them."""
     stiff = dataclasses.replace(data, rigid=dataclasses.replace(data.rigid, young_modulus=2 * data.rigid.young_modulus))
-    a = solve_modal(build(data=data, arb="both").model, n_modes=9).frequencies_hz
-    b = solve_modal(build(data=stiff, arb="both").model, n_modes=9).frequencies_hz
-    np.testing.assert_allclose(a, b, rtol=1e-4)
+    exact = solve_modal(build(data=data, arb="both").model, n_modes=9).frequencies_hz
+    for d in (data, stiff):
+        elastic = build(data=d, arb="both").model.replace(rigid_modulus=None)
+        np.testing.assert_allclose(solve_modal(elastic, n_modes=9).frequencies_hz, exact, rtol=1e-4)
 
 
 def test_parameter_cells_reproduce_a_rebuild(data):

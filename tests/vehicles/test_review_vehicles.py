@@ -175,7 +175,7 @@ def test_default_labels_match_the_energy_and_the_shape(opts):
 
 
 def test_modes_above_the_default_are_not_called_hop():
-    vm = analyse(build(), 10)
+    vm = analyse(build(arb="both"), 14)
     for lab, e in zip(vm.labels, _mss_energy(vm)):
         if "hop" in lab:
             wheels = sum(e[c] for c in WHEELS)

@@ -29,6 +29,7 @@ class BeamSet:
     length: np.ndarray  #: (n,) [m]
     area: np.ndarray  #: (n,) [m^2]
     rho: np.ndarray  #: (n,) [kg/m^3]
+    rigid: np.ndarray = None  #: (n,) bool, rigid links (stiffness not assembled: exact constraints)
 
 
 @dataclass(frozen=True)
@@ -81,8 +82,7 @@ def beam_set(model: Model, table: str, lumped: bool = False) -> BeamSet | None:
     tab = model.rod if table == "Rod" else model.lks
     if tab.shape[0] == 0:
         return None
-    i1 = np.array([model.node_index(n) for n in tab[:, 0]])
-    i2 = np.array([model.node_index(n) for n in tab[:, 1]])
+    i1, i2 = model.node_indices(tab[:, 0]), model.node_indices(tab[:, 1])
     R, length = beam.local_frames(model.geo[i1, 1:4], model.geo[i2, 1:4], tab[:, 3])
     rho, E, nu = tab[:, 7], tab[:, 8], tab[:, 9]
     props = sections.rod_sections if table == "Rod" else sections.lks_sections
@@ -90,6 +90,8 @@ def beam_set(model: Model, table: str, lumped: bool = False) -> BeamSet | None:
     G = E / (2.0 * (1.0 + nu))
     Kl, Ml = beam.local_matrices(length, E, G, rho, sec, lumped=lumped)
     dofs = np.hstack([6 * i1[:, None] + np.arange(6), 6 * i2[:, None] + np.arange(6)])
+    rigid = model.rigid_rows("rod" if table == "Rod" else "lks")
+    Kl[rigid] = 0.0  # a rigid link stores no energy: its kinematics are exact constraints
     return BeamSet(
         table=table,
         rows=np.arange(tab.shape[0]),
@@ -101,6 +103,7 @@ def beam_set(model: Model, table: str, lumped: bool = False) -> BeamSet | None:
         length=length,
         area=sec["A"],
         rho=rho,
+        rigid=rigid,
     )
 
 
@@ -109,7 +112,7 @@ def node_mass_blocks(model: Model) -> tuple[np.ndarray, np.ndarray]:
     mss = model.mss
     n = mss.shape[0]
     blocks = np.zeros((n, 6, 6))
-    idx = np.array([model.node_index(i) for i in mss[:, 0]], dtype=np.int64).reshape(n)
+    idx = model.node_indices(mss[:, 0]).astype(np.int64).reshape(n)
     for k in range(3):
         blocks[:, k, k] = mss[:, 1]
     jxx, jyy, jzz, jxy, jxz, jyz = (mss[:, c] for c in range(2, 8))
@@ -124,9 +127,11 @@ def lumped_pairs(model: Model, table: np.ndarray):
     """Scatter data of Els/Dmp rows: (i, j, v) triplets of the 2x2 (or 1x1 to ground) blocks."""
     if table.shape[0] == 0:
         return np.zeros(0, int), np.zeros(0, int), np.zeros(0)
-    d1 = np.array([model.dof_index(n, d) for n, d in table[:, :2]])
+    d1 = 6 * model.node_indices(table[:, 0]) + table[:, 1].astype(np.int64) - 1
     ground = table[:, 2] == 0
-    d2 = np.array([-1 if g else model.dof_index(n, d) for g, (n, d) in zip(ground, table[:, 2:4])])
+    d2 = np.full(d1.size, -1, dtype=np.int64)
+    if np.any(~ground):
+        d2[~ground] = 6 * model.node_indices(table[~ground, 2]) + table[~ground, 3].astype(np.int64) - 1
     k = table[:, 4]
     i = [d1, d1[~ground], d2[~ground], d2[~ground]]
     j = [d1, d2[~ground], d1[~ground], d2[~ground]]

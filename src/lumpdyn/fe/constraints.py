@@ -1,12 +1,15 @@
-"""Exact constraint elimination: ``u = T q`` from RJs, RBE and Bcs.
+"""Exact constraint elimination: ``u = T q`` from RJs, RBE, rigid links and Bcs.
 
-Every constrained ("slave") DOF is written as a linear combination of other
-DOFs; chains (a slave that is the master of another joint) are resolved
-recursively, so ``T`` maps the independent DOFs ``q`` straight to all DOFs.
-Rigid joints use small-rotation kinematics about the master node:
-``u_s = u_m + theta_m x (x_s - x_m)``, ``theta_s = theta_m``.
-Bcs remove independent DOFs (their columns of ``T``); a Bcs on a slave DOF, a
-DOF claimed by two joints, and a circular chain are errors.
+Every constrained ("slave") DOF of an RJs or RBE row is written as a linear
+combination of other DOFs; chains (a slave that is the master of another joint)
+are resolved by repeated sparse substitution, so ``T`` maps the independent
+DOFs ``q`` straight to all DOFs.  Rigid joints use small-rotation kinematics
+about the master node: ``u_s = u_m + theta_m x (x_s - x_m)``, ``theta_s = theta_m``.
+Beams flagged rigid (``Model.rigid_modulus``) are exact multi-point constraints
+on top of that, eliminated by :mod:`lumpdyn.fe.rigid` (they may close loops, which
+master-slave joints cannot).  Bcs remove independent DOFs (their columns of
+``T``); a Bcs on a slave DOF, a DOF claimed by two joints, and a circular chain
+are errors.
 """
 
 from __future__ import annotations
@@ -36,6 +39,8 @@ class Constraints:
         Global index of each column of ``T_all``.
     fixed_cols : ndarray
         Columns of ``T_all`` removed by Bcs.
+    n_rigid : int
+        Independent equations removed by rigid links (0 without them).
     """
 
     T: sp.csr_matrix
@@ -43,6 +48,7 @@ class Constraints:
     q_dofs: np.ndarray
     indep_dofs: np.ndarray
     fixed_cols: np.ndarray
+    n_rigid: int = 0
 
 
 def _label(model: Model, dof: int) -> str:
@@ -50,91 +56,181 @@ def _label(model: Model, dof: int) -> str:
     return f"node {node} {DOF_NAMES[d - 1]}"
 
 
-def _slave_equations(model: Model) -> tuple[dict, dict]:
-    """Slave DOF -> list of (master DOF, coefficient), and slave DOF -> who claimed it."""
-    eqs: dict[int, list] = {}
-    owner: dict[int, str] = {}
+# RJs kinematics u_s = u_m + theta_m x r: (slave component, master component, coefficient source)
+# coefficient source: 0 -> 1.0, 1..3 -> +r_x, r_y, r_z, -1..-3 -> -r_x, -r_y, -r_z
+_RJ_TERMS = np.array(
+    [(0, 0, 0), (0, 4, 3), (0, 5, -2), (1, 1, 0), (1, 5, 1), (1, 3, -3),
+     (2, 2, 0), (2, 3, 2), (2, 4, -1), (3, 3, 0), (4, 4, 0), (5, 5, 0)]
+)  # fmt: skip
 
-    def claim(dof, terms, who):
-        if dof in eqs:
-            raise ConstraintError(f"{who}: {_label(model, dof)} is already constrained by {owner[dof]}")
-        eqs[dof] = terms
-        owner[dof] = who
 
-    for r, (m, s) in enumerate(model.rjs.astype(np.int64)):
-        im, is_ = model.node_index(m), model.node_index(s)
-        dx, dy, dz = model.geo[is_, 1:4] - model.geo[im, 1:4]
-        b = 6 * im
-        who = f"RJs row {r + 1} (master {m}, slave {s})"
-        # u_s = u_m + theta x r ;  theta x r = (ty dz - tz dy, tz dx - tx dz, tx dy - ty dx)
-        rows = (
-            [(b + 0, 1.0), (b + 4, dz), (b + 5, -dy)],
-            [(b + 1, 1.0), (b + 5, dx), (b + 3, -dz)],
-            [(b + 2, 1.0), (b + 3, dy), (b + 4, -dx)],
-            [(b + 3, 1.0)],
-            [(b + 4, 1.0)],
-            [(b + 5, 1.0)],
+def _slave_terms(model: Model):
+    """Arrays of the slave equations and of the claims.
+
+    Returns
+    -------
+    slave, master, coeff : (n_terms,) equation terms ``u_slave += coeff * u_master``
+    claim_dof, claim_who : (n_claims,) DOF claimed and the claiming row (RJs rows first, then RBE)
+    """
+    rjs = model.rjs.astype(np.int64)
+    rbe = model.rbe.astype(np.int64)
+    nr = rjs.shape[0]
+    parts_s, parts_m, parts_c = [], [], []
+    claim_dof, claim_who = [], []
+    if nr:
+        im, is_ = model.node_indices(rjs[:, 0]), model.node_indices(rjs[:, 1])
+        r = model.geo[is_, 1:4] - model.geo[im, 1:4]
+        src = _RJ_TERMS[:, 2]
+        coeff = np.where(src == 0, 1.0, np.sign(src) * r[:, np.abs(src) - 1])  # (nr, 12)
+        parts_s.append((6 * is_[:, None] + _RJ_TERMS[:, 0]).ravel())
+        parts_m.append((6 * im[:, None] + _RJ_TERMS[:, 1]).ravel())
+        parts_c.append(coeff.ravel())
+        claim_dof.append((6 * is_[:, None] + np.arange(6)).ravel())
+        claim_who.append(np.repeat(np.arange(nr), 6))
+    if rbe.shape[0]:
+        d1 = 6 * model.node_indices(rbe[:, 0]) + rbe[:, 1] - 1
+        d2 = 6 * model.node_indices(rbe[:, 2]) + rbe[:, 3] - 1
+        parts_s.append(d2)
+        parts_m.append(d1)
+        parts_c.append(np.ones(d1.size))
+        claim_dof.append(d2)
+        claim_who.append(nr + np.arange(rbe.shape[0]))
+    cat = lambda p, dt: np.concatenate(p).astype(dt) if p else np.zeros(0, dt)  # noqa: E731
+    s, m, c = cat(parts_s, np.int64), cat(parts_m, np.int64), cat(parts_c, float)
+    keep = c != 0.0
+    return s[keep], m[keep], c[keep], cat(claim_dof, np.int64), cat(claim_who, np.int64)
+
+
+def _who(model: Model, k: int) -> str:
+    nr = model.rjs.shape[0]
+    if k < nr:
+        m, s = model.rjs[k].astype(np.int64)
+        return f"RJs row {k + 1} (master {m}, slave {s})"
+    n1, d1, n2, d2 = model.rbe[k - nr].astype(np.int64)
+    return f"RBE row {k - nr + 1} ({n1}/{d1} -> {n2}/{d2})"
+
+
+def _check_claims(model: Model, dof: np.ndarray, who: np.ndarray) -> None:
+    """A DOF claimed twice is an error naming the later claim (in table order)."""
+    _, first, inverse = np.unique(dof, return_index=True, return_inverse=True)
+    dup = np.flatnonzero(first[inverse] != np.arange(dof.size))
+    if dup.size:
+        p = dup[0]
+        raise ConstraintError(
+            f"{_who(model, who[p])}: {_label(model, dof[p])} is already constrained by "
+            f"{_who(model, who[first[inverse[p]]])}"
         )
-        for k, terms in enumerate(rows):
-            claim(6 * is_ + k, [(d, c) for d, c in terms if c != 0.0], who)
-    for r, (n1, d1, n2, d2) in enumerate(model.rbe.astype(np.int64)):
-        who = f"RBE row {r + 1} ({n1}/{d1} -> {n2}/{d2})"
-        claim(model.dof_index(n2, d2), [(model.dof_index(n1, d1), 1.0)], who)
-    return eqs, owner
 
 
-def build_constraints(model: Model) -> Constraints:
-    """The transformation ``u = T q`` of ``model`` (see the module docstring)."""
-    n = model.n_dofs
-    eqs, owner = _slave_equations(model)
-    resolved: dict[int, dict] = {}
-    for root in eqs:
-        if root in resolved:
-            continue
-        # iterative depth-first resolution (no recursion limit to touch)
-        stack, on_path = [root], {root}
+def _cycle_error(model: Model, slave, master, claim_dof, claim_who) -> ConstraintError:
+    """The error for a circular chain, naming the DOFs around the loop."""
+    owner = dict(zip(claim_dof.tolist(), claim_who.tolist()))
+    deps: dict = {}
+    for s_, m_ in zip(slave.tolist(), master.tolist()):
+        deps.setdefault(s_, []).append(m_)
+    state: dict = {}
+    for root in deps:
+        stack = [(root, iter(deps[root]))]
+        path = [root]
+        state[root] = 1
         while stack:
-            dof = stack[-1]
-            pending = [mst for mst, _ in eqs[dof] if mst in eqs and mst not in resolved]
-            if pending:
-                nxt = pending[0]
-                if nxt in on_path:
-                    cycle = stack[stack.index(nxt) :] + [nxt]
-                    chain = " -> ".join(_label(model, d) for d in cycle)
-                    raise ConstraintError(f"circular constraint chain: {chain} ({owner[nxt]})")
-                stack.append(nxt)
-                on_path.add(nxt)
-                continue
-            out: dict[int, float] = {}
-            for master, coeff in eqs[dof]:
-                for d, c in (resolved[master] if master in eqs else {master: 1.0}).items():
-                    out[d] = out.get(d, 0.0) + coeff * c
-            resolved[dof] = out
-            stack.pop()
-            on_path.discard(dof)
+            node, it = stack[-1]
+            nxt = next((d for d in it if d in deps and state.get(d) != 2), None)
+            if nxt is None:
+                state[node] = 2
+                stack.pop()
+                path.pop()
+            elif state.get(nxt) == 1:
+                cycle = path[path.index(nxt) :] + [nxt]
+                chain = " -> ".join(_label(model, d) for d in cycle)
+                return ConstraintError(f"circular constraint chain: {chain} ({_who(model, owner[nxt])})")
+            else:
+                state[nxt] = 1
+                stack.append((nxt, iter(deps[nxt])))
+                path.append(nxt)
+    return ConstraintError("circular constraint chain")
 
-    indep = np.array([d for d in range(n) if d not in eqs], dtype=np.int64)
-    col = {int(d): k for k, d in enumerate(indep)}
-    rows, cols, vals = list(indep), list(range(indep.size)), [1.0] * indep.size
-    for dof, terms in resolved.items():
-        for d, c in terms.items():
-            if c != 0.0:
-                rows.append(dof)
-                cols.append(col[d])
-                vals.append(c)
-    T_all = sp.coo_matrix((vals, (rows, cols)), shape=(n, indep.size)).tocsr()
 
-    fixed = []
-    for r, (node, d) in enumerate(model.bcs.astype(np.int64)):
-        dof = model.dof_index(node, d)
-        if dof in eqs:
-            raise ConstraintError(
-                f"Bcs row {r + 1}: {_label(model, dof)} is a dependent DOF of {owner[dof]}; "
-                "fix the master DOF instead"
-            )
-        fixed.append(col[dof])
-    fixed_cols = np.unique(np.array(fixed, dtype=np.int64))
-    keep = np.setdiff1d(np.arange(indep.size), fixed_cols)
+def master_slave(model: Model):
+    """``u = T_all q`` of the RJs and RBE rows alone.
+
+    Returns
+    -------
+    T_all : csr_matrix (n_dof, n_indep)
+    indep : (n_indep,) global DOF of each column
+    is_slave : (n_dof,) bool
+    claims : (claim_dof, claim_who) for error messages
+    """
+    n = model.n_dofs
+    slave, master, coeff, claim_dof, claim_who = _slave_terms(model)
+    _check_claims(model, claim_dof, claim_who)
+    is_slave = np.zeros(n, dtype=bool)
+    is_slave[claim_dof] = True
+    indep = np.flatnonzero(~is_slave)
+    col = np.full(n, -1, dtype=np.int64)
+    col[indep] = np.arange(indep.size)
+    E = sp.csr_matrix((coeff, (slave, master)), shape=(n, n))
+    # substitute slaves by their masters until only independent DOFs remain (chain depth steps)
+    keep_free = sp.diags((~is_slave).astype(float))
+    keep_slave = sp.diags(is_slave.astype(float))
+    X = E
+    for _ in range(int(is_slave.sum()) + 1):
+        Xs = X @ keep_slave
+        Xs.eliminate_zeros()
+        if Xs.nnz == 0:
+            break
+        X = X @ keep_free + Xs @ E
+    else:
+        raise _cycle_error(model, slave, master, claim_dof, claim_who)
+    X = X.tocoo()
+    rows = np.concatenate([indep, X.row])
+    cols = np.concatenate([np.arange(indep.size), col[X.col]])
+    vals = np.concatenate([np.ones(indep.size), X.data])
+    T_all = sp.csr_matrix((vals, (rows, cols)), shape=(n, indep.size))
+    T_all.eliminate_zeros()
+    return T_all, indep, is_slave, (claim_dof, claim_who)
+
+
+def build_constraints(model: Model, mass=None) -> Constraints:
+    """The transformation ``u = T q`` of ``model`` (see the module docstring).
+
+    Parameters
+    ----------
+    model : Model
+    mass : sparse or dense (n_dof, n_dof), optional
+        The assembled mass matrix; with rigid links it decides which DOFs the links
+        eliminate first (massless ones).  Assembled here when needed and not given.
+    """
+    T_all, indep, is_slave, (claim_dof, claim_who) = master_slave(model)
+    bcs = model.bcs.astype(np.int64)
+    fixed_dofs = 6 * model.node_indices(bcs[:, 0]) + bcs[:, 1] - 1 if bcs.shape[0] else np.zeros(0, np.int64)
+    bad = np.flatnonzero(is_slave[fixed_dofs])
+    if bad.size:
+        r = bad[0]
+        owner = claim_who[np.flatnonzero(claim_dof == fixed_dofs[r])[0]]
+        raise ConstraintError(
+            f"Bcs row {r + 1}: {_label(model, fixed_dofs[r])} is a dependent DOF of {_who(model, owner)}; "
+            "fix the master DOF instead"
+        )
+    fixed = np.zeros(indep.size, dtype=bool)
+    fixed[np.searchsorted(indep, fixed_dofs)] = True
+    n_rigid = 0
+    if model.rigid_rows("rod").any() or model.rigid_rows("lks").any():
+        from lumpdyn.fe.rigid import eliminate_rigid_links
+
+        if mass is None:
+            from lumpdyn.fe.assembly import assemble
+
+            mass = assemble(model).M
+        T_all, keep_cols, n_rigid = eliminate_rigid_links(model, T_all, indep, fixed, mass)
+        indep, fixed = indep[keep_cols], fixed[keep_cols]
+    fixed_cols = np.flatnonzero(fixed)
+    keep = np.flatnonzero(~fixed)
     return Constraints(
-        T=T_all[:, keep].tocsr(), T_all=T_all, q_dofs=indep[keep], indep_dofs=indep, fixed_cols=fixed_cols
+        T=T_all[:, keep].tocsr(),
+        T_all=T_all,
+        q_dofs=indep[keep],
+        indep_dofs=indep,
+        fixed_cols=fixed_cols,
+        n_rigid=n_rigid,
     )

@@ -16,7 +16,7 @@ def load_model(path) -> Model:
 
     The file holds one object whose keys are LUPOS table names (``Geo``,
     ``Mss``, ``Bcs``, ``RJs``, ``RBE``, ``Rod``, ``Lks``, ``Els``, ``Dmp``,
-    ``Loads``), each a list of rows, plus an optional ``name``.
+    ``Loads``), each a list of rows, plus an optional ``name`` and ``rigid_modulus`` [Pa].
     """
     p = Path(path)
     if not p.is_file():
@@ -47,6 +47,9 @@ def model_text(model: Model, suffix: str) -> str:
         if "name" in data:
             lines.append(f"name = {json.dumps(data.pop('name'), ensure_ascii=False)}")
         for key, rows in data.items():
+            if not isinstance(rows, list):  # a scalar setting (rigid_modulus)
+                lines.append(f"{key} = {rows!r}")
+                continue
             body = ",\n".join("  [" + ", ".join(repr(v) for v in row) + "]" for row in rows)
             lines.append(f"{key} = [\n{body},\n]")
         return "\n".join(lines) + "\n"

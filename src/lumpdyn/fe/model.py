@@ -39,6 +39,13 @@ class Model:
     dmp : (n, 5) ``[Node1 dof1 Node2 dof2 c]`` lumped dampers [N s/m or N m s/rad].
     loads : (n, 3) ``[NodeId dof value]`` static loads [N or N m].
     name : str, optional label.
+    rigid_modulus : float, optional
+        Young modulus [Pa] from which a beam is a rigid link: every Rod and Lks row with
+        ``E >= rigid_modulus`` is replaced by the exact rigid-body constraint of its two nodes
+        (``u2 = u1 + theta1 x (x2 - x1)``, ``theta2 = theta1``), its stiffness dropped and its
+        mass kept.  This is the limit ``E -> inf`` of the beam, without the 1e11-1e14 stiffness
+        entries that cost double precision about six digits (LUPOS's rigid elements are "zero
+        density and very high Young modulus").  ``None`` (default): every beam is elastic.
     """
 
     geo: np.ndarray
@@ -52,7 +59,9 @@ class Model:
     dmp: np.ndarray = None
     loads: np.ndarray = None
     name: str = ""
+    rigid_modulus: float | None = None
     _index: dict = field(default=None, repr=False, compare=False)
+    _sorted: np.ndarray = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         tables = {}
@@ -62,8 +71,18 @@ class Model:
         if tables["geo"].shape[0] == 0:
             raise InputError("Geo: the model has no nodes")
         validate(tables)
+        if self.rigid_modulus is not None:
+            try:
+                rm = float(self.rigid_modulus)
+            except (TypeError, ValueError):
+                rm = float("nan")
+            if not (np.isfinite(rm) and rm > 0):
+                raise InputError(f"rigid_modulus = {self.rigid_modulus!r} must be a positive number [Pa]")
+            object.__setattr__(self, "rigid_modulus", rm)
         ids = tables["geo"][:, 0].astype(np.int64)
         object.__setattr__(self, "_index", {int(n): i for i, n in enumerate(ids)})
+        order = np.argsort(ids, kind="stable")
+        object.__setattr__(self, "_sorted", (ids[order], order))
 
     # ------------------------------------------------------------------ access
     @property
@@ -89,6 +108,29 @@ class Model:
         except KeyError:
             raise InputError(f"node {node_id} is not in the model") from None
 
+    def node_indices(self, node_ids) -> np.ndarray:
+        """Geo row of each node id (int array of the same shape), vectorised.
+
+        Raises
+        ------
+        InputError
+            Naming the first id that is not in the model.
+        """
+        ids = np.asarray(node_ids, dtype=float).astype(np.int64)
+        srt, order = self._sorted
+        pos = np.clip(np.searchsorted(srt, ids), 0, srt.size - 1)
+        ok = srt[pos] == ids
+        if not np.all(ok):
+            raise InputError(f"node {int(ids[~ok].ravel()[0])} is not in the model")
+        return order[pos]
+
+    def rigid_rows(self, table: str) -> np.ndarray:
+        """Bool mask of the rows of ``"rod"`` or ``"lks"`` that are rigid links (see ``rigid_modulus``)."""
+        tab = getattr(self, table)
+        if self.rigid_modulus is None:
+            return np.zeros(tab.shape[0], dtype=bool)
+        return tab[:, 8] >= self.rigid_modulus
+
     def dof_index(self, node_id: int, dof: int) -> int:
         """Global DOF index (0-based) of DOF ``dof`` (1..6) of node ``node_id``."""
         if not 1 <= int(dof) <= 6:
@@ -104,6 +146,7 @@ class Model:
         """A new model with some tables (or the name) replaced."""
         kw = {spec.key: getattr(self, spec.key) for spec in TABLES}
         kw["name"] = self.name
+        kw["rigid_modulus"] = self.rigid_modulus
         for key in changes:
             if key not in kw:
                 raise InputError(f"unknown model table {key!r}")
@@ -113,6 +156,8 @@ class Model:
     def to_dict(self) -> dict:
         """Plain dict with LUPOS table names as keys (lists of rows)."""
         out = {"name": self.name} if self.name else {}
+        if self.rigid_modulus is not None:
+            out["rigid_modulus"] = self.rigid_modulus
         for spec in TABLES:
             tab = getattr(self, spec.key)
             if tab.shape[0]:
@@ -128,6 +173,12 @@ class Model:
         for key, rows in data.items():
             if key == "name":
                 kw["name"] = str(rows)
+                continue
+            if key == "rigid_modulus":
+                try:
+                    kw[key] = None if rows is None else float(rows)
+                except (TypeError, ValueError):
+                    raise InputError(f"rigid_modulus = {rows!r} is not a number [Pa]") from None
                 continue
             spec = BY_NAME.get(key) or SPEC.get(key)
             if spec is None:

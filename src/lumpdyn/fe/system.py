@@ -54,7 +54,7 @@ def build_system(model: Model, lumped: bool = False) -> System:
     """Expand, assemble and reduce ``model`` (see the module docstring)."""
     model = expand_subdivisions(model)
     asm = assemble(model, lumped=lumped)
-    con = build_constraints(model)
+    con = build_constraints(model, mass=asm.M)
     T = con.T
     Tt = T.T.tocsr()
     return System(

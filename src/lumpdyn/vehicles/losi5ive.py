@@ -194,7 +194,8 @@ def build_at(cfg: VehicleConfig, data: VehicleData | None = None) -> BuiltVehicl
     data = data or load()
     t, angles, nuts = structure(data, cfg)
     values = parameter_values(data, cfg)
-    model, cells = t.to_model(values, name=f"Losi_5ive_7dofs {cfg.key}")
+    # the massless "rigid" rods and links (E = data.rigid) are exact rigid links: docs/vehicle.md
+    model, cells = t.to_model(values, name=f"Losi_5ive_7dofs {cfg.key}", rigid_modulus=data.rigid.young_modulus)
     return BuiltVehicle(
         model=model,
         config=cfg,

@@ -56,8 +56,10 @@ class Tables:
                 out.update(int(row[c]) for c in cols if int(row[c]) != 0)
         return out
 
-    def to_model(self, values: dict, name: str = "") -> tuple[Model, dict]:
+    def to_model(self, values: dict, name: str = "", rigid_modulus: float | None = None) -> tuple[Model, dict]:
         """The model with parameter ``values`` [SI], and parameter -> cells.
+
+        ``rigid_modulus`` [Pa]: beams at or above it are exact rigid links (``Model.rigid_modulus``).
 
         Returns
         -------
@@ -83,6 +85,6 @@ class Tables:
             cells.setdefault(kp, []).append(Cell("rod", row, 8, coef))
         model = Model(
             geo=self.geo, mss=self.mss, bcs=self.bcs, rjs=self.rjs, rbe=self.rbe, rod=rod,
-            lks=self.lks or None, els=els, dmp=dmp, name=name,
+            lks=self.lks or None, els=els, dmp=dmp, name=name, rigid_modulus=rigid_modulus,
         )  # fmt: skip
         return model, {k: tuple(v) for k, v in cells.items()}
