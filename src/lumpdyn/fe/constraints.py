@@ -64,48 +64,58 @@ _RJ_TERMS = np.array(
 )  # fmt: skip
 
 
-def _slave_terms(model: Model):
+def _slave_terms(model: Model, extra_rjs=None):
     """Arrays of the slave equations and of the claims.
+
+    ``extra_rjs``: more ``[master, slave]`` node pairs (rigid links taken as joints), claiming
+    after the model's RJs and RBE rows.
 
     Returns
     -------
     slave, master, coeff : (n_terms,) equation terms ``u_slave += coeff * u_master``
-    claim_dof, claim_who : (n_claims,) DOF claimed and the claiming row (RJs rows first, then RBE)
+    claim_dof, claim_who : (n_claims,) DOF claimed and the claiming row (RJs, RBE, extra)
     """
     rjs = model.rjs.astype(np.int64)
     rbe = model.rbe.astype(np.int64)
-    nr = rjs.shape[0]
+    extra = np.zeros((0, 2), np.int64) if extra_rjs is None else np.asarray(extra_rjs, np.int64).reshape(-1, 2)
+    nr, nb = rjs.shape[0], rbe.shape[0]
     parts_s, parts_m, parts_c = [], [], []
     claim_dof, claim_who = [], []
-    if nr:
-        im, is_ = model.node_indices(rjs[:, 0]), model.node_indices(rjs[:, 1])
+    pairs = np.vstack([rjs, extra])
+    if pairs.shape[0]:
+        im, is_ = model.node_indices(pairs[:, 0]), model.node_indices(pairs[:, 1])
         r = model.geo[is_, 1:4] - model.geo[im, 1:4]
         src = _RJ_TERMS[:, 2]
-        coeff = np.where(src == 0, 1.0, np.sign(src) * r[:, np.abs(src) - 1])  # (nr, 12)
+        coeff = np.where(src == 0, 1.0, np.sign(src) * r[:, np.abs(src) - 1])  # (n, 12)
         parts_s.append((6 * is_[:, None] + _RJ_TERMS[:, 0]).ravel())
         parts_m.append((6 * im[:, None] + _RJ_TERMS[:, 1]).ravel())
         parts_c.append(coeff.ravel())
         claim_dof.append((6 * is_[:, None] + np.arange(6)).ravel())
-        claim_who.append(np.repeat(np.arange(nr), 6))
-    if rbe.shape[0]:
+        who = np.concatenate([np.arange(nr), nr + nb + np.arange(extra.shape[0])])
+        claim_who.append(np.repeat(who, 6))
+    if nb:
         d1 = 6 * model.node_indices(rbe[:, 0]) + rbe[:, 1] - 1
         d2 = 6 * model.node_indices(rbe[:, 2]) + rbe[:, 3] - 1
         parts_s.append(d2)
         parts_m.append(d1)
         parts_c.append(np.ones(d1.size))
         claim_dof.append(d2)
-        claim_who.append(nr + np.arange(rbe.shape[0]))
+        claim_who.append(nr + np.arange(nb))
     cat = lambda p, dt: np.concatenate(p).astype(dt) if p else np.zeros(0, dt)  # noqa: E731
     s, m, c = cat(parts_s, np.int64), cat(parts_m, np.int64), cat(parts_c, float)
     keep = c != 0.0
-    return s[keep], m[keep], c[keep], cat(claim_dof, np.int64), cat(claim_who, np.int64)
+    cd, cw = cat(claim_dof, np.int64), cat(claim_who, np.int64)
+    order = np.argsort(cw, kind="stable")  # claims in table order: RJs, RBE, then the links
+    return s[keep], m[keep], c[keep], cd[order], cw[order]
 
 
 def _who(model: Model, k: int) -> str:
-    nr = model.rjs.shape[0]
+    nr, nb = model.rjs.shape[0], model.rbe.shape[0]
     if k < nr:
         m, s = model.rjs[k].astype(np.int64)
         return f"RJs row {k + 1} (master {m}, slave {s})"
+    if k >= nr + nb:
+        return "a rigid link (Model.rigid_modulus)"
     n1, d1, n2, d2 = model.rbe[k - nr].astype(np.int64)
     return f"RBE row {k - nr + 1} ({n1}/{d1} -> {n2}/{d2})"
 
@@ -151,8 +161,35 @@ def _cycle_error(model: Model, slave, master, claim_dof, claim_who) -> Constrain
     return ConstraintError("circular constraint chain")
 
 
-def master_slave(model: Model):
-    """``u = T_all q`` of the RJs and RBE rows alone.
+def _substitute(n: int, slave, master, coeff, is_slave):
+    """Resolve chains: replace every term on a slave DOF by that slave's own terms, repeatedly.
+
+    Returns (slave, master, coeff) with every master independent (duplicates summed), or
+    ``None`` when the substitution never ends (a circular chain).
+    """
+    order = np.argsort(slave, kind="stable")
+    s0, m0, c0 = slave[order], master[order], coeff[order]
+    start = np.searchsorted(s0, np.arange(n))
+    count = np.searchsorted(s0, np.arange(n), side="right") - start
+    s, m, c = slave, master, coeff
+    for _ in range(int(is_slave.sum()) + 1):
+        dep = is_slave[m]
+        if not dep.any():
+            return s, m, c
+        md, cnt = m[dep], count[m[dep]]
+        first = np.cumsum(cnt) - cnt
+        idx = np.repeat(start[md] - first, cnt) + np.arange(cnt.sum())
+        s = np.concatenate([s[~dep], np.repeat(s[dep], cnt)])
+        c = np.concatenate([c[~dep], np.repeat(c[dep], cnt) * c0[idx]])
+        m = np.concatenate([m[~dep], m0[idx]])
+        key, inv = np.unique(s * n + m, return_inverse=True)
+        c = np.bincount(inv.ravel(), weights=c, minlength=key.size)
+        s, m = key // n, key % n
+    return None
+
+
+def master_slave(model: Model, extra_rjs=None):
+    """``u = T_all q`` of the RJs and RBE rows (and ``extra_rjs`` ``[master, slave]`` pairs).
 
     Returns
     -------
@@ -162,30 +199,20 @@ def master_slave(model: Model):
     claims : (claim_dof, claim_who) for error messages
     """
     n = model.n_dofs
-    slave, master, coeff, claim_dof, claim_who = _slave_terms(model)
+    slave, master, coeff, claim_dof, claim_who = _slave_terms(model, extra_rjs)
     _check_claims(model, claim_dof, claim_who)
     is_slave = np.zeros(n, dtype=bool)
     is_slave[claim_dof] = True
     indep = np.flatnonzero(~is_slave)
     col = np.full(n, -1, dtype=np.int64)
     col[indep] = np.arange(indep.size)
-    E = sp.csr_matrix((coeff, (slave, master)), shape=(n, n))
-    # substitute slaves by their masters until only independent DOFs remain (chain depth steps)
-    keep_free = sp.diags((~is_slave).astype(float))
-    keep_slave = sp.diags(is_slave.astype(float))
-    X = E
-    for _ in range(int(is_slave.sum()) + 1):
-        Xs = X @ keep_slave
-        Xs.eliminate_zeros()
-        if Xs.nnz == 0:
-            break
-        X = X @ keep_free + Xs @ E
-    else:
+    resolved = _substitute(n, slave, master, coeff, is_slave)
+    if resolved is None:
         raise _cycle_error(model, slave, master, claim_dof, claim_who)
-    X = X.tocoo()
-    rows = np.concatenate([indep, X.row])
-    cols = np.concatenate([np.arange(indep.size), col[X.col]])
-    vals = np.concatenate([np.ones(indep.size), X.data])
+    rs, rm, rc = resolved
+    rows = np.concatenate([indep, rs])
+    cols = np.concatenate([np.arange(indep.size), col[rm]])
+    vals = np.concatenate([np.ones(indep.size), rc])
     T_all = sp.csr_matrix((vals, (rows, cols)), shape=(n, indep.size))
     T_all.eliminate_zeros()
     return T_all, indep, is_slave, (claim_dof, claim_who)
@@ -201,9 +228,24 @@ def build_constraints(model: Model, mass=None) -> Constraints:
         The assembled mass matrix; with rigid links it decides which DOFs the links
         eliminate first (massless ones).  Assembled here when needed and not given.
     """
-    T_all, indep, is_slave, (claim_dof, claim_who) = master_slave(model)
+    from lumpdyn.fe import rigid
+
     bcs = model.bcs.astype(np.int64)
     fixed_dofs = 6 * model.node_indices(bcs[:, 0]) + bcs[:, 1] - 1 if bcs.shape[0] else np.zeros(0, np.int64)
+    ends = rigid.rigid_ends(model)
+    joints, loops = np.zeros((0, 2), np.int64), ends
+    if ends.shape[0]:
+        if mass is None:
+            from lumpdyn.fe.assembly import assemble
+
+            mass = assemble(model).M
+        mass = sp.csr_matrix(mass)
+        _, _, _, claim_dof, _ = _slave_terms(model)
+        per_node = lambda dofs: np.bincount(dofs // 6, minlength=model.n_nodes) > 0  # noqa: E731
+        massless = ~per_node(np.flatnonzero(np.abs(mass.diagonal()) > 0))
+        joints, rest = rigid.links_as_joints(model, ends, per_node(claim_dof), per_node(fixed_dofs), massless)
+        loops = ends[rest]
+    T_all, indep, is_slave, (claim_dof, claim_who) = master_slave(model, joints)
     bad = np.flatnonzero(is_slave[fixed_dofs])
     if bad.size:
         r = bad[0]
@@ -214,16 +256,11 @@ def build_constraints(model: Model, mass=None) -> Constraints:
         )
     fixed = np.zeros(indep.size, dtype=bool)
     fixed[np.searchsorted(indep, fixed_dofs)] = True
-    n_rigid = 0
-    if model.rigid_rows("rod").any() or model.rigid_rows("lks").any():
-        from lumpdyn.fe.rigid import eliminate_rigid_links
-
-        if mass is None:
-            from lumpdyn.fe.assembly import assemble
-
-            mass = assemble(model).M
-        T_all, keep_cols, n_rigid = eliminate_rigid_links(model, T_all, indep, fixed, mass)
+    n_rigid = 6 * joints.shape[0]
+    if loops.shape[0]:
+        T_all, keep_cols, n_loop = rigid.eliminate_rigid_links(model, loops, T_all, indep, fixed, mass)
         indep, fixed = indep[keep_cols], fixed[keep_cols]
+        n_rigid += n_loop
     fixed_cols = np.flatnonzero(fixed)
     keep = np.flatnonzero(~fixed)
     return Constraints(

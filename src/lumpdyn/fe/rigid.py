@@ -36,6 +36,7 @@ from scipy.sparse.csgraph import connected_components
 from lumpdyn.errors import ConstraintError
 
 RANK_TOL = 1e-9  #: pivot (relative to the block's largest) below which a link equation is redundant
+SMALL_QR = 4e6  #: rows x cols^2 up to which a stage is factored as one block
 
 # u2 - u1 - theta1 x r: (row, column of node 1, coefficient source) with source 0 -> -1,
 # +-k -> +-r_k; the +1 on u2 / theta2 is added separately
@@ -45,18 +46,23 @@ _LINK_TERMS = np.array(
 )  # fmt: skip
 
 
-def link_rows(model, L0: float | None = None):
-    """The scaled equations of every rigid link on all node DOFs.
+def rigid_ends(model) -> np.ndarray:
+    """(n_links, 2) node ids of the rigid beams (Rod rows, then Lks rows)."""
+    ends = [getattr(model, t)[model.rigid_rows(t), :2] for t in ("rod", "lks")]
+    return np.vstack(ends).astype(np.int64)
+
+
+def link_rows(model, ends: np.ndarray, L0: float | None = None):
+    """The scaled equations of the rigid links ``ends`` (node id pairs) on all node DOFs.
 
     Returns
     -------
     C : csr_matrix (6 n_links, n_dof)
-        Equations in scaled unknowns (rotations times ``L0``).
+        Equations on the node DOFs, rows scaled so that in the unknowns ``scale * u``
+        (rotations times ``L0``) every entry is 1 or a lever arm over ``L0``.
     scale : (n_dof,) ``L0`` on rotation DOFs, 1 on translations (``u_scaled = scale * u``)
     L0 : float [m]
     """
-    ends = [getattr(model, t)[model.rigid_rows(t), :2] for t in ("rod", "lks")]
-    ends = np.vstack(ends).astype(np.int64)
     i1, i2 = model.node_indices(ends[:, 0]), model.node_indices(ends[:, 1])
     r = model.geo[i2, 1:4] - model.geo[i1, 1:4]
     length = np.linalg.norm(r, axis=1)
@@ -72,7 +78,7 @@ def link_rows(model, L0: float | None = None):
     vals = np.concatenate([coeff.ravel(), np.ones(6 * n_l)])
     n = model.n_dofs
     scale = np.tile([1.0, 1.0, 1.0, L0, L0, L0], model.n_nodes)
-    C = sp.csr_matrix((vals, (rows, cols)), shape=(6 * n_l, n))
+    C = sp.csr_matrix((vals * scale[cols], (rows, cols)), shape=(6 * n_l, n))
     return C, scale, L0
 
 
@@ -84,11 +90,14 @@ def _stage(A: np.ndarray, rows: np.ndarray, cols: np.ndarray, tol: float):
     piv_r, piv_c, rest = [], [], []
     if rows.size == 0 or cols.size == 0:
         return piv_r, piv_c, rows
-    sub = sp.csr_matrix(A[np.ix_(rows, cols)] != 0)
-    nr, nc = sub.shape
-    graph = sp.bmat([[None, sub], [sub.T, None]], format="csr")
-    n_comp, lab = connected_components(graph, directed=False)
-    lab_r, lab_c = lab[:nr], lab[nr:]
+    nr, nc = rows.size, cols.size
+    if nr * nc * nc <= SMALL_QR:  # one LAPACK call beats many: a small block as a whole
+        n_comp, lab_r, lab_c = 1, np.zeros(nr, int), np.zeros(nc, int)
+    else:  # independent blocks (the corners of a car) one at a time: O(block^3) each
+        i, j = np.nonzero(A[np.ix_(rows, cols)])
+        graph = sp.coo_matrix((np.ones(i.size), (i, nr + j)), shape=(nr + nc, nr + nc))
+        n_comp, lab = connected_components(graph, directed=False)
+        lab_r, lab_c = lab[:nr], lab[nr:]
     for c in range(n_comp):
         rr, cc = rows[lab_r == c], cols[lab_c == c]
         if cc.size == 0:
@@ -109,12 +118,13 @@ def _stage(A: np.ndarray, rows: np.ndarray, cols: np.ndarray, tol: float):
     return piv_r, piv_c, rest
 
 
-def eliminate_rigid_links(model, T_all: sp.csr_matrix, indep: np.ndarray, fixed: np.ndarray, mass):
-    """Compose ``T_all`` (master-slave joints) with the null space of the rigid links.
+def eliminate_rigid_links(model, ends: np.ndarray, T_all: sp.csr_matrix, indep: np.ndarray, fixed: np.ndarray, mass):
+    """Compose ``T_all`` (master-slave joints) with the null space of the rigid links ``ends``.
 
     Parameters
     ----------
     model : Model
+    ends : (n_links, 2) node ids of the links to eliminate here
     T_all : (n_dof, n_indep) master-slave transformation
     indep : (n_indep,) global DOF of each column
     fixed : (n_indep,) bool, the columns held by Bcs (never made dependent)
@@ -132,16 +142,16 @@ def eliminate_rigid_links(model, T_all: sp.csr_matrix, indep: np.ndarray, fixed:
         When the links leave an equation on DOFs that carry mass or are free, unresolved
         (cannot happen with exact arithmetic; guards the rank decisions).
     """
-    C, scale, L0 = link_rows(model)
+    C, scale, L0 = link_rows(model, ends)
     sq = scale[indep]
-    A_sp = (C @ sp.diags(scale) @ T_all).tocsc() @ sp.diags(1.0 / sq)  # scaled unknowns on both sides
-    used = np.flatnonzero(np.diff(A_sp.indptr))
+    A = (C @ T_all).toarray() / sq[None, :]  # in the scaled unknowns on both sides
+    used = np.flatnonzero(np.any(A != 0, axis=0))
     n_in = indep.size
     if used.size == 0:
         return T_all, np.arange(n_in), 0
-    A = A_sp[:, used].toarray()
+    A = A[:, used]
     A[np.abs(A) < 1e-15 * np.abs(A).max()] = 0.0  # chains of exact joints cancel to round-off
-    M = sp.csr_matrix(mass) if sp.issparse(mass) else sp.csr_matrix(np.asarray(mass))
+    M = sp.csr_matrix(mass)
     Tu = T_all[:, used]
     mdiag = np.asarray((Tu.multiply(M @ Tu)).sum(axis=0)).ravel()
     mdiag = mdiag * (1.0 / sq[used]) ** 2  # in scaled unknowns, comparable across DOF kinds
@@ -177,3 +187,49 @@ def eliminate_rigid_links(model, T_all: sp.csr_matrix, indep: np.ndarray, fixed:
     T_new = (T_all @ N).tocsr()
     T_new.eliminate_zeros()
     return T_new, keep, int(piv_c.size)
+
+
+def links_as_joints(model, ends: np.ndarray, claimed: np.ndarray, fixed_nodes: np.ndarray, massless: np.ndarray):
+    """Which rigid links can simply be rigid joints (master-slave), the rest closing loops.
+
+    A link becomes a joint whose slave is one of its nodes when that node has no mass, none of
+    its DOFs is claimed by another joint or held by Bcs, and the two nodes are not yet connected
+    through joints (so no chain becomes circular).  This is the same constraint, eliminated
+    exactly and cheaply; the links left (the loop closures) go to :func:`eliminate_rigid_links`.
+
+    Parameters
+    ----------
+    ends : (n_links, 2) node ids
+    claimed, fixed_nodes, massless : (n_nodes,) bool per Geo row
+    Returns
+    -------
+    joints : (n_joint, 2) ``[master, slave]`` node ids
+    rest : (n_links,) bool, the links left as multi-point constraints
+    """
+    n = model.n_nodes
+    parent = list(range(n))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for a, b in np.vstack([model.rjs[:, :2], model.rbe[:, [0, 2]]]).astype(np.int64):
+        ra, rb = find(model.node_index(a)), find(model.node_index(b))
+        parent[ra] = rb
+    taken = claimed | fixed_nodes | ~massless
+    idx = model.node_indices(ends) if ends.size else np.zeros((0, 2), np.int64)
+    joints, rest = [], np.ones(ends.shape[0], dtype=bool)
+    for k, (i1, i2) in enumerate(idx.tolist()):
+        r1, r2 = find(i1), find(i2)
+        if r1 == r2:
+            continue
+        for m_, s_ in ((i1, i2), (i2, i1)):
+            if not taken[s_]:
+                joints.append((ends[k, 0 if m_ == i1 else 1], ends[k, 1 if m_ == i1 else 0]))
+                taken[s_] = True
+                parent[r1] = r2
+                rest[k] = False
+                break
+    return np.array(joints, dtype=np.int64).reshape(-1, 2), rest
