@@ -2,22 +2,42 @@
 
 from __future__ import annotations
 
-import numpy as np
+import warnings
 
-from lumpdyn.cli.common import print_json
-from lumpdyn.fe import DOF_NAMES, find_mechanisms, load_model, solve_complex, solve_modal, solve_static
+from lumpdyn.cli.common import format_table, input_file, print_json, progress_quiet
+from lumpdyn.errors import InputError
+
+DEFAULT_MODES = 20
+MODEL_SUFFIXES = (".json", ".toml")
+
+
+def _modes(text: str):
+    if str(text).strip().lower() == "all":
+        return None
+    try:
+        n = int(text)
+    except ValueError:
+        raise InputError(f"--modes: {text!r} is not a number of modes (an integer or 'all')") from None
+    if n < 1:
+        raise InputError(f"--modes must be at least 1, got {n}")
+    return n
 
 
 def register(sub) -> None:
     p = sub.add_parser(
         "solve",
         help="solve a model file (JSON or TOML with LUPOS tables)",
-        description="Solve a model file: linear static, real modal or complex modal analysis.",
+        description="Solve a model file: linear static, real modal or complex modal analysis. "
+        "Static solutions are checked: a mechanism under load is refused (naming the DOFs that move), "
+        "and the reactions must balance the loads.",
     )
     p.add_argument("model", metavar="MODEL", help="model file (.json or .toml) with LUPOS tables")
-    p.add_argument("--analysis", choices=("static", "modal", "complex"), default="modal")
-    p.add_argument("--modes", type=int, default=None, metavar="N", help="number of modes (default: all)")
-    p.add_argument("--lumped", action="store_true", help="lumped instead of consistent beam mass")
+    p.add_argument("--analysis", choices=("static", "modal", "complex"), default="modal",
+                   help="linear static, real modal or complex (damped) modal analysis (default modal)")
+    p.add_argument("--modes", default=str(DEFAULT_MODES), metavar="N|all",
+                   help=f"number of lowest modes; only these are solved for (default {DEFAULT_MODES}; 'all')")
+    p.add_argument("--lumped", action="store_true",
+                   help="lumped instead of consistent beam mass (default consistent; modal analyses only)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -27,67 +47,95 @@ def _node_map(node_ids, values) -> dict:
 
 
 def run(args) -> int:
-    model = load_model(args.model)
-    if args.modes is not None and args.modes < 1:
-        from lumpdyn.errors import InputError
+    from lumpdyn._progress import progress
+    from lumpdyn.fe import load_model
 
-        raise InputError(f"--modes must be at least 1, got {args.modes}")
+    input_file(args.model, "MODEL", MODEL_SUFFIXES)
+    n_modes = _modes(args.modes)
     if args.analysis == "static":
-        res = solve_static(model, lumped=args.lumped)
-        if args.json:
-            reactions = {
-                str(int(n)): [float(v) for v in r]
-                for n, r, fx in zip(res.node_ids, res.reactions, res.fixed)
-                if fx.any()
-            }
-            print_json(
-                {"analysis": "static", "displacements": _node_map(res.node_ids, res.displacements), "reactions": reactions}
-            )
-            return 0
-        print(f"static analysis of {args.model}: {model.n_nodes} nodes")
-        print(f"{'node':>8} " + " ".join(f"{d:>12}" for d in DOF_NAMES))
-        for n, row in zip(res.node_ids, res.displacements):
-            print(f"{int(n):>8} " + " ".join(f"{v:12.4e}" for v in row))
-        if res.fixed.any():
-            print("reactions at removed DOFs [N, N m]:")
-            for n, row, fx in zip(res.node_ids, res.reactions, res.fixed):
-                if fx.any():
-                    print(f"{int(n):>8} " + " ".join(f"{v:12.4e}" if f else f"{'':>12}" for v, f in zip(row, fx)))
-        return 0
-    if args.analysis == "modal":
-        res = solve_modal(model, args.modes, lumped=args.lumped)
-        if args.json:
-            modes = [
-                {"frequency_hz": float(f), "shape": _node_map(res.node_ids, res.shapes[:, :, k])}
-                for k, f in enumerate(res.frequencies_hz)
-            ]
-            print_json({"analysis": "modal", "frequencies_hz": [float(f) for f in res.frequencies_hz], "modes": modes})
-            return 0
-        print(f"real modal analysis of {args.model}: {model.n_nodes} nodes, {res.n_modes} modes")
-        print(f"{'mode':>5} {'frequency [Hz]':>15}")
-        for k, f in enumerate(res.frequencies_hz):
-            print(f"{k + 1:>5} {f:15.6g}")
-        mech = [m for m in find_mechanisms(model) if not m.massless]
-        if mech:
-            print(f"note: {len(mech)} zero-frequency mode(s):")
-            for m in mech:
-                print("  " + m.describe())
-        return 0
-    res = solve_complex(model, args.modes, lumped=args.lumped)
-    if args.json:
-        modes = [
-            {
-                "frequency_hz": float(f),
-                "damped_frequency_hz": float(fd),
-                "damping_ratio": float(z),
-                "eigenvalue": [float(np.real(lam)), float(np.imag(lam))],
-            }
-            for f, fd, z, lam in zip(res.frequencies_hz, res.damped_frequencies_hz, res.damping_ratios, res.eigenvalues)
-        ]
-        print_json({"analysis": "complex", "modes": modes})
-        return 0
-    print(f"complex modal analysis of {args.model}: {res.n_modes} modes")
-    print(f"{'mode':>5} {'f_n [Hz]':>12} {'f_d [Hz]':>12} {'zeta [%]':>10}")
-    for k, (f, fd, z) in enumerate(zip(res.frequencies_hz, res.damped_frequencies_hz, res.damping_ratios)):
-        print(f"{k + 1:>5} {f:12.6g} {fd:12.6g} {100 * z:10.4g}")
+        if args.modes != str(DEFAULT_MODES):
+            warnings.warn("--modes means nothing for --analysis static; ignored", UserWarning, stacklevel=1)
+        if args.lumped:
+            warnings.warn("--lumped means nothing for --analysis static (no mass); ignored", UserWarning, stacklevel=1)
+    model = load_model(args.model)
+    with progress(1, f"{args.analysis} analysis", quiet=progress_quiet(args)) as bar:
+        out = {"static": _static, "modal": _modal, "complex": _complex}[args.analysis](args, model, n_modes)
+        bar.update(1)
+    print(out)
     return 0
+
+
+def _static(args, model, n_modes) -> str:
+    from lumpdyn.cli.common import dumps
+    from lumpdyn.fe import DOF_NAMES, solve_static
+
+    res = solve_static(model)
+    eq = res.equilibrium
+    balance = {"residual_relative": eq.residual,
+               "resultant_n_and_n_m": [None if v != v else float(v) for v in eq.resultant],
+               "resultant_relative": None if eq.resultant_error != eq.resultant_error else eq.resultant_error}
+    if args.json:
+        reactions = {str(int(n)): [float(v) for v in r]
+                     for n, r, fx in zip(res.node_ids, res.reactions, res.fixed) if fx.any()}
+        return dumps({"analysis": "static", "displacements": _node_map(res.node_ids, res.displacements),
+                      "reactions": reactions, "equilibrium": balance})
+    lines = [f"static analysis of {args.model}: {model.n_nodes} nodes", "displacements [m, rad]:"]
+    rows = [[int(n), *map(float, row)] for n, row in zip(res.node_ids, res.displacements)]
+    lines.append(format_table(["node", *DOF_NAMES], rows, ["d"] + [".4e"] * 6))
+    if res.fixed.any():
+        lines.append("reactions at removed DOFs [N, N m]:")
+        rows = [[int(n), *[float(v) if f else "" for v, f in zip(row, fx)]]
+                for n, row, fx in zip(res.node_ids, res.reactions, res.fixed) if fx.any()]
+        lines.append(format_table(["node", *DOF_NAMES], rows, ["d"] + [".4e"] * 6, align=">" * 7))
+    checked = [n for n, v in zip(("Fx", "Fy", "Fz", "Mx", "My", "Mz"), eq.resultant) if v == v]
+    lines.append(f"equilibrium: residual {eq.residual:.1e}; loads, reactions and ground springs balance to "
+                 f"{eq.resultant_error:.1e} relative" + (f" ({', '.join(checked)} checked)" if len(checked) < 6 else "")
+                 if checked else f"equilibrium: residual {eq.residual:.1e} (resultants not checkable: "
+                 "springs or RBEs couple directions)")
+    return "\n".join(lines)
+
+
+def _zero_note(n_zero: int, what: str) -> str:
+    return (f"note: {n_zero} rigid-body or mechanism mode(s) (zero frequency up to round-off) {what}"
+            if n_zero else "")
+
+
+def _modal(args, model, n_modes) -> str:
+    from lumpdyn.cli.common import dumps
+    from lumpdyn.fe import find_mechanisms, solve_modal
+
+    res = solve_modal(model, n_modes, lumped=args.lumped)
+    if args.json:
+        modes = [{"frequency_hz": float(f), "shape": _node_map(res.node_ids, res.shapes[:, :, k])}
+                 for k, f in enumerate(res.frequencies_hz)]
+        return dumps({"analysis": "modal", "frequencies_hz": [float(f) for f in res.frequencies_hz],
+                      "n_zero_frequency": res.n_zero, "modes": modes})
+    lines = [f"real modal analysis of {args.model}: {model.n_nodes} nodes, {res.n_modes} modes"]
+    lines.append(format_table(["mode", "frequency [Hz]"], [[k + 1, float(f)] for k, f in enumerate(res.frequencies_hz)],
+                              ["d", ".6g"]))
+    if res.n_zero:
+        lines.append(_zero_note(res.n_zero, "shown as 0 Hz"))
+        mech = [m for m in find_mechanisms(model) if not m.massless]
+        for m in mech:
+            lines.append("  " + m.describe())
+    return "\n".join(lines)
+
+
+def _complex(args, model, n_modes) -> str:
+    from lumpdyn.cli.common import dumps
+    from lumpdyn.fe import solve_complex
+
+    res = solve_complex(model, n_modes, lumped=args.lumped)
+    if args.json:
+        modes = [{"frequency_hz": float(f), "damped_frequency_hz": float(fd), "damping_ratio": float(z),
+                  "eigenvalue": [float(lam.real), float(lam.imag)]}
+                 for f, fd, z, lam in zip(res.frequencies_hz, res.damped_frequencies_hz, res.damping_ratios,
+                                          res.eigenvalues)]
+        return dumps({"analysis": "complex", "n_zero_frequency": res.n_zero, "modes": modes})
+    lines = [f"complex modal analysis of {args.model}: {res.n_modes} modes"]
+    rows = [[k + 1, float(f), float(fd), 100 * float(z)]
+            for k, (f, fd, z) in enumerate(zip(res.frequencies_hz, res.damped_frequencies_hz, res.damping_ratios))]
+    lines.append(format_table(["mode", "f_n [Hz]", "f_d [Hz]", "zeta [%]"], rows, ["d", ".6g", ".6g", ".4g"]))
+    if res.n_zero:
+        lines.append(_zero_note(res.n_zero, "left out"))
+    return "\n".join(lines)

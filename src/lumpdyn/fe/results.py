@@ -26,12 +26,14 @@ class StaticResult:
     displacements : (n, 6) [m, rad]
     reactions : (n, 6) [N, N m]; non-zero only at DOFs removed by Bcs.
     fixed : (n, 6) bool, DOFs removed by Bcs.
+    equilibrium : Equilibrium, the residual and load-balance check every solution passed.
     """
 
     node_ids: np.ndarray
     displacements: np.ndarray
     reactions: np.ndarray
     fixed: np.ndarray
+    equilibrium: object = None  #: :class:`lumpdyn.fe.equilibrium.Equilibrium` of the solution
 
     def displacement(self, node: int, dof: int) -> float:
         return float(self.displacements[_node_row(self.node_ids, node), int(dof) - 1])
@@ -56,6 +58,7 @@ class ModalResult:
     frequencies_hz: np.ndarray
     omega2: np.ndarray
     shapes: np.ndarray
+    n_zero: int = 0  #: leading modes that are rigid-body motions or mechanisms (0 Hz up to round-off, set to 0)
 
     @property
     def n_modes(self) -> int:
@@ -90,6 +93,7 @@ class ComplexModalResult:
     damped_frequencies_hz: np.ndarray
     damping_ratios: np.ndarray
     shapes: np.ndarray
+    n_zero: int = 0  #: zero eigenvalues (rigid-body motions, mechanisms) left out of the modes
 
     @property
     def n_modes(self) -> int:

@@ -10,11 +10,15 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from lumpdyn.errors import InputError, SolverError
+from lumpdyn.fe.complex_modal import complex_eigen, zero_modes
+from lumpdyn.fe.equilibrium import check_equilibrium
 from lumpdyn.fe.model import DOF_NAMES, Model
 from lumpdyn.fe.results import ComplexModalResult, ModalResult, StaticResult
 from lumpdyn.fe.system import DENSE_LIMIT, NULL_TOL, System, build_system, condense, scaled_eigh
 
 TWO_PI = 2.0 * np.pi
+#: Cholesky pivot relative to its diagonal below which the stiffness is checked for a null space
+PIVOT_TOL = 1e-8
 
 
 def _system(model_or_system, lumped=False) -> System:
@@ -112,9 +116,17 @@ def solve_static(model, loads=None, lumped: bool = False) -> StaticResult:
         K = system.K.toarray()
         try:
             c = sla.cho_factor(K)
-            q = sla.cho_solve(c, fq)
         except np.linalg.LinAlgError:
             q = _solve_semidefinite(system, K, fq)
+        else:
+            # Cholesky succeeds on matrices singular up to round-off: pivots tiny against the
+            # diagonal mean a near-null space, decided as find_mechanisms decides it
+            d = np.abs(np.diag(K))
+            piv = np.diag(c[0]) ** 2 / np.where(d > 0, d, 1.0)
+            if piv.min(initial=1.0) < PIVOT_TOL and null_space(K).shape[1]:
+                q = _solve_semidefinite(system, K, fq)
+            else:
+                q = sla.cho_solve(c, fq)
     else:
         with warnings.catch_warnings():
             warnings.simplefilter("error", spla.MatrixRankWarning)
@@ -133,8 +145,14 @@ def solve_static(model, loads=None, lumped: bool = False) -> StaticResult:
     fixed_dofs = con.indep_dofs[con.fixed_cols]
     reactions[fixed_dofs] = r_indep[con.fixed_cols]
     fixed[fixed_dofs] = True
+    eq = check_equilibrium(system, u, F, reactions)
+    if not eq.ok:
+        raise SolverError(
+            f"the static solution does not balance the loads (residual {eq.residual:.1e}, resultant "
+            f"{eq.resultant_error:.1e} relative): the stiffness matrix is singular or too ill-conditioned"
+        )
     shape = (m.n_nodes, 6)
-    return StaticResult(m.node_ids, u.reshape(shape), reactions.reshape(shape), fixed.reshape(shape))
+    return StaticResult(m.node_ids, u.reshape(shape), reactions.reshape(shape), fixed.reshape(shape), eq)
 
 
 def _n_modes(n_modes, available: int) -> int:
@@ -180,10 +198,12 @@ def solve_modal(model, n_modes: int | None = None, lumped: bool = False) -> Moda
     w2 = np.einsum("ik,ik->k", X, cond.K @ X) / np.einsum("ik,ik->k", X, cond.M @ X)
     order = np.argsort(w2)
     w2, X = w2[order], X[:, order]
+    zero = zero_modes(cond.K, cond.M, X, w2)
+    w2 = np.where(zero, 0.0, w2)
     q = cond.R @ X
     shapes = system.node_shapes(q)
     f = np.sign(w2) * np.sqrt(np.abs(w2)) / TWO_PI
-    return ModalResult(m.node_ids, f, w2, shapes)
+    return ModalResult(m.node_ids, f, w2, shapes, n_zero=int(zero.sum()))
 
 
 SHIFT = 1.0  #: [rad^2/s^2] shift of the inverse eigenproblem (makes K + SHIFT M definite with rigid modes)
@@ -262,8 +282,10 @@ def _modal_sparse(system: System, n_modes) -> ModalResult:
     q[a] = xa
     if X is not None:
         q[s] = -(X @ xa)
+    zero = zero_modes(Kaa, Maa, xa, w2)
+    w2 = np.where(zero, 0.0, w2)
     f = np.sign(w2) * np.sqrt(np.abs(w2)) / TWO_PI
-    return ModalResult(system.model.node_ids, f, w2, system.node_shapes(q))
+    return ModalResult(system.model.node_ids, f, w2, system.node_shapes(q), n_zero=int(zero.sum()))
 
 
 def solve_complex(model, n_modes: int | None = None, lumped: bool = False) -> ComplexModalResult:
@@ -284,20 +306,7 @@ def solve_complex(model, n_modes: int | None = None, lumped: bool = False) -> Co
     if system.M.nnz == 0:
         raise SolverError("the model has no mass (Mss empty and every beam massless)")
     cond = condense(system, keep_damped=True)
-    na = cond.K.shape[0]
-    Z, I = np.zeros((na, na)), np.eye(na)
-    A = np.block([[Z, I], [-cond.K, -cond.C]])
-    B = np.block([[I, Z], [Z, cond.M]])
-    lam, V = sla.eig(A, B)
-    finite = np.isfinite(lam)
-    scale = np.sqrt(max(np.abs(np.diag(cond.K)).max(initial=1.0), 1.0) / max(np.abs(np.diag(cond.M)).max(), 1e-300))
-    finite &= np.abs(lam) < 1e8 * scale
-    osc = finite & (lam.imag > 1e-9 * np.maximum(np.abs(lam), 1e-300))
-    lam, X = lam[osc], V[:na, osc]
-    order = np.argsort(np.abs(lam))
-    lam, X = lam[order], X[:, order]
-    k = _n_modes(n_modes, lam.size) if lam.size else 0
-    lam, X = lam[:k], X[:, :k]
+    lam, X, n_zero = complex_eigen(cond.K, cond.M, cond.C, None if n_modes is None else _n_modes(n_modes, cond.K.shape[0]))
     q = cond.R @ X
     u = system.expand(q)
     if u.size:
@@ -310,6 +319,7 @@ def solve_complex(model, n_modes: int | None = None, lumped: bool = False) -> Co
         eigenvalues=lam,
         frequencies_hz=wn / TWO_PI,
         damped_frequencies_hz=lam.imag / TWO_PI,
-        damping_ratios=-lam.real / np.where(wn > 0, wn, 1.0),
+        damping_ratios=-lam.real / np.where(wn > 0, wn, 1.0) + 0.0,  # no -0
         shapes=shapes,
+        n_zero=n_zero,
     )
