@@ -61,7 +61,7 @@ def test_rigid_links_are_rigid(data):
 def test_parameter_cells_reproduce_a_rebuild(data):
     base = build(arb="front")
     k_gold = data.spring_rate("front", "gold")
-    swept = solve_modal(with_parameters(base, spring_front_n_per_m=k_gold), n_modes=8).frequencies_hz
+    swept = solve_modal(with_parameters(base, spring_front_n_per_m=k_gold).model, n_modes=8).frequencies_hz
     rebuilt = solve_modal(build(arb="front", front="gold").model, n_modes=8).frequencies_hz
     np.testing.assert_allclose(swept, rebuilt, rtol=1e-12)
     rows = {c.row for c in base.parameters["spring_front_n_per_m"]}
@@ -69,7 +69,7 @@ def test_parameter_cells_reproduce_a_rebuild(data):
     ps = parametric(base)
     batched = ps.frequencies([[k_gold, *ps.nominal[1:]]], n_modes=8)[0]
     np.testing.assert_allclose(batched, rebuilt, rtol=1e-5)  # kernel batching vs fresh solve
-    with pytest.raises(InputError, match="unknown model parameter"):
+    with pytest.raises(InputError, match="unknown parameter"):
         with_parameters(base, spring_middle=1.0)
 
 

@@ -61,9 +61,8 @@ def test_measured_front_gold_stiffens_the_body_modes(data):
     rise = measured.frequencies_hz[:3] / nominal.frequencies_hz[:3] - 1  # bounce+pitch, pitch, roll
     assert np.all(rise > 0) and rise[0] > 0.01 and rise[2] > 0.005, rise
     # the same model as the nominal structure with the two computed rates put in
-    model = with_parameters(nominal.built, spring_front_n_per_m=k["spring_front_n_per_m"],
-                            spring_rear_n_per_m=k["spring_rear_n_per_m"])  # fmt: skip
-    again = analyse(dataclasses.replace(nominal.built, model=model))
+    again = analyse(with_parameters(nominal.built, spring_front_n_per_m=k["spring_front_n_per_m"],
+                                    spring_rear_n_per_m=k["spring_rear_n_per_m"]))  # fmt: skip
     np.testing.assert_allclose(again.frequencies_hz, measured.frequencies_hz, rtol=1e-9)
 
 

@@ -6,14 +6,17 @@ One way through: :func:`build` (data file -> typed config -> :class:`lumpdyn.fe.
 
 from lumpdyn.vehicles.analysis import VehicleModes, analyse, modal
 from lumpdyn.vehicles.config import VehicleConfig
-from lumpdyn.vehicles.losi5ive import BuiltVehicle, build, parametric, with_parameters
+from lumpdyn.vehicles.losi5ive import BuiltVehicle, build, parametric
+from lumpdyn.vehicles.parameters import ParameterInfo, list_parameters, with_parameters
 
 __all__ = [
     "BuiltVehicle",
+    "ParameterInfo",
     "VehicleConfig",
     "VehicleModes",
     "analyse",
     "build",
+    "list_parameters",
     "modal",
     "parametric",
     "with_parameters",

@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from types import MappingProxyType
+from lumpdyn._frozen import FrozenDict
 
 import numpy as np
 
@@ -130,7 +130,7 @@ class AntiRollBar:
     hardware_width: float
     hardware_thickness: float
     hardware_rigid: bool
-    offsets: MappingProxyType  # axle -> (3, 3) offsets of nodes 2nd, 3rd, 4th the model uses [m]
+    offsets: FrozenDict  # axle -> (3, 3) offsets of nodes 2nd, 3rd, 4th the model uses [m]
     rows_exchanged: bool  # True: the bar on axle "front" uses Table 3.4.2's "Rear" rows and vice versa
     hardware_bar_dofs: tuple
     hardware_arm_dofs: tuple
@@ -162,7 +162,7 @@ class VehicleData:
 
     chassis_mass: float
     chassis_inertia: tuple
-    wheel_mass: MappingProxyType
+    wheel_mass: FrozenDict
     length: float
     width: float
     height: float
@@ -175,18 +175,18 @@ class VehicleData:
     track: float
     plate_clearance: float
     barycentre_above_plate: float
-    corners: MappingProxyType
-    joints: MappingProxyType
+    corners: FrozenDict
+    joints: FrozenDict
     rigid: Material
     rigid_diameter: float
-    tyres: MappingProxyType
+    tyres: FrozenDict
     nominal_tyre: str
-    springs: MappingProxyType
-    damping: MappingProxyType
+    springs: FrozenDict
+    damping: FrozenDict
     body: Body
     arb: AntiRollBar
     gravity: float
-    raw: MappingProxyType
+    raw: FrozenDict
 
     # ------------------------------------------------------------------ look-ups
     def colours(self, axle: str) -> tuple:
@@ -300,7 +300,7 @@ def parse(raw: dict) -> VehicleData:
     for axle in AXLES:
         for colour, t in _section(raw, f"springs.{axle}").items():
             w = f"springs.{axle}.{colour}"
-            springs[(axle, colour)] = MappingProxyType({"nominal": _num(t, "nominal_n_per_m", w, positive=True)})
+            springs[(axle, colour)] = FrozenDict({"nominal": _num(t, "nominal_n_per_m", w, positive=True)})
     dm = _section(raw, "damping")
     damping = {k.removesuffix("_n_s_per_m"): _num(dm, k, "damping") for k in dm}
     if any(v < 0 for v in damping.values()):
@@ -336,7 +336,7 @@ def parse(raw: dict) -> VehicleData:
         hardware_width=_num(at, "hardware_width_m", "arb", positive=True),
         hardware_thickness=_num(at, "hardware_thickness_m", "arb", positive=True),
         hardware_rigid=bool(at.get("hardware_rigid", True)),
-        offsets=MappingProxyType(offsets),
+        offsets=FrozenDict(offsets),
         rows_exchanged=exchanged,
         hardware_bar_dofs=_dofs(at, "hardware_bar", "arb"),
         hardware_arm_dofs=_dofs(at, "hardware_low_arm", "arb"),
@@ -347,7 +347,7 @@ def parse(raw: dict) -> VehicleData:
     return VehicleData(
         chassis_mass=_num(ch, "mass_kg", "chassis", positive=True),
         chassis_inertia=tuple(_num(ch, f"{k}_kg_m2", "chassis", positive=True) for k in ("ixx", "iyy", "izz")),
-        wheel_mass=MappingProxyType({a: _num(ch, f"wheel_mass_{a}_kg", "chassis", positive=True) for a in AXLES}),
+        wheel_mass=FrozenDict({a: _num(ch, f"wheel_mass_{a}_kg", "chassis", positive=True) for a in AXLES}),
         length=_num(ge, "length_m", "geometry", positive=True),
         width=_num(ge, "width_m", "geometry", positive=True),
         height=_num(ge, "height_m", "geometry", positive=True),
@@ -360,18 +360,18 @@ def parse(raw: dict) -> VehicleData:
         track=_num(ge, "track_m", "geometry", positive=True),
         plate_clearance=_num(ge, "plate_clearance_m", "geometry"),
         barycentre_above_plate=_num(ge, "barycentre_above_plate_m", "geometry"),
-        corners=MappingProxyType(corners),
-        joints=MappingProxyType(joints),
+        corners=FrozenDict(corners),
+        joints=FrozenDict(joints),
         rigid=_material(rg, "rigid", allow_zero_density=True),
         rigid_diameter=_num(rg, "diameter_m", "rigid", positive=True),
-        tyres=MappingProxyType(tyres),
+        tyres=FrozenDict(tyres),
         nominal_tyre=nominal_tyre,
-        springs=MappingProxyType(springs),
-        damping=MappingProxyType(damping),
+        springs=FrozenDict(springs),
+        damping=FrozenDict(damping),
         body=body,
         arb=arb,
         gravity=_num(_section(raw, "constants"), "gravity_m_per_s2", "constants", positive=True),
-        raw=MappingProxyType(raw),
+        raw=FrozenDict(raw),
     )
 
 

@@ -4,13 +4,13 @@
 (nodes, joints, rigid links) depends only on the geometry choices (body, bars, dh); the
 spring, tyre and damper values enter through a few table cells that
 :attr:`BuiltVehicle.parameters` lists, so a sweep can change stiffness with
-:func:`with_parameters` and keep everything else (see ``docs/vehicle.md``).
+:func:`lumpdyn.vehicles.parameters.with_parameters` and keep everything else (see ``docs/vehicle.md``).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from types import MappingProxyType
+from lumpdyn._frozen import FrozenDict
 
 import numpy as np
 
@@ -29,9 +29,11 @@ from lumpdyn.vehicles.geometry import (
     strut_angles,
     strut_components,
 )
+from lumpdyn.vehicles.parameters import cell_values, mass_and_geometry_cells, with_parameters
 from lumpdyn.vehicles.tables import Tables
 
-#: parameter names a sweep may vary (values in SI units)
+#: stiffness and damping parameter names (values in SI units); every name a sweep may vary,
+#: masses and geometry included, is listed by :func:`lumpdyn.vehicles.parameters.list_parameters`
 PARAMETERS = (
     "spring_front_n_per_m",
     "spring_rear_n_per_m",
@@ -46,7 +48,7 @@ PARAMETERS = (
 class Cell:
     """A model table cell set by a parameter: ``table[row, col] = coefficient * value``."""
 
-    table: str  #: model attribute: "els", "dmp", "rod"
+    table: str  #: model attribute: "els", "dmp", "rod", "mss", "geo"
     row: int
     col: int
     coefficient: float
@@ -65,18 +67,20 @@ class BuiltVehicle:
         ``sprung`` (chassis and body masses), ``FL``/``FR``/``RL``/``RR`` (wheel centres),
         ``front_bar``/``rear_bar`` (bar nodes), ``chassis`` (the barycentre node alone).
     parameters : mapping parameter name -> tuple of Cell
-    values : mapping parameter name -> value used [SI]
+        Stiffness, damping (Els/Dmp/Rod), mass (Mss) and barycentre (Geo) cells.
+    values : mapping parameter name -> value used [SI], for every named parameter
+        (:data:`lumpdyn.vehicles.parameters.NAMED`).
     strut : mapping axle -> StrutAngles of the left strut
     ring_nut : mapping axle -> RingNut
     """
 
     model: Model
     config: VehicleConfig
-    groups: MappingProxyType
-    parameters: MappingProxyType
-    values: MappingProxyType
-    strut: MappingProxyType
-    ring_nut: MappingProxyType
+    groups: FrozenDict
+    parameters: FrozenDict
+    values: FrozenDict
+    strut: FrozenDict
+    ring_nut: FrozenDict
     data: VehicleData = field(repr=False)
 
 
@@ -195,14 +199,17 @@ def build_at(cfg: VehicleConfig, data: VehicleData | None = None) -> BuiltVehicl
     t, angles, nuts = structure(data, cfg)
     values = parameter_values(data, cfg)
     model, cells = t.to_model(values, name=f"Losi_5ive_7dofs {cfg.key}")
+    extra = mass_and_geometry_cells(model, cfg.body)
+    cells.update(extra)
+    values.update(cell_values(model, extra))
     return BuiltVehicle(
         model=model,
         config=cfg,
-        groups=MappingProxyType(_groups(data, cfg, t)),
-        parameters=MappingProxyType(cells),
-        values=MappingProxyType(values),
-        strut=MappingProxyType(angles),
-        ring_nut=MappingProxyType(nuts),
+        groups=FrozenDict(_groups(data, cfg, t)),
+        parameters=FrozenDict(cells),
+        values=FrozenDict(values),
+        strut=FrozenDict(angles),
+        ring_nut=FrozenDict(nuts),
         data=data,
     )
 
@@ -291,35 +298,6 @@ def build(cfg: VehicleConfig | None = None, data: VehicleData | None = None, **o
     if cfg.ride_height == "nominal":
         cfg = cfg.with_(dh_m=float(nominal_dh(cfg, data)))
     return build_at(cfg, data)
-
-
-def with_parameters(built: BuiltVehicle, **values) -> Model:
-    """The model with new parameter values (same structure), for sweeps.
-
-    Parameters
-    ----------
-    built : BuiltVehicle
-    **values
-        Any of :data:`PARAMETERS` [SI units].
-
-    Returns
-    -------
-    lumpdyn.fe.Model
-    """
-    tables = {}
-    for name, v in values.items():
-        if name not in built.parameters:
-            raise InputError(f"unknown model parameter {name!r}; parameters are {', '.join(PARAMETERS)}")
-        if not np.isfinite(v) or v < 0:
-            raise InputError(f"{name} = {v!r} must be a finite non-negative number")
-        for cell in built.parameters[name]:
-            if cell.table not in tables:
-                tables[cell.table] = np.array(getattr(built.model, cell.table), dtype=float)
-            tables[cell.table][cell.row, cell.col] = cell.coefficient * v
-    for name, tab in tables.items():
-        if name == "rod":  # axial struts: E must stay positive
-            tab[:, 8] = np.maximum(tab[:, 8], np.finfo(float).tiny)
-    return built.model.replace(**tables)
 
 
 def parametric(built: BuiltVehicle, names=("spring_front_n_per_m", "spring_rear_n_per_m", "tyre_n_per_m")):
