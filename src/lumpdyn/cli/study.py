@@ -1,0 +1,193 @@
+"""``lumpdyn study springs|dh|tyres``: the parametric studies of thesis chapter 4, one command each.
+
+Parsing, writing and printing only; the work is in :mod:`lumpdyn.studies.catalogue` and the
+figures in :mod:`lumpdyn.report.study_figures`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+from pathlib import Path
+
+from lumpdyn.cli.common import atomic_write_text, print_json, write_atomic
+from lumpdyn.cli.vehicle import add_model_options, config_from_args
+from lumpdyn.errors import InputError, LumpdynError
+
+#: options a study varies itself, per study: giving them is an error (dest -> option text)
+SWEPT = {
+    "springs": {"front": "--front", "rear": "--rear"},
+    "dh": {"dh": "--dh", "ride_height": "--ride-height"},
+    "tyres": {"tyre": "--tyre"},
+}
+_UNSET = object()
+DESCRIPTIONS = {
+    "springs": "Every front/rear catalogue spring pair of Table 3.1.7 (thesis sections 4.2-4.9, Figures "
+    "4.2.2-4.9.3): DIR/springs.csv and the figures (one axle's spring fixed and the other varied, sprung- and "
+    "unsprung-mass modes in separate panels; the Gold/Blue/Red/Orange cases mode by mode).",
+    "dh": "The ring-nut preload: modes against the barycentre height change dh (eq. 3.1.1-3.1.4) from the nut's "
+    "highest position (dh = 0) up to the low arm's reach: DIR/dh.csv and DIR/dh.png.",
+    "tyres": "The four tyres of Table 3.1.6: DIR/tyres.csv and DIR/tyres.png.",
+}
+
+
+def register(subparsers) -> None:
+    """Add ``study`` with its sub-commands ``springs``, ``dh`` and ``tyres``."""
+    from lumpdyn.vehicles.data import load
+
+    data = load()
+    p = subparsers.add_parser("study", help="the parametric studies of chapter 4: springs, ring-nut dh, tyres",
+                              description="Parametric studies of the Losi 5ive-T model; each writes a CSV and "
+                              "PNG figures to --out DIR. Modes are tracked by mass-weighted MAC from the "
+                              "nominal configuration, so each column is one mode, named as there.")  # fmt: skip
+    sub = p.add_subparsers(dest="study", metavar="STUDY", parser_class=type(p))
+    sub.required = True
+    for name in ("springs", "dh", "tyres"):
+        s = sub.add_parser(name, help=DESCRIPTIONS[name].split(":")[0], description=DESCRIPTIONS[name],
+                           formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+        add_model_options(s, data)
+        s.set_defaults(**{dest: _UNSET for dest in SWEPT[name]})
+        if name == "dh":
+            s.add_argument("--dh-min", type=float, default=None, metavar="METRES",
+                           help="lowest dh [m] (default 0: the ring nut in its highest position)")  # fmt: skip
+            s.add_argument("--dh-max", type=float, default=None, metavar="METRES",
+                           help="highest dh [m] (default: up to, not including, the low arm's length)")  # fmt: skip
+            s.add_argument("--steps", type=int, default=None, metavar="N", help="number of dh values (default 40)")
+        s.add_argument("--mac-threshold", type=float, default=0.8, metavar="MAC",
+                       help="a tracked mode whose MAC with its neighbour falls below this is reported lost "
+                       "(default 0.8)")  # fmt: skip
+        s.add_argument("--out", required=True, metavar="DIR", help="folder for the CSV and the PNG figures")
+        s.add_argument("--json", action="store_true", help="print the table as one JSON object")
+        s.set_defaults(func=run_study, study=name)
+
+
+def _config(args):
+    """The base configuration, refusing the options the study varies itself."""
+    given = [opt for dest, opt in SWEPT[args.study].items() if getattr(args, dest) is not _UNSET]
+    if given:
+        raise InputError(f"study {args.study} varies {' and '.join(SWEPT[args.study].values())} itself; "
+                         f"do not give {', '.join(given)}")  # fmt: skip
+    defaults = {"front": "blue", "rear": "blue", "dh": 0.0, "ride_height": None, "tyre": None}
+    for dest in SWEPT[args.study]:
+        setattr(args, dest, defaults[dest])
+    return config_from_args(args)
+
+
+def _check_out(directory: str) -> Path:
+    out = Path(directory)
+    blocker = next((d for d in (out, *out.parents) if d.exists()), None)
+    if blocker is not None and not blocker.is_dir():
+        what = "" if blocker == out else f" {blocker} is"
+        raise InputError(f"--out {directory}:{what} not a directory")
+    return out
+
+
+def _render(study) -> dict:
+    """Every figure as PNG bytes, keyed by file name (nothing written yet)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from lumpdyn.report.study_figures import study_figures
+
+    out = {}
+    for stem, fig in study_figures(study).items():
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+        out[f"{stem}.png"] = buf.getvalue()
+    return out
+
+
+def _write_all(out: Path, files: dict) -> list[str]:
+    """Write ``files`` (name -> bytes or str) into ``out``; on a failure remove what this call created."""
+    taken = [out / n for n in files if (out / n).exists() and not (out / n).is_file()]
+    if taken:
+        raise InputError(f"--out {out}: {taken[0]} exists and is not a file")
+    missing = [d for d in (out, *out.parents) if not d.exists()]
+    written = []
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for name, content in files.items():
+            path = out / name
+            existed = path.exists()
+            if isinstance(content, str):
+                atomic_write_text(path, content)
+            else:
+                write_atomic(path, lambda f, c=content: f.write(c))
+            if not existed:
+                written.append(path)
+    except (OSError, LumpdynError) as exc:
+        for path in written:
+            path.unlink(missing_ok=True)
+        for d in missing:
+            try:
+                d.rmdir()
+            except OSError:
+                break
+        if isinstance(exc, LumpdynError):
+            raise
+        raise InputError(f"--out {out}: {exc.strerror or exc}") from None
+    return [str(out / n) for n in files]
+
+
+def run_study(args) -> int:
+    from lumpdyn._progress import progress
+    from lumpdyn.studies import catalogue
+
+    cfg = _config(args)
+    out = _check_out(args.out)
+    kw = {"threshold": args.mac_threshold}
+    if args.study == "dh":
+        kw["values"] = catalogue.dh_values(steps=args.steps or catalogue.DH_STEPS, low=args.dh_min, high=args.dh_max)
+        total = len(kw["values"])
+    elif args.study == "springs":
+        from lumpdyn.vehicles.data import load
+
+        data = load()
+        total = len(data.colours("front")) * len(data.colours("rear"))
+    else:
+        from lumpdyn.vehicles.data import load
+
+        total = len(load().tyres)
+    with progress(total, f"study {args.study}", quiet=args.json, unit="config") as bar:
+        study = catalogue.STUDIES[args.study](cfg, step=bar.update, **kw)
+    files = {f"{study.name}.csv": study.csv(), **_render(study)}
+    paths = _write_all(out, files)
+    lost = study.lost()
+    if args.json:
+        print_json({
+            "study": study.name,
+            "config": study.base.to_dict(),
+            "thesis_section": study.section,
+            "columns": list(study.column_names()),
+            "modes": [{"label": lab, "kind": kind, "column": col}
+                      for lab, kind, col in zip(study.labels, study.kinds, study.column_names()[len(study.keys):])],
+            "rows": study.rows(),
+            "lost": lost,
+            "mac_threshold": args.mac_threshold,
+            "files": paths,
+        })  # fmt: skip
+        return 0
+    _print_table(study)
+    for item in lost:
+        p = study.points[item["configuration"]]
+        where = ", ".join(f"{k}={v:g}" if not isinstance(v, str) else f"{k}={v}" for k, v in zip(study.keys, p))
+        print(f"lost: {item['label']} at {where} "
+              f"(best MAC {item['mac']:.2f} < {args.mac_threshold}; its value is the best candidate's)")  # fmt: skip
+    for p in paths:
+        print(f"wrote {p}")
+    return 0
+
+
+def _print_table(study) -> None:
+    sec = f" (thesis section {study.section})" if study.section and study.name == "springs" else ""
+    print(f"study {study.name}{sec}: {len(study.points)} configurations, {len(study.labels)} tracked modes "
+          f"named at {', '.join(str(v) for v in study.points[study.nominal])}; frequencies [Hz]")  # fmt: skip
+    heads = {"dh_m": "dh [mm]", "tyre": "tyre", "tyre_n_per_m": "k_tyre [N/m]", "spring_front_n_per_m": "k_f [N/m]",
+             "spring_rear_n_per_m": "k_r [N/m]"}  # fmt: skip
+    width = {k: (24 if k == "tyre" else 10) for k in study.keys}
+    short = [lab.replace("front hop ", "F ").replace("rear hop ", "R ").replace(" torsion", "") for lab in study.labels]
+    print("  ".join(f"{heads.get(k, k):>{width[k]}}" for k in study.keys) + "  " + "  ".join(f"{s:>14}" for s in short))
+    for p, f in zip(study.points, study.frequencies_hz):
+        cells = [f"{v:>{width[k]}}" if isinstance(v, str) else f"{v * (1e3 if k == 'dh_m' else 1):>{width[k]}.2f}"
+                 for k, v in zip(study.keys, p)]  # fmt: skip
+        print("  ".join(cells) + "  " + "  ".join(f"{x:14.4f}" for x in f))
