@@ -21,7 +21,7 @@ from lumpdyn import __version__
 from lumpdyn.errors import LumpdynError
 
 # Modules of lumpdyn.cli that register sub-commands, in help order.
-COMMANDS = ("solve", "springs", "vehicle", "ema")
+COMMANDS = ("solve", "springs", "vehicle", "ema", "study")
 
 #: exit code of an interrupted run (128 + SIGINT), as shells report it
 EXIT_INTERRUPTED = 130
