@@ -36,6 +36,10 @@ def register(subparsers) -> None:
     p.add_argument("--modes", type=int, default=None, metavar="N",
                    help="number of modes (default: sprung, hop and bar modes, 7 to 9)")  # fmt: skip
     p.add_argument("--plot", default=None, metavar="DIR", help="write a PNG of every mode shape to DIR")
+    p.add_argument("--damped", action="store_true",
+                   help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
+                   "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
+    add_damping_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_modal)
 
@@ -95,6 +99,31 @@ def add_model_options(p, data=None) -> None:
                         "(static sag under gravity)")  # fmt: skip
     p.add_argument("--strut", default="decomposed", type=str.lower, metavar="{" + ",".join(STRUT) + "}",
                    help="strut stiffness along the strut, or decomposed as eq. 3.2.7-3.2.9 (default)")  # fmt: skip
+
+
+def add_damping_option(p) -> None:
+    """``--damping NAME=VALUE`` (repeatable): override the data file's ASSUMED damping [N s/m]."""
+    from lumpdyn.vehicles.damped import DAMPING_PARAMETERS
+
+    p.add_argument("--damping", action="append", default=[], metavar="NAME=VALUE",
+                   help="override an ASSUMED damping coefficient [N s/m], repeatable; NAME is one of "
+                   + ", ".join(DAMPING_PARAMETERS))  # fmt: skip
+
+
+def damping_from_args(args) -> dict:
+    """The ``--damping NAME=VALUE`` overrides as ``{name: value}`` (checked)."""
+    from lumpdyn.vehicles.damped import check_damping
+
+    out = {}
+    for item in getattr(args, "damping", None) or []:
+        name, sep, value = str(item).partition("=")
+        if not sep:
+            raise InputError(f"--damping {item!r}: expected NAME=VALUE, e.g. strut_front_n_s_per_m=100")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise InputError(f"--damping {item!r}: {value!r} is not a number of N s/m") from None
+    return check_damping(out)
 
 
 # ---------------------------------------------------------------------------------- modal
@@ -178,6 +207,11 @@ def run_modal(args) -> int:
     from lumpdyn.vehicles.losi5ive import build
 
     built = build(config_from_args(args))
+    damping = damping_from_args(args)
+    if damping and not args.damped:
+        raise InputError("--damping changes the damped analysis only; add --damped")
+    if args.damped:
+        return _run_damped(args, built, damping)
     vm = analyse(built, args.modes)
     plots = _write_plots(vm, args.plot) if args.plot else []
     cfg = built.config
@@ -211,6 +245,36 @@ def run_modal(args) -> int:
         print(line)
     for p in plots:
         print(f"wrote {p}")
+    return 0
+
+
+def _run_damped(args, built, damping) -> int:
+    """``lumpdyn modal --damped``: complex modes named after the real modes they pair with."""
+    from lumpdyn.vehicles.damped import analyse_damped, damping_values, with_damping
+
+    built = with_damping(built, damping)
+    dm = analyse_damped(built, args.modes)
+    plots = _write_plots(dm.real, args.plot) if args.plot else []
+    values = damping_values(built)
+    if args.json:
+        print_json({"config": built.config.to_dict(), "counts": built.model.summary(),
+                    "damping_n_s_per_m": values, "modes": dm.rows(), "unpaired_real_modes": list(dm.missing)})  # fmt: skip
+        return 0
+    cfg = built.config
+    print(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, arb {cfg.arb}; springs front {cfg.front}, "
+          f"rear {cfg.rear}; tyre {cfg.tyre}; strut {cfg.strut}; dh = {cfg.dh_m * 1e3:.2f} mm")  # fmt: skip
+    given = "given" if damping else "ASSUMED, data file"
+    print(f"damping ({given}): strut front {values['strut_front_n_s_per_m']:.4g} N s/m, rear "
+          f"{values['strut_rear_n_s_per_m']:.4g} N s/m, tyre {values['tyre_n_s_per_m']:.4g} N s/m")  # fmt: skip
+    print(f"{'mode':>4}  {'f [Hz]':>8}  {'f_d [Hz]':>8}  {'zeta [%]':>8}  {'label':<24}  {'MAC':>5}")
+    for k, row in enumerate(dm.rows()):
+        print(f"{k + 1:>4}  {row['frequency_hz']:8.3f}  {row['damped_frequency_hz']:8.3f}  "
+              f"{100 * row['damping_ratio']:8.2f}  {row['label']:<24}  {row['mac']:5.3f}")  # fmt: skip
+    print("f = |lambda| / 2 pi, f_d = Im(lambda) / 2 pi; labels from the real modes, paired by mass-weighted MAC")
+    if dm.missing:
+        print(f"no oscillating complex mode pairs with: {', '.join(dm.missing)} (overdamped?)")
+    for p in plots:
+        print(f"wrote {p} (real mode shape)")
     return 0
 
 
