@@ -1,5 +1,11 @@
 """Structure once, parameters many times: ``K(p) = K0 + sum_i p_i K_i`` on the reduced DOFs.
 
+Two forms: :class:`ParametricSystem` (stiffness only, one dense eigen-solve per configuration,
+fine up to a few tens of DOFs with mass) and :class:`LowRankSystem` (stiffness and lumped
+masses, ``M(p) = M0 + sum_i p_i M_i``, solved by subspace iteration on a shifted inverse that is
+factored once and updated by Woodbury's identity: the cost per configuration grows with the
+number of wanted modes, not with the cube of the model size).
+
 A sweep over spring stiffnesses keeps the constraints ``T``, the assembly
 pattern, the mass matrix and the set of massless DOFs; only the Els rows that
 a parameter touches change.  Each Els row ``r`` bound to parameter ``i`` has
@@ -11,7 +17,7 @@ a stack of small dense matrices).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -208,3 +214,221 @@ def _pinv_solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     inv = np.where(ok, 1.0 / np.where(ok, lam, 1.0), 0.0)
     Vd = V / d[:, :, None]
     return np.einsum("bij,bj,bkj,bkc->bic", Vd, inv, Vd, B, optimize=True)
+
+
+def _mass_factors(system, T, cells) -> tuple[np.ndarray, np.ndarray]:
+    """``M_i = W E W^T`` (q-space) of one mass parameter: its Mss ``(row, col, coefficient)`` cells."""
+    from types import SimpleNamespace
+
+    from lumpdyn.fe.assembly import node_mass_blocks
+
+    m = system.model
+    cols, diag = [], []
+    for row, col, coef in cells:
+        row, col = int(row), int(col)
+        if not 0 <= row < m.mss.shape[0] or not 1 <= col <= 7:
+            raise InputError(f"Mss cell ({row + 1}, {col + 1}) does not exist")
+        unit = np.zeros((1, 8))
+        unit[0, col] = float(coef)
+        dofs, blocks = node_mass_blocks(SimpleNamespace(mss=unit, node_index=lambda _: 0))
+        lam, Q = np.linalg.eigh(blocks[0])
+        nz = np.abs(lam) > 1e-14 * np.abs(lam).max()
+        Tn = T[m.dof_index(int(m.mss[row, 0]), 1) + np.arange(6)].toarray()  # (6, n_q)
+        cols.append(Tn.T @ Q[:, nz])
+        diag.append(lam[nz])
+    return np.hstack(cols), np.concatenate(diag)
+
+
+@dataclass(frozen=True)
+class LowRankSystem:
+    """A model's real eigenproblem as a nominal pencil plus low-rank parameter terms.
+
+    On coordinates ``y`` (DOFs with mass, then the range of the massless DOFs a parameter
+    touches; massless DOFs no parameter touches are condensed once, exactly):
+    ``K(p) = K + Y (sum_i dp_i Ck_i) Y^T`` and ``M(p) = M + Y (sum_i dp_i Cm_i) Y^T`` with
+    ``dp = p - nominal``.  :meth:`modes` solves many configurations at once.
+
+    Attributes
+    ----------
+    names : tuple of str
+    nominal : (n_p,) nominal values [N/m for Els stiffness, kg or kg m^2 for Mss cells]
+    K, M : (n, n) nominal pencil on ``y``
+    Y : (n, r) low-rank directions; Ck, Cm : (n_p, r, r) their coefficients per parameter
+    dofs : (n_a,) model DOF index (after beam subdivision, 6 per node) of the first n_a coordinates
+    shift : float, shift ``s`` of the inverse ``A = K + s M`` [rad^2/s^2]
+    """
+
+    names: tuple
+    nominal: np.ndarray
+    K: np.ndarray
+    M: np.ndarray
+    Y: np.ndarray
+    Ck: np.ndarray
+    Cm: np.ndarray
+    dofs: np.ndarray
+    shift: float
+    Ainv: np.ndarray = field(repr=False)
+    Z0: np.ndarray = field(repr=False)
+    G: np.ndarray = field(repr=False)
+    start: np.ndarray = field(repr=False)  #: nominal eigenvectors, the first subspace
+
+    @property
+    def n_a(self) -> int:
+        return self.dofs.size
+
+    @classmethod
+    def from_model(cls, model: Model, stiffness: dict, mass: dict | None = None, shift: float = 1.0):
+        """Split ``model`` by ``stiffness`` (name -> ``[(els_row, weight)]``) and ``mass``
+        (name -> ``[(mss_row, mss_col, coefficient)]``, 0-based); nominal values from the model."""
+        mass = mass or {}
+        if set(stiffness) & set(mass):
+            raise InputError(f"parameter {sorted(set(stiffness) & set(mass))[0]!r} is both stiffness and mass")
+        names = tuple(stiffness) + tuple(mass)
+        lin = ParametricSystem.from_model(model, stiffness) if stiffness else None
+        system = build_system(model)
+        T = system.constraints.T.tocsr()
+        cond = condense(system)
+        Vq = _row_vectors(system, T, stiffness)
+        massless = np.zeros(system.n_q, dtype=bool)
+        massless[cond.condensed] = True
+        r = np.flatnonzero(~(massless & ~np.any(Vq != 0, axis=1)))
+        if lin is None:  # no stiffness parameter: condense every massless DOF once
+            Kr, Mr = cond.K, cond.M
+            Er, a_r, p0k, w, own = np.eye(cond.K.shape[0]), cond.kept, np.zeros(0), np.zeros(0), np.zeros(0, int)
+            Vr = np.zeros((Kr.shape[0], 0))
+        else:
+            s2, a2, Z = lin.massless, lin.retained, lin.range_basis
+            n_y = a2.size + Z.shape[1]
+            Er = np.zeros((r.size, n_y))
+            Er[a2, np.arange(a2.size)] = 1.0
+            Er[np.ix_(s2, np.arange(a2.size, n_y))] = Z
+            Kr, Mr, Vr = lin.K0, lin.M, lin.vectors
+            a_r, p0k, w, own = r[a2], lin.nominal, lin.weights, lin.owner
+        Kn = Er.T @ (Kr + (Vr * (w * p0k[own])) @ Vr.T) @ Er
+        Mn = Er.T @ Mr @ Er
+        cols = [Er.T @ Vr]
+        Ck = np.zeros((len(names), 0, 0))
+        blocks_k, blocks_m, p0m = [], [], []
+        for i in range(len(stiffness)):
+            blocks_k.append(np.where(own == i, w, 0.0))
+        for name, cells in mass.items():
+            Wq, lam = _mass_factors(system, T, cells)
+            if np.any(Wq[~np.isin(np.arange(system.n_q), r)] != 0) or (lin is None and np.any(Wq[cond.condensed])):
+                raise InputError(f"parameter {name!r} puts mass on a DOF the model has no mass on")
+            rows = r if lin is not None else cond.kept
+            cols.append(Er.T @ Wq[rows])
+            blocks_m.append(lam)
+            vals = [system.model.mss[int(rw), int(c)] / cf for rw, c, cf in cells]
+            if np.ptp(vals) > 1e-9 * max(abs(np.mean(vals)), 1e-300):
+                raise InputError(f"parameter {name!r}: its Mss cells imply different nominal values {vals}")
+            p0m.append(float(np.mean(vals)))
+        Y = np.hstack(cols)
+        nk = Vr.shape[1]
+        Ck = np.zeros((len(names), Y.shape[1], Y.shape[1]))
+        Cm = np.zeros_like(Ck)
+        for i, d in enumerate(blocks_k):
+            Ck[i, np.arange(nk), np.arange(nk)] = d
+        start = nk
+        for j, lam in enumerate(blocks_m):
+            idx = start + np.arange(lam.size)
+            Cm[len(stiffness) + j, idx, idx] = lam
+            start += lam.size
+        A = Kn + shift * Mn
+        A = 0.5 * (A + A.T)
+        try:
+            L = np.linalg.cholesky(A)
+        except np.linalg.LinAlgError:
+            raise SolverError("the nominal model is not positive definite (K + s M)") from None
+        Li = np.linalg.inv(L)
+        Ainv = Li.T @ Li
+        Z0 = Ainv @ Y
+        n_a = a_r.size
+        mu, X = np.linalg.eigh(Li @ Mn @ Li.T)
+        X = Li.T @ X[:, ::-1][:, :n_a]  # A-orthonormal, largest mu (lowest modes) first
+        dofs = system.constraints.q_dofs[a_r]
+        p0 = np.concatenate([p0k, p0m])
+        c = np.ascontiguousarray
+        return cls(names, p0, Kn, c(Mn), c(Y), Ck, Cm, dofs, float(shift), c(Ainv), c(Z0), c(Y.T @ Z0), c(X))
+
+    def modes(self, values, n_modes: int, guard: int | None = None, rtol: float = 1e-13,
+              max_iter: int = 60, chunk: int = 64) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """Lowest ``n_modes`` frequencies [Hz] (B, k) and shapes (B, n_a, k) on :attr:`dofs`.
+
+        Subspace iteration ``X <- A(p)^-1 M(p) X`` from the nominal modes, with a Rayleigh-Ritz
+        step on the pencil ``(X^T M X, X^T A X)`` (no product with the stiff ``K`` is formed),
+        until every wanted Ritz value ``mu = 1 / (w^2 + s)`` moves by less than ``rtol`` times the
+        largest (the subspace has settled to working precision).  ``A(p)^-1`` is the nominal inverse
+        with a Woodbury correction of rank ``r``.  Shapes are ``A``-normalised.  ``chunk``
+        configurations are iterated together (small enough to stay in cache).
+        """
+        P = np.atleast_2d(np.asarray(values, dtype=float))
+        if P.shape[1] != len(self.names):
+            raise InputError(f"expected {len(self.names)} parameter values ({', '.join(self.names)}), got {P.shape[1]}")
+        k = min(int(n_modes), self.n_a)
+        m = min(self.n_a, k + (max(4, k // 2) if guard is None else int(guard)))
+        parts = [self._modes(P[i : i + chunk], k, m, rtol, max_iter) for i in range(0, P.shape[0], chunk)]
+        return np.concatenate([f for f, _ in parts]), np.concatenate([x for _, x in parts])
+
+    def _modes(self, P, k, m, rtol, max_iter):
+        dp = P - self.nominal
+        Cm = np.einsum("bi,irs->brs", dp, self.Cm)
+        C = np.einsum("bi,irs->brs", dp, self.Ck) + self.shift * Cm
+        eye = np.eye(self.Y.shape[1])
+        H = np.linalg.solve(eye + C @ self.G, C)  # C (I + G C)^-1
+        B, n = P.shape[0], self.K.shape[0]
+        X = np.broadcast_to(self.start[:, :m], (B, n, m)).copy()
+        MX = self._mass_apply(X, Cm)
+        mu_old = np.full((B, m), np.inf)
+        mu = np.zeros((B, m))
+        active = np.arange(B)
+        for _ in range(max_iter):
+            Xn = self._inv_apply(MX[active], H[active])
+            Ar = np.swapaxes(Xn, 1, 2) @ MX[active]
+            MXn = self._mass_apply(Xn, Cm[active])
+            Mr = np.swapaxes(Xn, 1, 2) @ MXn
+            try:
+                L = np.linalg.cholesky(0.5 * (Ar + np.swapaxes(Ar, 1, 2)))
+            except np.linalg.LinAlgError:
+                raise SolverError("a configuration is not positive definite (negative stiffness or mass?)") from None
+            Li = np.linalg.inv(L)
+            S = Li @ Mr @ np.swapaxes(Li, 1, 2)
+            w, Q = np.linalg.eigh(0.5 * (S + np.swapaxes(S, 1, 2)))
+            R = np.swapaxes(Li, 1, 2) @ Q[:, :, ::-1]
+            w = w[:, ::-1]
+            X[active] = Xn @ R
+            MX[active] = MXn @ R
+            mu[active] = w
+            moved = np.max(np.abs(w[:, :k] - mu_old[active, :k]), axis=1) / w[:, 0]
+            mu_old[active] = w
+            active = active[moved > rtol]
+            if active.size == 0 or m == self.n_a:  # a full subspace is exact after one step
+                break
+        else:
+            raise SolverError(f"subspace iteration did not settle for {active.size} configuration(s)")
+        w2 = 1.0 / mu[:, :k] - self.shift
+        f = np.sign(w2) * np.sqrt(np.abs(w2)) / TWO_PI
+        return f, X[:, : self.n_a, :k]
+
+    def _mass_apply(self, X, Cm):
+        """``M(p) X`` for a stack of blocks X (B, n, m)."""
+        if not self.Y.shape[1] or not np.any(Cm):
+            return np.matmul(self.M, X)
+        return np.matmul(self.M, X) + np.matmul(self.Y, Cm @ np.matmul(self.Y.T, X))
+
+    def _inv_apply(self, F, H):
+        """``A(p)^-1 F`` (Woodbury on the nominal inverse)."""
+        return np.matmul(self.Ainv, F) - np.matmul(self.Z0, H @ np.matmul(self.Z0.T, F))
+
+
+def _row_vectors(system, T, stiffness: dict) -> np.ndarray:
+    """``t_r`` (n_q, n_rows) of every parametrised Els row, in :class:`ParametricSystem` order."""
+    m = system.model
+    vecs = []
+    for rows in stiffness.values():
+        for row, _ in rows:
+            n1, d1, n2, d2, _ = m.els[int(row)]
+            t = T[m.dof_index(n1, d1)].toarray().ravel()
+            if n2 != 0:
+                t = t - T[m.dof_index(n2, d2)].toarray().ravel()
+            vecs.append(t)
+    return np.array(vecs).T if vecs else np.zeros((system.n_q, 0))
