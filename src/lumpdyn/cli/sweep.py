@@ -1,0 +1,103 @@
+"""``lumpdyn sweep``: a general parametric sweep from a TOML spec (see ``docs/sweeps.md``).
+
+Parsing and printing only; the work is in :mod:`lumpdyn.studies.sweep`.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from lumpdyn.cli.common import print_json
+from lumpdyn.cli.vehicle import add_model_options, config_from_args
+from lumpdyn.errors import InputError
+
+
+def register(subparsers) -> None:
+    """Add the ``sweep`` sub-command."""
+    p = subparsers.add_parser(
+        "sweep",
+        help="parametric sweep (product, zip, Monte-Carlo, Sobol') of the Losi 5ive-T model from a TOML spec",
+        description="Solve the model for every configuration of a TOML spec ([base]: lumpdyn modal options; "
+        "[sweep]: mode product|zip|random|sobol and the parameters) and write Parquet chunks under --out, "
+        "one column per parameter and per tracked mode (LABEL_frequency_hz). "
+        "`lumpdyn sweep --list-parameters [model options]` prints every parameter name.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("spec", nargs="?", default=None, metavar="SPEC", help="the sweep spec (TOML)")
+    p.add_argument("--out", default=None, metavar="DIR", help="results folder (new or empty; see --resume)")
+    p.add_argument("--method", default="fast", choices=("fast", "naive"),
+                   help="fast: structure once, low-rank updates, batched eigen-solves (default); "
+                   "naive: build and solve every configuration")  # fmt: skip
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None, metavar="N",
+                       help="start a local Dask cluster of N worker processes (one BLAS thread each)")  # fmt: skip
+    where.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="run on an existing Dask cluster, e.g. tcp://HOST:8786")  # fmt: skip
+    p.add_argument("--resume", action="store_true", help="solve only the chunks missing in --out")
+    p.add_argument("--list-parameters", action="store_true",
+                   help="print every parameter name with its unit and nominal value (for the model options given)")  # fmt: skip
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    g = p.add_argument_group("model options (with --list-parameters; a sweep takes them from the spec's [base])")
+    add_model_options(g)
+    p.set_defaults(func=run_sweep)
+
+
+def _model_options_given(args) -> bool:
+    from lumpdyn.vehicles.config import VehicleConfig
+
+    return config_from_args(args) != VehicleConfig()
+
+
+def run_list(args) -> int:
+    from lumpdyn.vehicles import build
+    from lumpdyn.vehicles.parameters import list_parameters
+
+    built = build(config_from_args(args))
+    params = list_parameters(built)
+    if args.json:
+        print_json({"config": built.config.to_dict(), "parameters": [
+            {"name": q.name, "unit": q.unit, "nominal": q.nominal, "kind": q.kind, "description": q.description}
+            for q in params]})  # fmt: skip
+        return 0
+    width = max(len(q.name) for q in params)
+    print(f"parameters of the {built.config.key} configuration (SI units; dotted names are data-file values)")
+    print(f"{'name':<{width}}  {'unit':<7} {'nominal':>14}  {'kind':<9} description")
+    for q in params:
+        print(f"{q.name:<{width}}  {q.unit:<7} {q.nominal:14.6g}  {q.kind:<9} {q.description}")
+    return 0
+
+
+def run_sweep(args) -> int:
+    from lumpdyn._progress import progress
+    from lumpdyn.studies.spec import read_spec
+    from lumpdyn.studies.sweep import prepare, run_sweep as run
+
+    if args.list_parameters:
+        if args.spec or args.out:
+            raise InputError("--list-parameters takes model options only, not a spec or --out")
+        return run_list(args)
+    if args.spec is None:
+        raise InputError("give a SPEC file (or --list-parameters)")
+    if args.out is None:
+        raise InputError("--out DIR is required")
+    if _model_options_given(args):
+        raise InputError("model options go in the spec's [base] table (on the command line: --list-parameters only)")
+    prepared = prepare(read_spec(args.spec), args.method)
+    if prepared.evaluator.note:
+        import warnings
+
+        warnings.warn(prepared.evaluator.note, stacklevel=1)
+    with progress(prepared.values.shape[0], "sweep", quiet=args.json, unit="config") as bar:
+        summary = run(prepared, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                      on_progress=bar.update)  # fmt: skip
+    if args.json:
+        print_json(summary)
+        return 0
+    rate = f", {summary['configs_per_s']:.0f} configs/s" if summary["configs_per_s"] else ""
+    print(f"{summary['configs_solved']} of {summary['n_configs']} configurations solved ({summary['method']}, "
+          f"{summary['executor']}{rate}); {summary['chunks_already_done']} chunks were already done")  # fmt: skip
+    print(f"tracked modes: {', '.join(summary['labels'])}")
+    print(f"results: {summary['out']} (chunk-*.parquet)")
+    if "sobol" in summary:
+        print(f"Sobol' indices: {summary['sobol']}")
+    return 0

@@ -1,0 +1,110 @@
+"""Sweep results on disk: Parquet chunks under one folder, written atomically, and a manifest.
+
+Layout of ``DIR``::
+
+    manifest.json          spec digest, configuration and chunk counts, columns
+    chunk-000000.parquet   configurations 0 .. chunk_size - 1
+    chunk-000001.parquet   ...
+    sobol.json             Sobol' indices (sobol sweeps, written at the end)
+
+Each chunk file is written to a temporary name beside it and renamed into place, so a run
+killed at any moment (SIGKILL included) leaves whole chunks only; ``--resume`` solves the
+chunks whose file is missing.  A chunk is written at most once: :meth:`ResultStore.write` skips
+a chunk whose file exists (a duplicate result of a re-run task).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+
+from lumpdyn._files import atomic_write_text, write_atomic
+from lumpdyn.errors import InputError
+
+MANIFEST = "manifest.json"
+CHUNK_RE = re.compile(r"^chunk-(\d{6})\.parquet$")
+
+
+def chunk_path(directory, chunk_id: int) -> Path:
+    return Path(directory) / f"chunk-{int(chunk_id):06d}.parquet"
+
+
+class ResultStore:
+    """The results folder of one sweep (see the module docstring).
+
+    Parameters
+    ----------
+    directory : path
+    manifest : dict
+        What this run is (``spec_digest``, ``n_configs``, ``chunk_size``, ``columns``, ...).
+    resume : bool
+        Continue a folder that holds results of the same spec; without it, a folder that already
+        holds results (a chunk) is refused.  An empty or new folder is fine either way.
+    """
+
+    def __init__(self, directory, manifest: dict, resume: bool = False):
+        self.directory = Path(directory)
+        d = self.directory
+        if d.exists() and not d.is_dir():
+            raise InputError(f"--out {d}: exists and is not a folder")
+        held = d.is_dir() and any(CHUNK_RE.match(p.name) for p in d.iterdir())
+        if held and not resume:
+            raise InputError(f"--out {d}: the folder already holds sweep results; use --resume or another folder")
+        if held or (resume and (d / MANIFEST).exists()):
+            try:
+                old = json.loads((d / MANIFEST).read_text())
+            except (OSError, ValueError):
+                raise InputError(f"--out {d}: cannot resume, {MANIFEST} is missing or unreadable") from None
+            if old.get("spec_digest") != manifest["spec_digest"]:
+                raise InputError(f"--out {d}: cannot resume, the results come from a different spec")
+        self.manifest = dict(manifest)
+        atomic_write_text(d / MANIFEST, json.dumps(self.manifest, indent=1) + "\n")
+
+    def done(self) -> set:
+        """Chunk ids whose file exists."""
+        return {int(m.group(1)) for p in self.directory.iterdir() if (m := CHUNK_RE.match(p.name))}
+
+    def write(self, chunk_id: int, columns: dict) -> bool:
+        """Write one chunk (column name -> (n,) array) atomically; False when it already exists."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        path = chunk_path(self.directory, chunk_id)
+        if path.exists():
+            return False
+        table = pa.table({name: np.asarray(v) for name, v in columns.items()})
+        write_atomic(path, lambda f: pq.write_table(table, f))
+        return True
+
+
+def results(directory):
+    """Every chunk of ``directory`` as one :class:`pyarrow.Table`, sorted by ``config_id``.
+
+    Raises
+    ------
+    InputError
+        When the folder holds no chunk.
+    """
+    import pyarrow as pa
+    import pyarrow.compute as pc
+    import pyarrow.parquet as pq
+
+    d = Path(directory)
+    files = sorted(p for p in d.iterdir() if CHUNK_RE.match(p.name)) if d.is_dir() else []
+    if not files:
+        raise InputError(f"{d}: no sweep results (chunk-*.parquet) here")
+    table = pa.concat_tables([pq.read_table(p) for p in files])
+    return table.take(pc.sort_indices(table, [("config_id", "ascending")]))
+
+
+def write_json(directory, name: str, obj: dict) -> Path:
+    """``DIR/name`` as JSON, atomically."""
+    path = Path(directory) / name
+    atomic_write_text(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
+    return path
+
+
+__all__ = ["ResultStore", "chunk_path", "results", "write_json"]

@@ -1,0 +1,144 @@
+"""A general parametric sweep: spec -> configurations -> chunks solved (anywhere) -> Parquet.
+
+:func:`prepare` does every check and the one-off setup (build the base configuration, draw
+the configurations, split the model for the fast path) before anything is written;
+:func:`run_sweep` then solves the chunks that are missing in the results folder and, for a
+Sobol' sweep, writes the first- and total-order indices of every tracked frequency to
+``DIR/sobol.json``.  See ``docs/sweeps.md``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from lumpdyn.errors import InputError
+from lumpdyn.studies import executors
+from lumpdyn.studies.fast import Evaluator
+from lumpdyn.studies.spec import SweepSpec, check_values, points, sobol_problem
+from lumpdyn.studies.store import ResultStore, results, write_json
+
+#: version of the results layout, written in the manifest
+LAYOUT = 1
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """A checked sweep, ready to run: the spec, its configurations and the chunk evaluator."""
+
+    spec: SweepSpec
+    values: np.ndarray  #: (N, n_p) parameter values, row = config_id
+    evaluator: Evaluator
+
+    @property
+    def n_chunks(self) -> int:
+        return -(-self.values.shape[0] // self.spec.chunk_size)
+
+    def chunk(self, cid: int) -> np.ndarray:
+        c = self.spec.chunk_size
+        return self.values[cid * c : (cid + 1) * c]
+
+    def manifest(self) -> dict:
+        ev = self.evaluator
+        return {"layout": LAYOUT, "spec_digest": self.spec.digest, "mode": self.spec.mode,
+                "n_configs": int(self.values.shape[0]), "chunk_size": self.spec.chunk_size,
+                "n_chunks": self.n_chunks, "parameters": list(self.spec.names), "labels": list(ev.labels),
+                "columns": ["config_id", *self.spec.names, *ev.columns()],
+                "config": ev.built.config.to_dict()}  # fmt: skip
+
+
+def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
+    """Build the base configuration, check the parameters and draw the configurations.
+
+    Raises
+    ------
+    InputError
+        A bad base option, an unknown parameter, a value of the wrong sign.
+    """
+    from lumpdyn.vehicles import build
+    from lumpdyn.vehicles.parameters import list_parameters
+
+    built = build(spec.config())
+    known = {p.name: p for p in list_parameters(built)}
+    for name in spec.names:
+        if name not in known:
+            raise InputError(f"parameter {name}: unknown; `lumpdyn sweep --list-parameters` lists them")
+    nominal = {n: known[n].nominal for n in spec.names}
+    P = points(spec, nominal)
+    check_values(spec, P, {n: known[n].kind for n in spec.names})
+    modes = spec.base.get("modes")
+    if modes is not None and modes < 1:
+        raise InputError(f"[base] modes must be at least 1, got {modes}")
+    return Prepared(spec, P, Evaluator(built, spec.names, method, n_modes=modes))
+
+
+def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: str | None = None,
+              resume: bool = False, on_progress=None) -> dict:  # fmt: skip
+    """Solve the missing chunks into ``out`` and return a summary (one JSON-ready dict).
+
+    Parameters
+    ----------
+    prepared : Prepared
+    out : path
+        Results folder (new, empty, or with ``resume`` one holding this spec's chunks).
+    workers, scheduler : see :func:`lumpdyn.studies.executors.run`
+    on_progress : callable(n_configs_done), optional
+    """
+    store = ResultStore(out, prepared.manifest(), resume=resume)
+    done = store.done()
+    todo = {cid: prepared.chunk(cid) for cid in range(prepared.n_chunks) if cid not in done}
+    names = prepared.spec.names
+    size = prepared.spec.chunk_size
+    written = []
+
+    def on_result(cid: int, columns: dict) -> None:
+        P = prepared.chunk(cid)
+        cols = {"config_id": np.arange(cid * size, cid * size + P.shape[0], dtype=np.int64)}
+        cols.update({n: P[:, j] for j, n in enumerate(names)})
+        cols.update(columns)
+        if store.write(cid, cols):
+            written.append(cid)
+        if on_progress is not None:
+            on_progress(P.shape[0])
+
+    t0 = time.perf_counter()
+    where = executors.run(prepared.evaluator, todo, on_result, workers, scheduler) if todo else "nothing to do"
+    wall = time.perf_counter() - t0
+    n_new = int(sum(prepared.chunk(c).shape[0] for c in written))
+    summary = {"out": str(out), "method": prepared.evaluator.used, "executor": where,
+               "n_configs": int(prepared.values.shape[0]), "n_chunks": prepared.n_chunks,
+               "chunks_solved": len(written), "chunks_already_done": len(done), "configs_solved": n_new,
+               "wall_s": wall, "configs_per_s": n_new / wall if n_new and wall > 0 else None,
+               "labels": list(prepared.evaluator.labels)}  # fmt: skip
+    if prepared.evaluator.note:
+        summary["note"] = prepared.evaluator.note
+    if prepared.spec.mode == "sobol":
+        path = write_json(out, "sobol.json", sobol_indices(prepared, results(out)))
+        summary["sobol"] = str(path)
+    return summary
+
+
+def sobol_indices(prepared: Prepared, table) -> dict:
+    """First- and total-order Sobol' indices with confidence intervals per tracked frequency."""
+    from SALib.analyze import sobol
+
+    from lumpdyn.studies.fast import column_name
+
+    spec = prepared.spec
+    nominal = dict(zip(spec.names, prepared.evaluator.nominal))
+    problem = sobol_problem(spec, nominal)
+    out = {"samples": spec.samples, "n_configs": int(prepared.values.shape[0]), "seed": spec.seed,
+           "parameters": list(spec.names), "conf_level": 0.95, "modes": {}}  # fmt: skip
+    for label in prepared.evaluator.labels:
+        col = column_name(label)
+        Y = np.asarray(table.column(col).to_numpy(), dtype=float)
+        Si = sobol.analyze(problem, Y, calc_second_order=False, conf_level=0.95, seed=spec.seed)
+        out["modes"][col] = {name: {"first_order": float(Si["S1"][j]), "first_order_conf": float(Si["S1_conf"][j]),
+                                    "total_order": float(Si["ST"][j]), "total_order_conf": float(Si["ST_conf"][j])}
+                             for j, name in enumerate(spec.names)}  # fmt: skip
+    return out
+
+
+__all__ = ["Prepared", "prepare", "run_sweep", "sobol_indices"]
