@@ -145,10 +145,14 @@ class Evaluator:
 
     def evaluate(self, P: np.ndarray) -> dict:
         """Tracked columns for the configurations ``P`` (B, n_p): the nominal point is solved in
-        front of them and is the root the modes are tracked from."""
+        front of them and is the root the modes are tracked from.  BLAS runs on one thread (many
+        small products: threads only oversubscribe the cores)."""
+        from threadpoolctl import threadpool_limits
+
         P = np.atleast_2d(np.asarray(P, dtype=float))
         Q = np.vstack([self.nominal, P])
-        f, shapes = self.solve(Q)
+        with threadpool_limits(limits=1):
+            f, shapes = self.solve(Q)
         tr = track_modes(Q, f, shapes, self.labels)
         out = {column_name(lab): tr.frequencies_hz[1:, j] for j, lab in enumerate(self.labels)}
         out["lost_modes"] = tr.lost[1:].sum(axis=1).astype(np.int16)

@@ -60,6 +60,9 @@ class ResultStore:
                 raise InputError(f"--out {d}: cannot resume, {MANIFEST} is missing or unreadable") from None
             if old.get("spec_digest") != manifest["spec_digest"]:
                 raise InputError(f"--out {d}: cannot resume, the results come from a different spec")
+        if resume and d.is_dir():  # a run killed while writing leaves a temporary file behind
+            for p in d.glob(".chunk-*.tmp"):
+                p.unlink(missing_ok=True)
         self.manifest = dict(manifest)
         atomic_write_text(d / MANIFEST, json.dumps(self.manifest, indent=1) + "\n")
 
