@@ -13,3 +13,19 @@ def run_timed(fn, repeat: int):
         out = fn()
         times.append(time.perf_counter() - t0)
     return times, out
+
+
+def run_timed_cpu(fn, repeat: int):
+    """Like :func:`run_timed`, with the process CPU time of each call as well.
+
+    Returns (wall times [s], CPU times [s], the last result).  On a loaded shared box the wall
+    clock of a call longer than a scheduler slice mostly measures the wait for the CPU; the CPU
+    time does not.
+    """
+    wall, cpu, out = [], [], None
+    for _ in range(repeat):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = fn()
+        cpu.append(time.process_time() - c0)
+        wall.append(time.perf_counter() - t0)
+    return wall, cpu, out

@@ -7,13 +7,11 @@ from threadpoolctl import threadpool_limits
 from lumpdyn.studies.spec import parse_spec
 from lumpdyn.studies.sweep import prepare
 
-#: Relative agreement fast vs naive that holds today.  The target is 1e-9 (issue 8); what stops
-#: it is the double-precision condensation of the "rigid" rods (E = 2.1e14 Pa), which costs both
-#: paths ~2-3e-6 against the exact solution of their own model (and a different amount each, as
-#: they condense in a different order).  When the kernel keeps those digits (rigid rods as exact
-#: links), set this to TARGET_RTOL and drop the xfail below.
-AGREEMENT_RTOL = 1e-5
+#: Relative agreement fast vs naive: the issue's 1e-9.  It was 1e-5 while the "rigid" rods were
+#: E = 2.1e14 Pa beams, whose double-precision condensation cost both paths ~2-3e-6; they are exact
+#: rigid links now (Model.rigid_modulus, docs/vehicle.md).
 TARGET_RTOL = 1e-9
+AGREEMENT_RTOL = TARGET_RTOL  # the rigid rods are exact links now (helper precision)
 
 
 def _spec(mode="random", base=None, samples=200, params=None):
@@ -49,7 +47,6 @@ def test_fast_equals_naive_on_200_configurations(nominal_200):
     np.testing.assert_array_equal(fast["lost_modes"], naive["lost_modes"])
 
 
-@pytest.mark.xfail(strict=True, reason="rigid-rod condensation digits (issue 8 precision item, helper precision)")
 def test_fast_equals_naive_to_the_issue_target(nominal_200):
     prep, fast, naive = nominal_200
     assert _worst(fast, naive, prep.evaluator.labels) < TARGET_RTOL

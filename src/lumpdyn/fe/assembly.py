@@ -112,7 +112,10 @@ def node_mass_blocks(model: Model) -> tuple[np.ndarray, np.ndarray]:
     mss = model.mss
     n = mss.shape[0]
     blocks = np.zeros((n, 6, 6))
-    idx = model.node_indices(mss[:, 0]).astype(np.int64).reshape(n)
+    if hasattr(model, "node_indices"):
+        idx = model.node_indices(mss[:, 0]).astype(np.int64).reshape(n)
+    else:  # any object with node_index (fe.parametric passes a stand-in for one Mss row)
+        idx = np.array([model.node_index(i) for i in mss[:, 0]], dtype=np.int64).reshape(n)
     for k in range(3):
         blocks[:, k, k] = mss[:, 1]
     jxx, jyy, jzz, jxy, jxz, jyz = (mss[:, c] for c in range(2, 8))

@@ -157,4 +157,4 @@ def to_global(R, A_local):
     T = np.zeros((n, 12, 12))
     for b in range(4):
         T[:, 3 * b : 3 * b + 3, 3 * b : 3 * b + 3] = R
-    return np.einsum("nji,njk,nkl->nil", T, A_local, T, optimize=True)
+    return np.matmul(np.swapaxes(T, 1, 2), np.matmul(A_local, T))

@@ -109,6 +109,17 @@ def _slave_terms(model: Model, extra_rjs=None):
     return s[keep], m[keep], c[keep], cd[order], cw[order]
 
 
+def _claimed_dofs(model: Model) -> np.ndarray:
+    """Every DOF an RJs or RBE row makes dependent (no equations built)."""
+    rjs, rbe = model.rjs.astype(np.int64), model.rbe.astype(np.int64)
+    parts = [np.zeros(0, np.int64)]
+    if rjs.shape[0]:
+        parts.append((6 * model.node_indices(rjs[:, 1])[:, None] + np.arange(6)).ravel())
+    if rbe.shape[0]:
+        parts.append(6 * model.node_indices(rbe[:, 2]) + rbe[:, 3] - 1)
+    return np.concatenate(parts)
+
+
 def _who(model: Model, k: int) -> str:
     nr, nb = model.rjs.shape[0], model.rbe.shape[0]
     if k < nr:
@@ -240,7 +251,7 @@ def build_constraints(model: Model, mass=None) -> Constraints:
 
             mass = assemble(model).M
         mass = sp.csr_matrix(mass)
-        _, _, _, claim_dof, _ = _slave_terms(model)
+        claim_dof = _claimed_dofs(model)
         per_node = lambda dofs: np.bincount(dofs // 6, minlength=model.n_nodes) > 0  # noqa: E731
         massless = ~per_node(np.flatnonzero(np.abs(mass.diagonal()) > 0))
         joints, rest = rigid.links_as_joints(model, ends, per_node(claim_dof), per_node(fixed_dofs), massless)

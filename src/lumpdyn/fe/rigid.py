@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.linalg.lapack as lapack
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
@@ -105,10 +106,14 @@ def _stage(A: np.ndarray, rows: np.ndarray, cols: np.ndarray, tol: float):
             continue
         if rr.size == 0:
             continue
-        Q, R, p = sla.qr(A[np.ix_(rr, cc)], pivoting=True)
-        d = np.abs(np.diag(R))
+        # Householder QR with column pivoting (LAPACK geqp3), Q^T applied to the whole rows (ormqr)
+        qr, jpvt, tau, _, info = lapack.dgeqp3(A[np.ix_(rr, cc)])
+        if info != 0:
+            raise ConstraintError(f"rigid links: QR failed (LAPACK info {info})")
+        p = jpvt - 1
+        d = np.abs(np.diag(qr))
         k = int(np.sum(d > tol * max(d[0] if d.size else 0.0, 1.0)))
-        A[rr] = Q.T @ A[rr]
+        A[rr], _, info = lapack.dormqr("L", "T", qr[:, : tau.size], tau, A[rr], max(1, 64 * A.shape[1]))
         piv_r.append(rr[:k])
         piv_c.append(cc[p[:k]])
         left = rr[k:]
@@ -151,9 +156,7 @@ def eliminate_rigid_links(model, ends: np.ndarray, T_all: sp.csr_matrix, indep: 
         return T_all, np.arange(n_in), 0
     A = A[:, used]
     A[np.abs(A) < 1e-15 * np.abs(A).max()] = 0.0  # chains of exact joints cancel to round-off
-    M = sp.csr_matrix(mass)
-    Tu = T_all[:, used]
-    mdiag = np.asarray((Tu.multiply(M @ Tu)).sum(axis=0)).ravel()
+    mdiag = np.asarray(T_all.multiply(sp.csr_matrix(mass) @ T_all).sum(axis=0)).ravel()[used]
     mdiag = mdiag * (1.0 / sq[used]) ** 2  # in scaled unknowns, comparable across DOF kinds
     massless = mdiag <= 1e-13 * max(np.abs(mdiag).max(initial=0.0), 1e-300)
     fix = fixed[used]

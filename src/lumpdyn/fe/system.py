@@ -57,14 +57,9 @@ def build_system(model: Model, lumped: bool = False) -> System:
     con = build_constraints(model, mass=asm.M)
     T = con.T
     Tt = T.T.tocsr()
-    return System(
-        model=model,
-        assembly=asm,
-        constraints=con,
-        K=(Tt @ asm.K @ T).tocsr(),
-        M=(Tt @ asm.M @ T).tocsr(),
-        C=(Tt @ asm.C @ T).tocsr(),
-    )
+    n_q = T.shape[1]
+    C = (Tt @ asm.C @ T).tocsr() if asm.C.count_nonzero() else sp.csr_matrix((n_q, n_q))
+    return System(model=model, assembly=asm, constraints=con, K=(Tt @ asm.K @ T).tocsr(), M=(Tt @ asm.M @ T).tocsr(), C=C)
 
 
 @dataclass(frozen=True)
