@@ -5,14 +5,15 @@ nodes (the beam's limit ``E -> inf``)::
 
     u2 - u1 - theta1 x (x2 - x1) = 0,    theta2 - theta1 = 0.
 
-The rows of every rigid link, written on the independent DOFs of the master-slave
-joints (``C T_ms q = 0``), may be redundant: a suspension's links close kinematic
-loops (low arm, upright, top arm, chassis), so they cannot all be master-slave
-joints.  They are scaled to O(1) entries (rotations times a length ``L0``, the
-mean link length, so lever arms enter as ``r / L0``) and eliminated by
-column-pivoted QR, in stages:
+First, :func:`links_as_joints` turns every link that can be one into a master-slave
+joint (its slave node massless, free of other joints and Bcs, not yet connected to the
+master: no circular chain).  The rest close loops.  Their rows, written on the independent
+DOFs of the master-slave joints (``C T_ms q = 0``), may be redundant (a suspension's
+links close loops: low arm, upright, top arm, chassis).  They are scaled to O(1)
+entries (rotations times a length ``L0``, the mean link length, so lever arms enter
+as ``r / L0``) and eliminated by column-pivoted QR, in stages:
 
-1. massless free DOFs first (the arms' own DOFs), per connected block of links,
+1. massless free DOFs first (the arms' own DOFs), per connected block when large,
 2. then DOFs that carry mass (what remains of the loops: a wheel's path about the
    chassis, a body on its mounts),
 3. rows left on Bcs DOFs only hold between fixed DOFs and are dropped.
