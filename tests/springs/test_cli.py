@@ -38,7 +38,7 @@ def test_table_text(capsys):
 
 def test_convergence_json_and_plot(capsys, tmp_path):
     png = tmp_path / "conv.png"
-    obj = _json(capsys, ["springs", "convergence", "front-gold", "--nodes", "8,16", "--plot", str(png), "--json"])
+    obj = _json(capsys, ["springs", "convergence", "front-gold", "--nodes", "8,16", "--png", str(png), "--json"])
     assert obj["spring"] == "front-gold"
     assert [r["nodes_per_coil"] for r in obj["rows"]] == [8, 16]
     assert obj["rows"][0]["stiffness_n_per_m"] == pytest.approx(1844.29, abs=0.01)
@@ -108,7 +108,7 @@ def test_bad_csv_exit_2(capsys, tmp_path):
 
 def test_nothing_half_written_on_error(capsys, tmp_path):
     bad_plot = tmp_path / "conv.notaformat"
-    assert main(["springs", "convergence", "front-gold", "--nodes", "8", "--plot", str(bad_plot)]) == 2
+    assert main(["springs", "convergence", "front-gold", "--nodes", "8", "--png", str(bad_plot)]) == 2
     assert list(tmp_path.iterdir()) == []
     assert main(["springs", "build", "front-gold", "--out", str(tmp_path / "m.txt")]) == 2
     assert main(["springs", "build", "front-gold", "--nodes", "2", "--out", str(tmp_path / "m.json")]) == 2

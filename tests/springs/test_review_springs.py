@@ -198,7 +198,7 @@ def test_fit_accepts_a_csv_with_a_byte_order_mark(tmp_path):
 def test_convergence_plot_onto_a_directory_is_a_clean_error(tmp_path, capsys):
     target = tmp_path / "figure.png"
     target.mkdir()
-    assert main(["springs", "convergence", "front-gold", "--nodes", "8", "--plot", str(target)]) == 2
+    assert main(["springs", "convergence", "front-gold", "--nodes", "8", "--png", str(target)]) == 2
     assert [p.name for p in tmp_path.iterdir()] == ["figure.png"]
 
 
@@ -207,7 +207,7 @@ def test_output_below_a_regular_file_is_a_clean_error(tmp_path, capsys, cmd):
     blocker = tmp_path / "file.txt"
     blocker.write_text("x")
     if cmd == "plot":
-        argv = ["springs", "convergence", "front-gold", "--nodes", "8", "--plot", str(blocker / "c.png")]
+        argv = ["springs", "convergence", "front-gold", "--nodes", "8", "--png", str(blocker / "c.png")]
     else:
         argv = ["springs", "build", "front-gold", "--out", str(blocker / "m.json")]
     assert main(argv) == 2

@@ -75,7 +75,7 @@ def input_file(path, option: str, suffixes: Iterable[str] | None = None) -> Path
     if p.is_dir():
         raise InputError(f"{option} {path}: is a directory, not a file")
     if not p.exists():
-        raise InputError(f"{option} {path}: no such file")
+        raise InputError(f"{option} {path}: no such file (not found)")
     if not os.access(p, os.R_OK):
         raise InputError(f"{option} {path}: cannot be read (permission denied)")
     if suffixes is not None:

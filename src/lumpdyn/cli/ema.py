@@ -10,8 +10,13 @@ from lumpdyn.ema.data import FRF_KINDS
 from lumpdyn.errors import InputError
 
 
+#: one-line help of each command this module registers (main lists them without importing more)
+COMMAND_HELP = {
+    "ema": "experimental modal analysis of measured FRFs",
+}
+
 def register(sub) -> None:
-    p = sub.add_parser("ema", help="experimental modal analysis of measured FRFs",
+    p = sub.add_parser("ema", help=COMMAND_HELP["ema"],
                        description="Experimental modal analysis: identification of modes from FRFs, "
                        "and their correlation with the vehicle model.")
     es = p.add_subparsers(dest="ema_command", metavar="SUBCOMMAND", parser_class=type(p))

@@ -7,7 +7,9 @@ family become one line on stderr and exit code 2; Ctrl-C becomes one line and
 exit code 130.
 
 Command modules import numpy, scipy and matplotlib inside their ``run`` functions only,
-so ``lumpdyn --help`` stays fast (``tests/test_cli_main.py`` checks the import list).
+and declare ``COMMAND_HELP = {"command": "one-line help", ...}``: a module whose commands
+are not the one asked for is then not registered at all (a stub lists its commands), so
+``lumpdyn --help`` stays fast (``tests/test_cli_main.py`` checks the import list).
 """
 
 from __future__ import annotations
@@ -35,7 +37,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"lumpdyn: error: {where + ': ' if where else ''}{message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The parser; only the sub-command named in ``argv`` is registered in full (see COMMAND_HELP)."""
     parser = _Parser(
         prog="lumpdyn",
         description="Lumped-parameter FE models and modal analysis of scaled vehicles.",
@@ -45,9 +48,25 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"lumpdyn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
+    wanted = _command_word(sys.argv[1:] if argv is None else argv)
     for name in COMMANDS:
-        importlib.import_module(f"lumpdyn.cli.{name}").register(sub)
+        module = importlib.import_module(f"lumpdyn.cli.{name}")
+        helps = getattr(module, "COMMAND_HELP", None)
+        if helps is not None and wanted not in helps:
+            # not the command asked for: a stub for the command list, no heavy imports
+            for command, text in helps.items():
+                sub.add_parser(command, help=text, add_help=False)
+            continue
+        module.register(sub)
     return parser
+
+
+def _command_word(argv) -> str | None:
+    """The sub-command named on the command line (the first word that is not an option)."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word
+    return None
 
 
 def _one_line_warning(message, category, filename, lineno, file=None, line=None):
@@ -59,7 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _one_line_warning
-            parser = build_parser()
+            parser = build_parser(argv)
             args = parser.parse_args(argv)
             try:
                 return int(args.func(args) or 0)

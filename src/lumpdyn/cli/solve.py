@@ -7,6 +7,11 @@ import warnings
 from lumpdyn.cli.common import format_table, input_file, print_json, progress_quiet
 from lumpdyn.errors import InputError
 
+#: one-line help of each command this module registers (main lists them without importing more)
+COMMAND_HELP = {
+    "solve": "solve a model file (JSON or TOML with LUPOS tables)",
+}
+
 DEFAULT_MODES = 20
 MODEL_SUFFIXES = (".json", ".toml")
 
@@ -26,7 +31,7 @@ def _modes(text: str):
 def register(sub) -> None:
     p = sub.add_parser(
         "solve",
-        help="solve a model file (JSON or TOML with LUPOS tables)",
+        help=COMMAND_HELP["solve"],
         description="Solve a model file: linear static, real modal or complex modal analysis. "
         "Static solutions are checked: a mechanism under load is refused (naming the DOFs that move), "
         "and the reactions must balance the loads.",

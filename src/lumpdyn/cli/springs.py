@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
-from lumpdyn.cli.common import atomic_write_text, print_json, write_atomic
+from lumpdyn.cli.common import (Outputs, add_alias, figure_png, format_table, input_file, non_negative_float,
+                                positive_int, print_json, progress_quiet, requires)
 from lumpdyn.errors import InputError
-from lumpdyn.springs import coil, data, table, tension, theory
+
+#: one-line help of each command this module registers (main lists them without importing more)
+COMMAND_HELP = {
+    "springs": "coil springs: theory, FE coil, tension tests (thesis chapter 2)",
+}
 
 DEFAULT_NODES = "8,12,16,20,24,28,32,36,40,44,48,52"
 MODEL_SUFFIXES = (".json", ".toml")
@@ -17,16 +21,20 @@ NODES_RANGE = (3, 200)
 
 
 def register(sub) -> None:
-    p = sub.add_parser("springs", help="coil springs: theory, FE coil, tension tests (thesis chapter 2)",
+    from lumpdyn.springs import coil, data, tension
+
+    p = sub.add_parser("springs", help=COMMAND_HELP["springs"],
                        description="Spring stiffness four ways: catalogue, theory, FE coil and tension test.")
     ss = p.add_subparsers(dest="springs_command", metavar="SUBCOMMAND", parser_class=type(p))
     ss.required = True
     names = ", ".join(data.SPRING_NAMES)
+    diameter_help = ("helix diameter: as printed in Table 2.1.2, or the one that reproduces the thesis's "
+                     "own FE results (differs for rear-red); default printed")
 
     t = ss.add_parser("table", help="comparison of stiffness and mass (Tables 2.5.1, 2.6.2, 2.6.3)")
     nodes_range = f"{NODES_RANGE[0]}..{NODES_RANGE[1]}"
     t.add_argument("--nodes", type=int, default=coil.DEFAULT_NODES_PER_COIL,
-                   help=f"nodes per coil of the FE coil, {nodes_range} (default 16)")
+                   help=f"nodes per coil of the FE coil, {nodes_range} (default {coil.DEFAULT_NODES_PER_COIL})")
     t.add_argument("--json", action="store_true", help="print one JSON object")
     t.set_defaults(func=run_table)
 
@@ -34,33 +42,40 @@ def register(sub) -> None:
     c.add_argument("spring", metavar="SPRING", help=f"one of {names}")
     c.add_argument("--nodes", default=DEFAULT_NODES,
                    help=f"comma-separated nodes per coil, each {nodes_range} (default {DEFAULT_NODES})")
-    c.add_argument("--force", type=float, default=coil.DEFAULT_FORCE_N, help="axial force [N] (default 20)")
-    c.add_argument("--diameter", choices=data.DIAMETER_SOURCES, default="printed",
-                   help="helix diameter as printed, or the one that reproduces the thesis (rear-red)")
-    c.add_argument("--plot", metavar="FILE.png", help="write the convergence diagram (Figure 2.2.2)")
+    c.add_argument("--force", type=float, default=coil.DEFAULT_FORCE_N,
+                   help=f"axial force [N], non-zero (default {coil.DEFAULT_FORCE_N:g})")
+    c.add_argument("--diameter", choices=data.DIAMETER_SOURCES, default="printed", help=diameter_help)
+    c.add_argument("--png", metavar="FILE.png", help="write the convergence diagram (Figure 2.2.2); default none")
+    add_alias(c, "--plot", "--png")
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=run_convergence)
 
     f = ss.add_parser("fit", help="stiffness from your own tension or compression readings (CSV)")
     f.add_argument("csv", metavar="CSV", help="readings: header load,weight_kg,fixture_kg,reading_m (or mass_kg)")
-    f.add_argument("--kind", choices=tension.KINDS, default="tension", help="test kind of CSV (default tension)")
-    f.add_argument("--parallel", type=int, default=1, help="springs sharing the load in CSV (default 1)")
-    f.add_argument("--compression", metavar="CSV2", help="a compression test of the same spring, to check linearity")
-    f.add_argument("--compression-parallel", type=int, default=1,
-                   help="springs in parallel in CSV2 (the thesis's compression rig had 2)")
+    f.add_argument("--test", choices=tension.KINDS, default="tension",
+                   help="what CSV is: a tension or a compression test (default tension)")
+    add_alias(f, "--kind", "--test")
+    f.add_argument("--parallel", type=positive_int, default=1, help="springs sharing the load in CSV (default 1)")
+    f.add_argument("--compression", metavar="CSV2", help="a compression test of the same spring, to check "
+                   "linearity (default none)")
+    f.add_argument("--compression-parallel", type=positive_int, default=None,
+                   help="springs in parallel in CSV2 (default 1; the thesis's compression rig had 2); "
+                   "needs --compression")
     f.add_argument("--gravity", type=float, default=None, help="g [m/s^2] (default: the data file's, 9.81)")
-    f.add_argument("--tolerance", type=float, default=5.0,
-                   help="largest tension/compression slope difference still linear [%%] (default 5)")
+    f.add_argument("--tolerance", type=non_negative_float, default=5.0,
+                   help="largest tension/compression slope difference still linear [%%] (default 5); "
+                   "needs --compression")
     f.add_argument("--json", action="store_true", help="print one JSON object")
     f.set_defaults(func=run_fit)
 
     b = ss.add_parser("build", help="write the FE coil as a model file for `lumpdyn solve`")
     b.add_argument("spring", metavar="SPRING", help=f"one of {names}")
     b.add_argument("--nodes", type=int, default=coil.DEFAULT_NODES_PER_COIL,
-                   help=f"nodes per coil, {nodes_range} (default 16)")
-    b.add_argument("--force", type=float, default=coil.DEFAULT_FORCE_N, help="axial force [N], non-zero (default 20)")
-    b.add_argument("--diameter", choices=data.DIAMETER_SOURCES, default="printed")
-    b.add_argument("--out", required=True, metavar="MODEL.json", help="model file to write (.json or .toml)")
+                   help=f"nodes per coil, {nodes_range} (default {coil.DEFAULT_NODES_PER_COIL})")
+    b.add_argument("--force", type=float, default=coil.DEFAULT_FORCE_N,
+                   help=f"axial force [N], non-zero (default {coil.DEFAULT_FORCE_N:g})")
+    b.add_argument("--diameter", choices=data.DIAMETER_SOURCES, default="printed", help=diameter_help)
+    b.add_argument("--out", required=True, metavar="MODEL.json", help="model file to write (.json or .toml); required")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.set_defaults(func=run_build)
 
@@ -97,6 +112,8 @@ def _nodes_list(text: str) -> list[int]:
 
 
 def run_table(args) -> int:
+    from lumpdyn.springs import table
+
     _check_nodes(args.nodes)
     rows, alts = table.compare(nodes_per_coil=args.nodes)
     if args.json:
@@ -107,41 +124,48 @@ def run_table(args) -> int:
     return 0
 
 
-def _plot(path, spec, rows, force):
-    import matplotlib
+def convergence_figure(spec, rows, force, ax=None):
+    """The convergence diagram (Figure 2.2.2) as a matplotlib Figure (drawn on ``ax`` if given)."""
+    from lumpdyn.springs import theory
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    if ax is None:
+        from matplotlib.figure import Figure
 
-    fmt = Path(path).suffix.lower().lstrip(".") or "png"
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    try:
-        ax.plot([n for n, _ in rows], [k for _, k in rows], "o-", label=f"FE coil, F = {force:g} N")
-        if spec.nominal_stiffness_n_per_m:
-            ax.axhline(spec.nominal_stiffness_n_per_m, color="k", ls="--", lw=1, label="nominal (catalogue)")
-        ax.axhline(theory.spring_stiffness(spec), color="C3", ls=":", lw=1, label="theory, eq. 2.2.1")
-        ax.set_xlabel("nodes per coil [-]")
-        ax.set_ylabel("stiffness [N/m]")
-        ax.set_title(f"{spec.name}: convergence")
-        ax.grid(True, alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        try:
-            write_atomic(path, lambda f: fig.savefig(f, format=fmt))
-        except ValueError as exc:
-            raise InputError(f"--plot {path}: {exc}") from None
-    finally:
-        plt.close(fig)
+        fig = Figure(figsize=(6.4, 4.0))
+        ax = fig.add_subplot()
+    else:
+        fig = ax.figure
+    ax.plot([n for n, _ in rows], [k for _, k in rows], "o-", label=f"FE coil, F = {force:g} N")
+    if spec.nominal_stiffness_n_per_m:
+        ax.axhline(spec.nominal_stiffness_n_per_m, color="k", ls="--", lw=1, label="nominal (catalogue)")
+    ax.axhline(theory.spring_stiffness(spec), color="C3", ls=":", lw=1, label="theory, eq. 2.2.1")
+    ax.set_xlabel("nodes per coil [-]")
+    ax.set_ylabel("stiffness [N/m]")
+    ax.set_title(f"{spec.name}: convergence")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return fig
 
 
 def run_convergence(args) -> int:
+    from lumpdyn._progress import progress
+    from lumpdyn.springs import coil, data, theory
+
     spec = data.spring(args.spring, args.diameter)
     nodes = _nodes_list(args.nodes)
     _check_force(args.force)
-    rows = coil.convergence(spec, nodes, args.force)
+    outs = Outputs()
+    png = outs.file(args.png, "--png", (".png",)) if args.png else None
+    rows = []
+    with progress(len(nodes), f"{spec.name} convergence", quiet=progress_quiet(args), unit="model") as bar:
+        for n in nodes:
+            rows.append((n, coil.fe_stiffness(spec, n, args.force)))
+            bar.update(1)
     nominal = spec.nominal_stiffness_n_per_m
-    if args.plot:
-        _plot(args.plot, spec, rows, args.force)
+    if png:
+        outs.add(png, figure_png(convergence_figure(spec, rows, args.force)))
+    written = outs.commit()
     out = [{"nodes_per_coil": n, "stiffness_n_per_m": k,
             "error_vs_nominal_pct": float(theory.percent_error(k, nominal)) if nominal else None} for n, k in rows]
     if args.json:
@@ -153,16 +177,12 @@ def run_convergence(args) -> int:
     if ref.get("spring") != spec.name or spec.diameter_source != "printed" or args.force != ref.get("force_n", args.force):
         thesis = {}  # Table 2.2.1 is for front-gold only; the stiffness is linear, so any force compares
     print(f"{spec.name}: FE stiffness against nodes per coil (F = {args.force:g} N, nominal {nominal} N/m)")
-    print(f"{'nodes':>6} {'stiffness [N/m]':>16} {'error [%]':>10}" + (f" {'thesis T2.2.1':>14}" if thesis else ""))
-    for r in out:
-        e = r["error_vs_nominal_pct"]
-        line = f"{r['nodes_per_coil']:>6} {r['stiffness_n_per_m']:16.2f} {'-' if e is None else format(e, '+10.2f'):>10}"
-        if thesis:
-            t = thesis.get(r["nodes_per_coil"])
-            line += f" {'-' if t is None else format(t, '14.2f'):>14}"
-        print(line)
-    if args.plot:
-        print(f"wrote {args.plot}")
+    head = ["nodes", "stiffness [N/m]", "error [%]"] + (["thesis T2.2.1 [N/m]"] if thesis else [])
+    table = [[r["nodes_per_coil"], r["stiffness_n_per_m"], r["error_vs_nominal_pct"]]
+             + ([thesis.get(r["nodes_per_coil"])] if thesis else []) for r in out]
+    print(format_table(head, table, ["d", ".2f", "+.2f", ".2f"][:len(head)]))
+    for path in written:
+        print(f"wrote {path}")
     return 0
 
 
@@ -175,13 +195,20 @@ def _fit_dict(readings, result) -> dict:
 
 
 def run_fit(args) -> int:
+    from lumpdyn.springs import data, tension
+
+    input_file(args.csv, "CSV")
+    requires(args, "--compression-parallel", "--compression", given=args.compression_parallel is not None)
+    requires(args, "--tolerance", "--compression", given=args.tolerance != 5.0)
+    if args.compression:
+        input_file(args.compression, "--compression")
+        if args.test != "tension":
+            raise InputError("--compression needs CSV to be a tension test (--test tension)")
     g = data.gravity() if args.gravity is None else args.gravity
-    first = tension.read_readings(args.csv, args.kind, args.parallel, g)
+    first = tension.read_readings(args.csv, args.test, args.parallel, g)
     tests = [first]
     if args.compression:
-        if args.kind != "tension":
-            raise InputError("--compression needs CSV to be a tension test (--kind tension)")
-        tests.append(tension.read_readings(args.compression, "compression", args.compression_parallel, g))
+        tests.append(tension.read_readings(args.compression, "compression", args.compression_parallel or 1, g))
     fits = [tension.fit(t) for t in tests]
     check = tension.linearity(tests[0], tests[1], args.tolerance) if len(tests) == 2 else None
     if args.json:
@@ -210,15 +237,16 @@ def run_fit(args) -> int:
 
 def run_build(args) -> int:
     from lumpdyn.fe.io import model_text
+    from lumpdyn.springs import coil, data
 
-    suffix = Path(args.out).suffix.lower()
-    if suffix not in MODEL_SUFFIXES:
-        raise InputError(f"--out {args.out}: model files end in .json or .toml")
+    outs = Outputs()
+    out = outs.file(args.out, "--out", MODEL_SUFFIXES)
     _check_nodes(args.nodes)
     _check_force(args.force)
     spec = data.spring(args.spring, args.diameter)
     model, layout = coil.spring_model(spec, args.nodes, args.force)
-    atomic_write_text(args.out, model_text(model, suffix))
+    outs.add(out, model_text(model, out.suffix.lower()))
+    outs.commit()
     info = {"spring": spec.name, "out": str(args.out), "nodes_per_coil": args.nodes, "n_rod": layout.n_segments,
             "n_nodes": model.n_nodes, "bottom_node": layout.bottom_node, "top_node": layout.top_node,
             "force_n": args.force, "helix_diameter_m": spec.helix_diameter_m}

@@ -12,6 +12,13 @@ from pathlib import Path
 from lumpdyn.cli.common import print_json, write_atomic
 from lumpdyn.errors import InputError, LumpdynError
 
+#: one-line help of each command this module registers (main lists them without importing more)
+COMMAND_HELP = {
+    "modal": "real modal analysis of the Losi 5ive-T model, with mode names",
+    "halfcar": "the 4-DOF check model of thesis section 5.3.1",
+    "scale": "mass properties and scale laws against full-size vehicles (chapter 1)",
+}
+
 ARB = ("none", "front", "rear", "both")
 STRUT = ("axial", "decomposed")
 
@@ -25,7 +32,7 @@ def register(subparsers) -> None:
     tyres = _tyre_list(data)
     p = subparsers.add_parser(
         "modal",
-        help="real modal analysis of the Losi 5ive-T model, with mode names",
+        help=COMMAND_HELP["modal"],
         description="Real modal analysis of the Losi 5ive-T model (thesis chapters 3-4). With no options: "
         "the nominal Chassis case, no anti-roll bar, Blue springs, the nominal tyre.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -39,12 +46,12 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_modal)
 
-    h = subparsers.add_parser("halfcar", help="the 4-DOF check model of thesis section 5.3.1",
+    h = subparsers.add_parser("halfcar", help=COMMAND_HELP["halfcar"],
                               description="The 4-DOF half-car model of section 5.3.1 (eq. 5.3.1.1-5.3.1.4).")  # fmt: skip
     h.add_argument("--json", action="store_true", help="print one JSON object")
     h.set_defaults(func=run_halfcar)
 
-    s = subparsers.add_parser("scale", help="mass properties and scale laws against full-size vehicles (chapter 1)",
+    s = subparsers.add_parser("scale", help=COMMAND_HELP["scale"],
                               description="The 1:5 car scaled up (Froude similarity) beside Table 1.2.1 and "
                               "the estimates of eq. 1.2.1-1.2.4.")  # fmt: skip
     lo, hi = FACTOR_RANGE

@@ -17,8 +17,9 @@ from lumpdyn.fe.results import ComplexModalResult, ModalResult, StaticResult
 from lumpdyn.fe.system import DENSE_LIMIT, NULL_TOL, System, build_system, condense, scaled_eigh
 
 TWO_PI = 2.0 * np.pi
-#: Cholesky pivot relative to its diagonal below which the stiffness is checked for a null space
-PIVOT_TOL = 1e-8
+#: factorisation pivot relative to its diagonal entry below which the stiffness is checked for a
+#: null space (singular matrices give about 1e-16; stiff vehicle models 1e-9, coils 1e-5)
+PIVOT_TOL = 1e-12
 
 
 def _system(model_or_system, lumped=False) -> System:
@@ -65,13 +66,35 @@ def null_space(K: np.ndarray, rtol: float = NULL_TOL) -> np.ndarray:
     return Vd[:, ~ok]
 
 
-def _solve_semidefinite(system: System, K: np.ndarray, fq: np.ndarray) -> np.ndarray:
+def _sparse_solve(K, fq: np.ndarray):
+    """Sparse LDL-like solve of a symmetric stiffness: ``(q or None, pivots sound)``.
+
+    SuperLU with a symmetric fill-reducing ordering and no row pivoting factors an SPD matrix
+    as ``L D L^T``; a pivot below :data:`PIVOT_TOL` of its diagonal entry means the matrix is
+    singular up to round-off (a factorisation can succeed on such a matrix, and its answer is
+    garbage), a negative one that it is not positive definite.
+    """
+    Kc = sp.csc_matrix(K)
+    try:
+        lu = spla.splu(Kc, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    except RuntimeError:  # exactly singular
+        return None, False
+    d = np.abs(Kc.diagonal())[np.argsort(lu.perm_c)]  # diagonal of the permuted matrix
+    u = lu.U.diagonal()
+    sound = bool(np.array_equal(lu.perm_r, lu.perm_c) and np.all(u > PIVOT_TOL * np.where(d > 0, d, 1.0)))
+    q = lu.solve(np.asarray(fq, dtype=float))
+    if not np.all(np.isfinite(q)):
+        return None, False
+    return q, sound
+
+
+def _solve_semidefinite(system: System, K: np.ndarray, fq: np.ndarray, z: np.ndarray | None = None) -> np.ndarray:
     """Solve a singular PSD system whose load does not excite its zero-stiffness directions.
 
     Unloaded mechanisms (a massless link free to spin about its own axis) are
     pinned at zero; a loaded mechanism is an error naming its DOFs.
     """
-    z = null_space(K)
+    z = null_space(K) if z is None else z
     if z.shape[1] == 0:
         raise SolverError("stiffness matrix is not positive definite (negative stiffness?)")
     zn = z / np.linalg.norm(z, axis=0)
@@ -112,30 +135,22 @@ def solve_static(model, loads=None, lumped: bool = False) -> StaticResult:
     n = system.n_q
     if n == 0:
         q = np.zeros(0)
-    elif n <= DENSE_LIMIT:
-        K = system.K.toarray()
-        try:
-            c = sla.cho_factor(K)
-        except np.linalg.LinAlgError:
-            q = _solve_semidefinite(system, K, fq)
-        else:
-            # Cholesky succeeds on matrices singular up to round-off: pivots tiny against the
-            # diagonal mean a near-null space, decided as find_mechanisms decides it
-            d = np.abs(np.diag(K))
-            piv = np.diag(c[0]) ** 2 / np.where(d > 0, d, 1.0)
-            if piv.min(initial=1.0) < PIVOT_TOL and null_space(K).shape[1]:
-                q = _solve_semidefinite(system, K, fq)
-            else:
-                q = sla.cho_solve(c, fq)
     else:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error", spla.MatrixRankWarning)
-            try:
-                q = spla.spsolve(system.K.tocsc(), fq)
-            except (spla.MatrixRankWarning, RuntimeError):
-                raise SolverError("the structure is a mechanism (singular stiffness matrix)") from None
-        if not np.all(np.isfinite(q)):
-            raise SolverError("the structure is a mechanism (singular stiffness matrix)")
+        q, sound = _sparse_solve(system.K, fq)
+        if not sound:
+            # pivots tiny against the diagonal (or none): a near-null space, decided on the
+            # Jacobi-scaled matrix as find_mechanisms decides it
+            if n > DENSE_LIMIT:
+                raise SolverError("the structure is a mechanism (singular stiffness matrix)")
+            K = system.K.toarray()
+            z = null_space(K)
+            if z.shape[1]:
+                q = _solve_semidefinite(system, K, fq, z)
+            elif q is None:
+                try:
+                    q = sla.solve(K, fq, assume_a="sym")
+                except (np.linalg.LinAlgError, ValueError):
+                    raise SolverError("the stiffness matrix is singular") from None
     u = T @ q
     r = system.assembly.K @ u - F
     con = system.constraints
