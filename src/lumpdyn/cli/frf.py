@@ -12,6 +12,11 @@ import numpy as np
 from lumpdyn.cli.common import atomic_write_text, print_json
 from lumpdyn.errors import InputError
 
+#: one-line help of each command this module registers (lumpdyn --help reads it without importing)
+COMMAND_HELP = {
+    "frf": "model FRFs at the shaker-test points (force at point 9/10, or road input), CSV or UFF 58",
+}
+
 KINDS = ("receptance", "mobility", "accelerance")
 FORCE_INPUTS = ("9", "10")
 ROADS = ("FL", "FR", "RL", "RR", "ALL")
@@ -23,7 +28,7 @@ def register(sub) -> None:
     from lumpdyn.cli.vehicle import add_damping_option, add_model_options
 
     p = sub.add_parser(
-        "frf", help="model FRFs at the shaker-test points (force at point 9/10, or road input), CSV or UFF 58",
+        "frf", help=COMMAND_HELP["frf"],
         description="FRFs of the damped Losi 5ive-T model at the thesis's sensor points (Table 5.2.2 points "
         "1-8, Table 5.3.3.1 points 11-14), for a vertical force at load-cell point 9 or 10 (m/N, m/s/N or "
         "m/s^2/N by --kind), or for vertical road input at a tyre's contact patch (base motion; the FRF is "

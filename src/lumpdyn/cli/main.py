@@ -50,15 +50,36 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     sub.required = True
     wanted = _command_word(sys.argv[1:] if argv is None else argv)
     for name in COMMANDS:
-        module = importlib.import_module(f"lumpdyn.cli.{name}")
-        helps = getattr(module, "COMMAND_HELP", None)
+        helps = _command_help(name)
         if helps is not None and wanted not in helps:
-            # not the command asked for: a stub for the command list, no heavy imports
+            # not the command asked for: a stub for the command list, nothing imported
             for command, text in helps.items():
                 sub.add_parser(command, help=text, add_help=False)
             continue
-        module.register(sub)
+        importlib.import_module(f"lumpdyn.cli.{name}").register(sub)
     return parser
+
+
+def _command_help(name: str) -> dict | None:
+    """A command module's ``COMMAND_HELP`` literal, read from its source without importing it."""
+    import ast
+    import importlib.util
+
+    spec = importlib.util.find_spec(f"lumpdyn.cli.{name}")
+    if spec is None or not spec.origin:
+        return None
+    try:
+        with open(spec.origin, encoding="utf-8") as f:
+            tree = ast.parse(f.read())
+    except (OSError, SyntaxError):
+        return None
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "COMMAND_HELP" for t in node.targets):
+            try:
+                return dict(ast.literal_eval(node.value))
+            except ValueError:
+                return None
+    return None
 
 
 def _command_word(argv) -> str | None:

@@ -15,6 +15,11 @@ from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError, LumpdynError
 
 #: options a study varies itself, per study: giving them is an error (dest -> option text)
+#: one-line help of each command this module registers (lumpdyn --help reads it without importing)
+COMMAND_HELP = {
+    "study": "the parametric studies of chapter 4: springs, ring-nut dh, tyres",
+}
+
 SWEPT = {
     "springs": {"front": "--front", "rear": "--rear"},
     "dh": {"dh": "--dh", "ride_height": "--ride-height"},
@@ -36,7 +41,7 @@ def register(subparsers) -> None:
     from lumpdyn.vehicles.data import load
 
     data = load()
-    p = subparsers.add_parser("study", help="the parametric studies of chapter 4: springs, ring-nut dh, tyres",
+    p = subparsers.add_parser("study", help=COMMAND_HELP["study"],
                               description="Parametric studies of the Losi 5ive-T model; each writes a CSV and "
                               "PNG figures to --out DIR. Modes are tracked by mass-weighted MAC from the "
                               "nominal configuration, so each column is one mode, named as there.")  # fmt: skip

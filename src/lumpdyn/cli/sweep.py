@@ -12,11 +12,16 @@ from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError
 
 
+#: one-line help of each command this module registers (lumpdyn --help reads it without importing)
+COMMAND_HELP = {
+    "sweep": "parametric sweep (product, zip, Monte-Carlo, Sobol') of the Losi 5ive-T model from a TOML spec",
+}
+
 def register(subparsers) -> None:
     """Add the ``sweep`` sub-command."""
     p = subparsers.add_parser(
         "sweep",
-        help="parametric sweep (product, zip, Monte-Carlo, Sobol') of the Losi 5ive-T model from a TOML spec",
+        help=COMMAND_HELP["sweep"],
         description="Solve the model for every configuration of a TOML spec ([base]: lumpdyn modal options; "
         "[sweep]: mode product|zip|random|sobol and the parameters) and write Parquet chunks under --out, "
         "one column per parameter and per tracked mode (LABEL_frequency_hz). "

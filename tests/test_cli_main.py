@@ -1,0 +1,58 @@
+"""The `lumpdyn` command itself: fast help, --version, Ctrl-C, one error prefix."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import lumpdyn
+
+HEAVY = ("numpy", "scipy", "matplotlib")
+
+
+def _run(*argv, **kw):
+    return subprocess.run([sys.executable, "-m", "lumpdyn.cli.main", *map(str, argv)],
+                          capture_output=True, text=True, **kw)
+
+
+def test_help_imports_no_numerical_library():
+    code = ("import sys\nfrom lumpdyn.cli.main import main\n"
+            "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+            f"print([m for m in {HEAVY!r} if m in sys.modules])")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0 and p.stdout.strip().splitlines()[-1] == "[]", p.stdout[-500:]
+    assert "solve" in p.stdout and "modal" in p.stdout and "ema" in p.stdout
+
+
+def test_every_command_listed_in_help_still_runs_its_own_help():
+    p = _run("--help")
+    commands = [line.split()[0] for line in p.stdout.splitlines() if line.startswith("    ") and line.split()]
+    assert {"solve", "springs", "modal", "ema"} <= set(commands)
+    q = _run("solve", "--help")
+    assert q.returncode == 0 and "--analysis" in q.stdout
+
+
+def test_version():
+    p = _run("--version")
+    assert p.returncode == 0 and p.stdout.strip() == f"lumpdyn {lumpdyn.__version__}"
+
+
+def test_usage_errors_share_the_error_prefix():
+    p = _run("solve")
+    assert p.returncode == 2 and p.stderr.startswith("lumpdyn: error: solve: ") and p.stderr.count("\n") == 1
+
+
+def test_ctrl_c_one_line_exit_130_no_partial_file(tmp_path):
+    png = tmp_path / "conv.png"
+    nodes = ",".join(["200"] * 60)
+    p = subprocess.Popen([sys.executable, "-m", "lumpdyn.cli.main", "springs", "convergence", "front-gold",
+                          "--nodes", nodes, "--png", str(png)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    time.sleep(3.0)
+    assert p.poll() is None, "finished before it could be interrupted"
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 130
+    assert err == "lumpdyn: interrupted\n"
+    assert list(tmp_path.iterdir()) == []
