@@ -26,9 +26,6 @@ from lumpdyn.studies.tracking import TrackedModes, track
 from lumpdyn.vehicles import VehicleConfig, analyse, build
 from lumpdyn.vehicles.data import load
 
-#: extra candidate modes solved beyond the tracked ones, so a mode that climbs past its
-#: neighbours is still among the candidates
-EXTRA_CANDIDATES = 3
 #: default number of ring-nut positions of :func:`dh_study`
 DH_STEPS = 40
 SPRUNG = ("bounce", "bounce+pitch", "pitch", "roll")
@@ -175,7 +172,7 @@ def run_configurations(name, base, configs, keys, points, nominal, data=None, th
     W = mass_weights(first)
     freqs, shapes, own = [], [], []
     for cfg in configs:
-        vm = analyse(build(cfg, data), k + EXTRA_CANDIDATES)
+        vm = analyse(build(cfg, data), k)  # the modes `lumpdyn modal` prints, solved the same way
         if not np.array_equal(vm.modes.node_ids, first.modes.node_ids):
             raise InputError(f"study {name}: configuration {cfg} has other nodes than the nominal one")
         freqs.append(vm.frequencies_hz)
@@ -201,10 +198,14 @@ def mass_weights(vm, rtol: float = 1e-12) -> np.ndarray:
     massless arms and links) do not count.  One weighting (the nominal configuration's) serves
     the whole study, so every configuration's shapes live on the same coordinates.
     """
-    M = vm.system.assembly.M.toarray()
-    lam, V = np.linalg.eigh(0.5 * (M + M.T))
+    M = vm.system.assembly.M.tocsr()
+    nz = np.flatnonzero(np.diff(M.indptr) > 0)  # DOFs with inertia (most node DOFs have none)
+    sub = M[nz][:, nz].toarray()
+    lam, V = np.linalg.eigh(0.5 * (sub + sub.T))
     ok = lam > rtol * lam.max()
-    return (V[:, ok] * np.sqrt(lam[ok])).T
+    W = np.zeros((int(ok.sum()), M.shape[0]))
+    W[:, nz] = (V[:, ok] * np.sqrt(lam[ok])).T
+    return W
 
 
 def _base(cfg, data, **fixed) -> VehicleConfig:
