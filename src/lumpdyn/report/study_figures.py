@@ -6,7 +6,7 @@ modes, anti-roll bar modes where the case has bars, unsprung-mass modes, in that
 backend is chosen here; the command line sets Agg.
 
 A tracked mode that was lost (its MAC with the parent configuration below the threshold) is
-drawn as a red cross, outside its line; the axis range follows the modes that were found.
+drawn as a cross in its line's colour, off the line; the axis range follows the modes that were found.
 """
 
 from __future__ import annotations
@@ -67,10 +67,10 @@ def _plot_lines(a, x, study: Study, rows: np.ndarray, modes: list[int]) -> None:
         f = study.frequencies_hz[rows, j]
         lost = study.tracked.lost[rows, j]
         y = np.where(lost, np.nan, f)
-        a.plot(x, y, marker=MARKERS[n % len(MARKERS)], ms=5, lw=1.4, label=study.labels[j])
+        (line,) = a.plot(x, y, marker=MARKERS[n % len(MARKERS)], ms=5, lw=1.4, label=study.labels[j])
         if lost.any():
             any_lost = True
-            a.plot(x[lost], f[lost], "x", color="red", ms=8, mew=2)
+            a.plot(x[lost], f[lost], "x", color=line.get_color(), ms=9, mew=2.5)
         found_all.append(f[~lost])
     found = np.concatenate(found_all) if found_all else np.array([])
     if found.size:
@@ -78,7 +78,7 @@ def _plot_lines(a, x, study: Study, rows: np.ndarray, modes: list[int]) -> None:
         pad = 0.08 * (hi - lo) if hi > lo else 0.02 * max(abs(hi), 1.0)
         a.set_ylim(lo - pad, hi + pad)
     if any_lost:
-        a.plot([], [], "x", color="red", ms=8, mew=2, label="lost (MAC below threshold)")
+        a.plot([], [], "x", color="black", ms=9, mew=2.5, label="lost (MAC below threshold), in its colour")
     a.set_ylabel("natural frequency [Hz]")
     a.grid(True, alpha=0.3)
     a.legend(fontsize=8)
@@ -162,16 +162,19 @@ def sweep_figure(study: Study, ax=None) -> Figure:
     if study.name == "dh":
         x, xlabel = 1e3 * study.value("dh_m"), "ring-nut barycentre height change dh [mm]"
         text = "Ring-nut preload: modes against dh (eq. 3.1.1-3.1.4; 0 = nut highest)"
-    else:
-        x, xlabel = study.value("tyre_n_per_m"), "tyre vertical stiffness [N/m]"
+    else:  # four tyres, two pairs of nearly equal stiffness: evenly spaced, softest first
+        k = study.value("tyre_n_per_m")
+        x = np.argsort(np.argsort(k, kind="stable"), kind="stable").astype(float)
+        xlabel = "tyre of Table 3.1.6, vertical stiffness [N/m], softest first"
         text = "Tyres of Table 3.1.6: modes against tyre stiffness"
     for a, title, modes in panels:
         _plot_lines(a, x, study, rows, modes)
         a.set_title(title)
         a.set_xlabel(xlabel)
         if study.name == "tyres":
-            top = a.secondary_xaxis("top")
-            top.set_xticks(x, labels=[p[0] for p in study.points], fontsize=6, rotation=15)
+            names = [p[0].replace(" with", "\nwith") + f"\n{kk:.0f} N/m" for p, kk in zip(study.points, k)]
+            a.set_xticks(x, labels=names, fontsize=7)
+            a.set_xlim(-0.4, len(x) - 0.6)
     if ax is None:
         fig.suptitle(_title(None, text, study))
     return fig
