@@ -64,15 +64,8 @@ def with_damping(built: BuiltVehicle, values: dict | None = None) -> BuiltVehicl
     values = check_damping(values)
     if not values:
         return built
-    try:
-        from lumpdyn.vehicles.parameters import with_parameters
-    except ImportError:  # TEMPORARY until the coordinator's parameters module lands on main
-        from dataclasses import replace
-        from types import MappingProxyType
+    from lumpdyn.vehicles.parameters import with_parameters
 
-        from lumpdyn.vehicles.losi5ive import with_parameters as _old
-
-        return replace(built, model=_old(built, **values), values=MappingProxyType({**built.values, **values}))
     return with_parameters(built, values)
 
 
