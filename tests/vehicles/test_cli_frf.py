@@ -1,0 +1,107 @@
+"""``lumpdyn frf`` and ``lumpdyn modal --damped``: outputs, the EMA round trip, one-line errors."""
+
+import json
+
+import numpy as np
+import pytest
+
+from lumpdyn.cli import main as cli
+from lumpdyn.ema.io import read_frf
+from lumpdyn.vehicles.damped import analyse_damped
+from lumpdyn.vehicles.losi5ive import build
+
+
+@pytest.fixture
+def run(capsys):
+    def go(*argv):
+        rc = cli.main([str(a) for a in argv])
+        out = capsys.readouterr()
+        return rc, out.out, out.err
+
+    return go
+
+
+def test_modal_damped_json(run):
+    rc, out, err = run("modal", "--damped", "--json", "--damping", "strut_rear_n_s_per_m=60")
+    assert rc == 0 and not err
+    doc = json.loads(out)
+    assert doc["damping_n_s_per_m"]["strut_rear_n_s_per_m"] == 60.0
+    assert len(doc["modes"]) == 7 and not doc["unpaired_real_modes"]
+    for m in doc["modes"]:
+        assert {"frequency_hz", "damping_ratio", "label"} <= set(m) and 0 < m["damping_ratio"] < 1
+    rc, out, _ = run("modal", "--damped")
+    assert rc == 0 and "zeta [%]" in out and "ASSUMED" in out and "roll" in out
+
+
+def test_frf_uff_round_trip_through_ema_identify(run, tmp_path):
+    """The model's FRFs, identified back: damped frequencies within 0.5 %, damping within 10 %."""
+    path = tmp_path / "m.uff"
+    rc, out, err = run("frf", "--input", "10", "--out", path, "--json")
+    assert rc == 0 and not err and json.loads(out)["kind"] == "accelerance"
+    rc, out, err = run("ema", "identify", path, "--damping-max", "70", "--json")
+    assert rc == 0
+    ident = json.loads(out)["modes"]
+    f_id = np.array([m["frequency_hz"] for m in ident])
+    z_id = np.array([m["damping_ratio"] for m in ident])
+    dm = analyse_damped(build())
+    # well excited: every mode but roll (97 % damped, nearly critical: no resonance left)
+    checked = 0
+    for row in dm.rows():
+        if row["damping_ratio"] > 0.7:
+            continue
+        # the identified pole nearest in (frequency, damping)
+        k = np.argmin(np.abs(f_id / row["frequency_hz"] - 1) + np.abs(z_id / row["damping_ratio"] - 1))
+        assert f_id[k] == pytest.approx(row["frequency_hz"], rel=5e-3), row
+        assert z_id[k] == pytest.approx(row["damping_ratio"], rel=0.10), row
+        checked += 1
+    assert checked == 6
+
+
+def test_frf_csv_equals_uff(run, tmp_path):
+    args = ("frf", "--input", "9", "--outputs", "1-2,11", "--band", "1", "30", "--df", "0.5", "--kind", "mobility")
+    assert run(*args, "--out", tmp_path / "a.csv")[0] == 0
+    assert run(*args, "--out", tmp_path / "a.uff")[0] == 0
+    a, b = read_frf(tmp_path / "a.csv"), read_frf(tmp_path / "a.uff")
+    assert a.kind == b.kind == "mobility" and a.outputs == ("1+Z", "2+Z", "11+Z") and a.references == ("9+Z",)
+    np.testing.assert_allclose(a.frf, b.frf, rtol=1e-10)  # UFF 58 ASCII keeps 12 digits
+    assert a.frequency_hz[0] == 1.0 and a.frequency_hz[-1] == 30.0 and a.frequency_hz.size == 59
+
+
+def test_road_frf_writes_transmissibilities(run, tmp_path):
+    rc, out, err = run("frf", "--road", "all", "--outputs", "1-8", "--band", "0", "5", "--df", "0.5", "--json",
+                       "--out", tmp_path / "r.csv")  # fmt: skip
+    assert rc == 0 and not err
+    doc = json.loads(out)
+    assert doc["kind"] == "transmissibility" and doc["inputs"] == ["FL", "FR", "RL", "RR"]
+    text = (tmp_path / "r.csv").read_text()
+    assert text.startswith("# kind: transmissibility")
+    rows = np.loadtxt(text.splitlines()[3:], delimiter=",")
+    re0 = rows[0, 1::2].reshape(8, 4)  # at 0 Hz the four corners together lift every point by 1
+    np.testing.assert_allclose(re0.sum(axis=1), 1.0, atol=5e-5)
+    assert run("frf", "--road", "FL", "--band", "1", "5", "--df", "1", "--out", tmp_path / "r.uff")[0] == 0
+    assert (tmp_path / "r.uff").stat().st_size > 0
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["frf", "--input", "10", "--outputs", "1-8,15"], "unknown point 15"),
+    (["frf", "--input", "10", "--band", "30", "2"], "--band"),
+    (["frf", "--input", "10", "--df", "0"], "--df"),
+    (["frf", "--input", "10", "--damping", "strut_front_n_s_per_m=-5"], "strut_front_n_s_per_m"),
+    (["frf", "--input", "10", "--damping", "strut_front=5"], "unknown damping parameter"),
+    (["frf", "--road", "XX"], "--road"),
+    (["frf", "--road", "FL", "--kind", "receptance"], "--kind"),
+    (["frf", "--input", "10", "--out", "m.txt"], "--out"),
+    (["modal", "--damping", "tyre_n_s_per_m=5"], "--damped"),
+    (["modal", "--damped", "--damping", "tyre_n_s_per_m"], "NAME=VALUE"),
+])  # fmt: skip
+def test_bad_inputs_exit_2_with_one_line(run, tmp_path, monkeypatch, argv, needle):
+    monkeypatch.chdir(tmp_path)
+    rc, out, err = run(*argv)
+    assert rc == 2 and err.count("\n") == 1 and needle in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_frf_needs_an_input(run, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["frf", "--outputs", "1-8"])
+    assert exc.value.code == 2 and capsys.readouterr().err.count("\n") == 1
