@@ -7,7 +7,7 @@ import pytest
 
 from lumpdyn.errors import InputError
 from lumpdyn.fe import Model, build_system, solve_complex
-from lumpdyn.vehicles.damped import DAMPING_PARAMETERS, analyse_damped, damping_values, with_damping
+from lumpdyn.vehicles.damped import DAMPING_PARAMETERS, analyse_damped, damping_values, quarter_cars, with_damping
 from lumpdyn.vehicles.data import data_file, shock_damping, tyre_damping
 from lumpdyn.vehicles.losi5ive import build
 
@@ -128,3 +128,17 @@ def test_more_strut_damping_damps_the_body_more():
 def test_bad_damping_is_refused(values, match):
     with pytest.raises(InputError, match=match):
         with_damping(build(), values)
+
+
+def test_hop_modes_match_the_closed_form_quarter_car(nominal):
+    """Each axle's in-phase hop mode is its quarter car's hop pole (wheel rate from the 3D model)."""
+    qc = quarter_cars(nominal.built)
+    rows = {r["label"]: r for r in nominal.rows()}
+    for axle, q in qc.items():
+        body, hop = q.rows()
+        mode = rows[f"{axle} hop in-phase"]
+        assert mode["frequency_hz"] == pytest.approx(hop["frequency_hz"], rel=5e-3)
+        assert mode["damping_ratio"] == pytest.approx(hop["damping_ratio"], rel=0.02)
+        assert 0 < body["damping_ratio"] < 1 and body["frequency_hz"] < 3
+    # the softer-sprung, larger-ratio rear carries more damping at the wheel (c_w / c = k_w / k)
+    assert qc["rear"].wheel_damping_n_s_per_m > qc["front"].wheel_damping_n_s_per_m

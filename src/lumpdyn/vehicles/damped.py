@@ -174,5 +174,69 @@ def analyse_damped(built: BuiltVehicle, n_modes: int | None = None) -> DampedMod
                        missing=missing)  # fmt: skip
 
 
-__all__ = ["DAMPING_PARAMETERS", "DampedModes", "analyse_damped", "check_damping", "damping_values",
+@dataclass(frozen=True)
+class QuarterCar:
+    """The 2-DOF quarter car of one corner, from the 3D model's wheel rate (a closed-form check).
+
+    The strut's spring and damper act through the same geometry (the same eq. 3.2.7-3.2.9 weights,
+    or the same axial rod), so the damping at the wheel is ``c_w = c_strut k_w / k_spring``.
+
+    Attributes
+    ----------
+    axle : str
+    sprung_mass_kg : chassis mass on one wheel of the axle, ``m b / (2 L)`` (Chassis case)
+    wheel_mass_kg, wheel_rate_n_per_m, wheel_damping_n_s_per_m, tyre_n_per_m, tyre_n_s_per_m : float
+    """
+
+    axle: str
+    sprung_mass_kg: float
+    wheel_mass_kg: float
+    wheel_rate_n_per_m: float
+    wheel_damping_n_s_per_m: float
+    tyre_n_per_m: float
+    tyre_n_s_per_m: float
+
+    def poles(self) -> np.ndarray:
+        """The two oscillating poles [rad/s], roots of the characteristic quartic, ascending ``|lambda|``.
+
+        ``(m_s s^2 + c_w s + k_w)(m_u s^2 + (c_w + c_t) s + k_w + k_t) - (c_w s + k_w)^2 = 0``.
+        """
+        ms, mu = self.sprung_mass_kg, self.wheel_mass_kg
+        kw, cw, kt, ct = self.wheel_rate_n_per_m, self.wheel_damping_n_s_per_m, self.tyre_n_per_m, self.tyre_n_s_per_m
+        quartic = np.polysub(np.polymul([ms, cw, kw], [mu, cw + ct, kw + kt]), [0.0, 0.0, cw * cw, 2 * cw * kw, kw * kw])
+        roots = np.roots(quartic)
+        roots = roots[roots.imag > 0]
+        return roots[np.argsort(np.abs(roots))]
+
+    def rows(self) -> list[dict]:
+        """``[{"frequency_hz", "damping_ratio", "label"}]`` for the body and hop modes (oscillating ones)."""
+        names = ("bounce", "hop")
+        lam = self.poles()
+        names = names[-lam.size:] if lam.size < 2 else names
+        return [{"frequency_hz": float(abs(v) / (2 * np.pi)), "damping_ratio": float(-v.real / abs(v)),
+                 "label": f"{self.axle} {n}"} for v, n in zip(lam, names)]  # fmt: skip
+
+
+def quarter_cars(built: BuiltVehicle) -> dict:
+    """:class:`QuarterCar` per axle of ``built`` (wheel rate from a static analysis of the 3D model)."""
+    from lumpdyn.vehicles.halfcar import wheel_rate
+
+    data = built.data
+    out = {}
+    for axle in ("front", "rear"):
+        per_spring = wheel_rate(axle, built.config.strut, data) / data.spring_rate(axle, "blue")
+        other = data.rear_semi_wheelbase if axle == "front" else data.front_semi_wheelbase
+        out[axle] = QuarterCar(
+            axle=axle,
+            sprung_mass_kg=data.chassis_mass * other / data.wheelbase / 2.0,
+            wheel_mass_kg=data.wheel_mass[axle],
+            wheel_rate_n_per_m=per_spring * built.values[f"spring_{axle}_n_per_m"],
+            wheel_damping_n_s_per_m=per_spring * built.values[f"strut_{axle}_n_s_per_m"],
+            tyre_n_per_m=built.values["tyre_n_per_m"],
+            tyre_n_s_per_m=built.values["tyre_n_s_per_m"],
+        )
+    return out
+
+
+__all__ = ["QuarterCar", "quarter_cars", "DAMPING_PARAMETERS", "DampedModes", "analyse_damped", "check_damping", "damping_values",
            "weighted_mac", "with_damping"]  # fmt: skip
