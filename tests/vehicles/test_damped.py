@@ -142,3 +142,12 @@ def test_hop_modes_match_the_closed_form_quarter_car(nominal):
         assert 0 < body["damping_ratio"] < 1 and body["frequency_hz"] < 3
     # the softer-sprung, larger-ratio rear carries more damping at the wheel (c_w / c = k_w / k)
     assert qc["rear"].wheel_damping_n_s_per_m > qc["front"].wheel_damping_n_s_per_m
+
+
+def test_overdamped_modes_are_reported_not_relabelled():
+    """Twice the oil viscosity: roll and pitch pass critical damping and leave no oscillating mode."""
+    built = with_damping(build(), {"strut_front_n_s_per_m": 257.0, "strut_rear_n_s_per_m": 257.0})
+    dm = analyse_damped(built)
+    assert "roll" in dm.missing and "roll" not in dm.labels
+    assert len(dm.labels) + len(dm.missing) == 7 and len(set(dm.labels)) == len(dm.labels)
+    assert np.all(dm.mac >= 0.5) and np.all(dm.modes.frequencies_hz < 30)

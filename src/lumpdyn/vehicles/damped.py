@@ -21,9 +21,8 @@ from lumpdyn.vehicles.losi5ive import BuiltVehicle
 
 #: the damping parameters of :data:`lumpdyn.vehicles.losi5ive.PARAMETERS` [N s/m]
 DAMPING_PARAMETERS = ("strut_front_n_s_per_m", "strut_rear_n_s_per_m", "tyre_n_s_per_m")
-#: a complex mode whose best MAC with the real modes lies below this keeps no real label (convention)
+#: a complex mode pairs with a real mode only at this mass-weighted MAC or above (convention)
 PAIR_MAC = 0.5
-UNPAIRED = "unpaired"
 
 
 def check_damping(values: dict) -> dict:
@@ -93,13 +92,15 @@ class DampedModes:
     real : VehicleModes
         The real modes (and the system) the names come from.
     modes : ComplexModalResult
-        The complex modes kept: one per real mode it pairs with, ascending ``|lambda|``.
+        The complex modes kept: one per real mode it pairs with (MAC at least :data:`PAIR_MAC`),
+        ascending ``|lambda|``.
     labels : tuple of str
-        The paired real mode's name, or :data:`UNPAIRED` (best MAC below :data:`PAIR_MAC`).
+        The paired real mode's name.
     mac : (k,) mass-weighted MAC with the paired real mode
-    real_index : (k,) int, the paired real mode (0-based), -1 when unpaired
+    real_index : (k,) int, the paired real mode (0-based)
     missing : tuple of str
-        Real modes without an oscillating complex partner (overdamped, or paired below the limit).
+        Real modes without an oscillating complex partner (overdamped: two real poles, which
+        :func:`lumpdyn.fe.solve_complex` does not return), in real-mode order.
     """
 
     real: VehicleModes
@@ -159,9 +160,10 @@ def analyse_damped(built: BuiltVehicle, n_modes: int | None = None) -> DampedMod
     idx = np.array([c for c, _ in keep], dtype=int)
     real_idx = np.array([r for _, r in keep], dtype=int)
     macs = mac[real_idx, idx]
-    paired = macs >= PAIR_MAC
-    labels = tuple(real.labels[r] if ok else UNPAIRED for r, ok in zip(real_idx, paired))
-    missing = tuple(real.labels[r] for r in range(real.modes.n_modes) if r not in set(real_idx[paired]))
+    paired = macs >= PAIR_MAC  # the rest are other modes (a pitch or roll gone overdamped leaves its slot)
+    idx, real_idx, macs = idx[paired], real_idx[paired], macs[paired]
+    labels = tuple(real.labels[r] for r in real_idx)
+    missing = tuple(real.labels[r] for r in range(real.modes.n_modes) if r not in set(real_idx))
     sub = ComplexModalResult(
         node_ids=cm.node_ids,
         eigenvalues=cm.eigenvalues[idx],
@@ -170,8 +172,7 @@ def analyse_damped(built: BuiltVehicle, n_modes: int | None = None) -> DampedMod
         damping_ratios=cm.damping_ratios[idx],
         shapes=cm.shapes[:, :, idx],
     )
-    return DampedModes(real=real, modes=sub, labels=labels, mac=macs, real_index=np.where(paired, real_idx, -1),
-                       missing=missing)  # fmt: skip
+    return DampedModes(real=real, modes=sub, labels=labels, mac=macs, real_index=real_idx, missing=missing)
 
 
 @dataclass(frozen=True)
