@@ -20,6 +20,7 @@ import numpy as np
 
 from lumpdyn._files import package_data, read_toml
 from lumpdyn.errors import DataFileError, InputError
+from lumpdyn.vehicles.dampers import damping_coefficients
 from lumpdyn.vehicles.spring_rates import SOURCES, computed_rate
 from lumpdyn.vehicles.tyres import tyre_slug
 
@@ -156,7 +157,7 @@ class VehicleData:
     tyres : mapping tyre name -> vertical stiffness [N/m]; nominal_tyre : str
     springs : mapping (axle, colour) -> {"nominal": catalogue stiffness [N/m]} (Table 3.1.7)
     damping : mapping ``strut_front``/``strut_rear``/``tyre`` -> damping coefficient [N s/m], ASSUMED,
-        computed from the ``[damping]`` inputs (:func:`shock_damping`, :func:`tyre_damping`)
+        computed from the ``[damping]`` inputs (:mod:`lumpdyn.vehicles.dampers`)
     body : Body; arb : AntiRollBar; gravity : float [m/s^2]
     raw : dict, the parsed file (``scale`` and ``reference`` sections are read from it)
     """
@@ -273,68 +274,6 @@ def _material(t: dict, where: str, prefix: str = "", allow_zero_density: bool = 
     return Material(_num(t, f"{prefix}young_modulus_pa", where, positive=True), nu, rho)
 
 
-SHOCK_KEYS = ("oil_viscosity_m2_per_s", "oil_density_kg_per_m3", "bore_m", "rod_diameter_m",
-              "piston_thickness_m", "holes", "hole_diameter_m")
-
-
-def shock_damping(oil_viscosity_m2_per_s, oil_density_kg_per_m3, bore_m, rod_diameter_m, piston_thickness_m,
-                  holes, hole_diameter_m) -> float:
-    """Linear damping coefficient of an oil shock with a holed piston, laminar flow [N s/m].
-
-    Hagen-Poiseuille through ``holes`` holes of diameter ``d`` and length ``L`` (the piston):
-    ``c = 128 mu L A^2 / (n pi d^4)``, ``mu = rho nu``, ``A = pi (D^2 - d_rod^2) / 4``.
-
-    Parameters
-    ----------
-    oil_viscosity_m2_per_s : float, kinematic viscosity nu [m^2/s] (1 cSt = 1e-6 m^2/s)
-    oil_density_kg_per_m3 : float, rho [kg/m^3]
-    bore_m, rod_diameter_m : float, shock body bore D and shaft diameter [m]
-    piston_thickness_m : float, hole length L [m]
-    holes : int, number of holes n
-    hole_diameter_m : float, d [m]
-
-    Returns
-    -------
-    float
-        Damping coefficient along the shock axis [N s/m].
-    """
-    mu = oil_viscosity_m2_per_s * oil_density_kg_per_m3
-    area = math.pi * (bore_m**2 - rod_diameter_m**2) / 4.0
-    return 128.0 * mu * piston_thickness_m * area**2 / (holes * math.pi * hole_diameter_m**4)
-
-
-def tyre_damping(loss_factor: float, stiffness_n_per_m: float, wheel_mass_kg: float) -> float:
-    """Viscous equivalent of a hysteretic tyre at the wheel's frequency on it [N s/m].
-
-    ``c = eta k / w`` with ``w = sqrt(k / m)``, so ``c = eta sqrt(k m)`` (damping ratio ``eta / 2``).
-    """
-    return loss_factor * math.sqrt(stiffness_n_per_m * wheel_mass_kg)
-
-
-def _damping(raw: dict, chassis: dict, tyres: dict, nominal_tyre: str) -> dict:
-    """The ``[damping]`` coefficients [N s/m], computed from the section's assumed inputs."""
-    dm = _section(raw, "damping")
-    out = {}
-    for axle in AXLES:
-        where = f"damping.shock_{axle}"
-        t = _section(raw, where)
-        vals = {k: _num(t, k, where, positive=k != "rod_diameter_m") for k in SHOCK_KEYS}
-        if vals["rod_diameter_m"] < 0 or vals["rod_diameter_m"] >= vals["bore_m"]:
-            raise DataFileError(f"vehicle data: {where}.rod_diameter_m must lie in [0, bore_m)")
-        if vals["holes"] != int(vals["holes"]):
-            raise DataFileError(f"vehicle data: {where}.holes = {vals['holes']:g} is not a whole number")
-        out[f"strut_{axle}"] = shock_damping(**vals)
-    tt = dm.get("tyre") if isinstance(dm.get("tyre"), dict) else None
-    if tt is None:
-        raise DataFileError("vehicle data: missing section [damping.tyre]")
-    eta = _num(tt, "loss_factor", "damping.tyre")
-    if eta < 0:
-        raise DataFileError(f"vehicle data: damping.tyre.loss_factor = {eta:g} must not be negative")
-    out["tyre"] = tyre_damping(eta, _num(tyres, nominal_tyre, "tyres", positive=True),
-                               _num(chassis, "wheel_mass_front_kg", "chassis", positive=True))
-    return out
-
-
 def parse(raw: dict) -> VehicleData:
     """Build :class:`VehicleData` from a parsed data file (raises ``DataFileError``)."""
     ch = _section(raw, "chassis")
@@ -364,7 +303,8 @@ def parse(raw: dict) -> VehicleData:
         for colour, t in _section(raw, f"springs.{axle}").items():
             w = f"springs.{axle}.{colour}"
             springs[(axle, colour)] = FrozenDict({"nominal": _num(t, "nominal_n_per_m", w, positive=True)})
-    damping = _damping(raw, ch, ty, nominal_tyre)
+    damping = damping_coefficients(_section(raw, "damping"), tyres[nominal_tyre],
+                                   _num(ch, "wheel_mass_front_kg", "chassis", positive=True))
     bt = _section(raw, "body")
     body = Body(
         _num(bt, "mass_kg", "body", positive=True),
