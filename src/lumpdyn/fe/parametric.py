@@ -245,32 +245,32 @@ class LowRankSystem:
 
     On coordinates ``y`` (DOFs with mass, then the range of the massless DOFs a parameter
     touches; massless DOFs no parameter touches are condensed once, exactly):
-    ``K(p) = K + Y (sum_i dp_i Ck_i) Y^T`` and ``M(p) = M + Y (sum_i dp_i Cm_i) Y^T`` with
-    ``dp = p - nominal``.  :meth:`modes` solves many configurations at once.
+    ``K(p) = K + Y (sum_i dp_i Ck_i) Y^T``, ``M(p) = M + Y (sum_i dp_i Cm_i) Y^T``, ``dp = p - nominal``.
+    Everything is kept in the nominal modal basis ``y = Phi eta`` (``Phi^T (K + s M) Phi = I``,
+    ``Phi^T M Phi = diag(mu0)``, ``mu0 = 1 / (w0^2 + s)``), where the shifted inverse of any
+    configuration is the identity plus a Woodbury term of rank ``r``: a configuration costs
+    O(r n m) per iteration for ``m`` wanted modes, not O(n^3).
 
     Attributes
     ----------
     names : tuple of str
     nominal : (n_p,) nominal values [N/m for Els stiffness, kg or kg m^2 for Mss cells]
-    K, M : (n, n) nominal pencil on ``y``
-    Y : (n, r) low-rank directions; Ck, Cm : (n_p, r, r) their coefficients per parameter
-    dofs : (n_a,) model DOF index (after beam subdivision, 6 per node) of the first n_a coordinates
-    shift : float, shift ``s`` of the inverse ``A = K + s M`` [rad^2/s^2]
+    mu0 : (n,) nominal shifted-inverse eigenvalues, largest (lowest mode) first
+    Y : (n, r) low-rank directions in the modal basis; Ck, Cm : (n_p, r, r) their coefficients
+    phi : (n_a, n) nominal modes on the DOFs with mass
+    dofs : (n_a,) model DOF index (after beam subdivision, 6 per node) of those DOFs
+    shift : float, ``s`` [rad^2/s^2]
     """
 
     names: tuple
     nominal: np.ndarray
-    K: np.ndarray
-    M: np.ndarray
+    mu0: np.ndarray
     Y: np.ndarray
     Ck: np.ndarray
     Cm: np.ndarray
-    dofs: np.ndarray
-    shift: float
-    Ainv: np.ndarray = field(repr=False)
-    Z0: np.ndarray = field(repr=False)
-    G: np.ndarray = field(repr=False)
-    start: np.ndarray = field(repr=False)  #: nominal eigenvectors, the first subspace
+    phi: np.ndarray = field(repr=False)
+    dofs: np.ndarray = field(repr=False)
+    shift: float = 1.0
 
     @property
     def n_a(self) -> int:
@@ -284,19 +284,14 @@ class LowRankSystem:
         if set(stiffness) & set(mass):
             raise InputError(f"parameter {sorted(set(stiffness) & set(mass))[0]!r} is both stiffness and mass")
         names = tuple(stiffness) + tuple(mass)
-        lin = ParametricSystem.from_model(model, stiffness) if stiffness else None
         system = build_system(model)
         T = system.constraints.T.tocsr()
         cond = condense(system)
-        Vq = _row_vectors(system, T, stiffness)
-        massless = np.zeros(system.n_q, dtype=bool)
-        massless[cond.condensed] = True
-        r = np.flatnonzero(~(massless & ~np.any(Vq != 0, axis=1)))
-        if lin is None:  # no stiffness parameter: condense every massless DOF once
-            Kr, Mr = cond.K, cond.M
-            Er, a_r, p0k, w, own = np.eye(cond.K.shape[0]), cond.kept, np.zeros(0), np.zeros(0), np.zeros(0, int)
-            Vr = np.zeros((Kr.shape[0], 0))
-        else:
+        if stiffness:
+            lin = ParametricSystem.from_model(model, stiffness)
+            massless = np.zeros(system.n_q, dtype=bool)
+            massless[cond.condensed] = True
+            r = np.flatnonzero(~(massless & ~np.any(_row_vectors(system, T, stiffness) != 0, axis=1)))
             s2, a2, Z = lin.massless, lin.retained, lin.range_basis
             n_y = a2.size + Z.shape[1]
             Er = np.zeros((r.size, n_y))
@@ -304,87 +299,91 @@ class LowRankSystem:
             Er[np.ix_(s2, np.arange(a2.size, n_y))] = Z
             Kr, Mr, Vr = lin.K0, lin.M, lin.vectors
             a_r, p0k, w, own = r[a2], lin.nominal, lin.weights, lin.owner
+        else:  # no stiffness parameter: every massless DOF is condensed once
+            r = a_r = cond.kept
+            Kr, Mr, Er, Vr = cond.K, cond.M, np.eye(cond.K.shape[0]), np.zeros((cond.K.shape[0], 0))
+            p0k, w, own = np.zeros(0), np.zeros(0), np.zeros(0, dtype=int)
         Kn = Er.T @ (Kr + (Vr * (w * p0k[own])) @ Vr.T) @ Er
         Mn = Er.T @ Mr @ Er
-        cols = [Er.T @ Vr]
-        Ck = np.zeros((len(names), 0, 0))
-        blocks_k, blocks_m, p0m = [], [], []
-        for i in range(len(stiffness)):
-            blocks_k.append(np.where(own == i, w, 0.0))
+        cols, blocks_m, p0m = [Er.T @ Vr], [], []
+        outside = ~np.isin(np.arange(system.n_q), r)
         for name, cells in mass.items():
             Wq, lam = _mass_factors(system, T, cells)
-            if np.any(Wq[~np.isin(np.arange(system.n_q), r)] != 0) or (lin is None and np.any(Wq[cond.condensed])):
+            if np.any(Wq[outside] != 0):
                 raise InputError(f"parameter {name!r} puts mass on a DOF the model has no mass on")
-            rows = r if lin is not None else cond.kept
-            cols.append(Er.T @ Wq[rows])
+            cols.append(Er.T @ Wq[r])
             blocks_m.append(lam)
             vals = [system.model.mss[int(rw), int(c)] / cf for rw, c, cf in cells]
             if np.ptp(vals) > 1e-9 * max(abs(np.mean(vals)), 1e-300):
                 raise InputError(f"parameter {name!r}: its Mss cells imply different nominal values {vals}")
             p0m.append(float(np.mean(vals)))
         Y = np.hstack(cols)
-        nk = Vr.shape[1]
-        Ck = np.zeros((len(names), Y.shape[1], Y.shape[1]))
+        nk, r_all = Vr.shape[1], Y.shape[1]
+        Ck = np.zeros((len(names), r_all, r_all))
         Cm = np.zeros_like(Ck)
-        for i, d in enumerate(blocks_k):
-            Ck[i, np.arange(nk), np.arange(nk)] = d
-        start = nk
+        for i in range(len(stiffness)):
+            Ck[i, np.arange(nk), np.arange(nk)] = np.where(own == i, w, 0.0)
+        at = nk
         for j, lam in enumerate(blocks_m):
-            idx = start + np.arange(lam.size)
+            idx = at + np.arange(lam.size)
             Cm[len(stiffness) + j, idx, idx] = lam
-            start += lam.size
+            at += lam.size
         A = Kn + shift * Mn
-        A = 0.5 * (A + A.T)
         try:
-            L = np.linalg.cholesky(A)
+            L = np.linalg.cholesky(0.5 * (A + A.T))
         except np.linalg.LinAlgError:
             raise SolverError("the nominal model is not positive definite (K + s M)") from None
         Li = np.linalg.inv(L)
-        Ainv = Li.T @ Li
-        Z0 = Ainv @ Y
-        n_a = a_r.size
-        mu, X = np.linalg.eigh(Li @ Mn @ Li.T)
-        X = Li.T @ X[:, ::-1][:, :n_a]  # A-orthonormal, largest mu (lowest modes) first
-        dofs = system.constraints.q_dofs[a_r]
-        p0 = np.concatenate([p0k, p0m])
+        S = Li @ Mn @ Li.T
+        mu0, V = np.linalg.eigh(0.5 * (S + S.T))
+        mu0, Phi = mu0[::-1], Li.T @ V[:, ::-1]  # A-orthonormal, lowest modes first
         c = np.ascontiguousarray
-        return cls(names, p0, Kn, c(Mn), c(Y), Ck, Cm, dofs, float(shift), c(Ainv), c(Z0), c(Y.T @ Z0), c(X))
+        return cls(names, np.concatenate([p0k, p0m]), c(np.maximum(mu0, 0.0)), c(Phi.T @ Y), Ck, Cm,
+                   c(Phi[: a_r.size]), system.constraints.q_dofs[a_r], float(shift))  # fmt: skip
 
-    def modes(self, values, n_modes: int, guard: int | None = None, rtol: float = 1e-13,
-              max_iter: int = 60, chunk: int = 64) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-        """Lowest ``n_modes`` frequencies [Hz] (B, k) and shapes (B, n_a, k) on :attr:`dofs`.
+    def modes(self, values, n_modes: int, out=None, converged: int | None = None, guard: int | None = None,
+              rtol: float = 1e-13, max_iter: int = 60, chunk: int = 64) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """Lowest ``n_modes`` frequencies [Hz] (B, k) and shapes (B, n_out, k) for rows of ``values``.
 
         Subspace iteration ``X <- A(p)^-1 M(p) X`` from the nominal modes, with a Rayleigh-Ritz
         step on the pencil ``(X^T M X, X^T A X)`` (no product with the stiff ``K`` is formed),
         until every wanted Ritz value ``mu = 1 / (w^2 + s)`` moves by less than ``rtol`` times the
-        largest (the subspace has settled to working precision).  ``A(p)^-1`` is the nominal inverse
-        with a Woodbury correction of rank ``r``.  Shapes are ``A``-normalised.  ``chunk``
+        largest (the subspace has settled to working precision).  ``out`` picks the rows of
+        :attr:`dofs` the shapes are given on (all by default); shapes are ``A``-normalised.
+        Only the lowest ``converged`` modes (default all ``n_modes``) are held to ``rtol``; the
+        others are candidates for mode tracking, as accurate as the iterations those took.  The
+        subspace carries ``guard`` more vectors (default ``max(3, n_modes // 4)``).  ``chunk``
         configurations are iterated together (small enough to stay in cache).
         """
         P = np.atleast_2d(np.asarray(values, dtype=float))
         if P.shape[1] != len(self.names):
             raise InputError(f"expected {len(self.names)} parameter values ({', '.join(self.names)}), got {P.shape[1]}")
         k = min(int(n_modes), self.n_a)
-        m = min(self.n_a, k + (max(4, k // 2) if guard is None else int(guard)))
-        parts = [self._modes(P[i : i + chunk], k, m, rtol, max_iter) for i in range(0, P.shape[0], chunk)]
-        return np.concatenate([f for f, _ in parts]), np.concatenate([x for _, x in parts])
+        kc = k if converged is None else min(int(converged), k)
+        m = min(self.n_a, k + (max(3, k // 4) if guard is None else int(guard)))
+        phi = self.phi if out is None else self.phi[np.asarray(out)]
+        parts = [self._modes(P[i : i + chunk], k, kc, m, rtol, max_iter) for i in range(0, P.shape[0], chunk)]
+        f = np.concatenate([p[0] for p in parts])
+        return f, np.matmul(phi, np.concatenate([p[1] for p in parts]))
 
-    def _modes(self, P, k, m, rtol, max_iter):
+    def _modes(self, P, k, kc, m, rtol, max_iter):
         dp = P - self.nominal
         Cm = np.einsum("bi,irs->brs", dp, self.Cm)
         C = np.einsum("bi,irs->brs", dp, self.Ck) + self.shift * Cm
-        eye = np.eye(self.Y.shape[1])
-        H = np.linalg.solve(eye + C @ self.G, C)  # C (I + G C)^-1
-        B, n = P.shape[0], self.K.shape[0]
-        X = np.broadcast_to(self.start[:, :m], (B, n, m)).copy()
-        MX = self._mass_apply(X, Cm)
+        Y, Yt = self.Y, np.ascontiguousarray(self.Y.T)
+        H = np.linalg.solve(np.eye(Y.shape[1]) + C @ (Yt @ Y), C)  # C (I + G C)^-1: A(p)^-1 = I - Y H Y^T
+        B, n = P.shape[0], Y.shape[0]
+        X = np.zeros((B, n, m))
+        X[:, np.arange(m), np.arange(m)] = 1.0  # the nominal modes
+        MX = self.mu0[None, :, None] * X + Y @ (Cm @ (Yt @ X))
         mu_old = np.full((B, m), np.inf)
         mu = np.zeros((B, m))
-        active = np.arange(B)
+        active = slice(None)  # every configuration, until some have settled
         for _ in range(max_iter):
-            Xn = self._inv_apply(MX[active], H[active])
-            Ar = np.swapaxes(Xn, 1, 2) @ MX[active]
-            MXn = self._mass_apply(Xn, Cm[active])
+            F, Ca = MX[active], Cm[active]
+            Xn = F - Y @ (H[active] @ (Yt @ F))
+            Ar = np.swapaxes(Xn, 1, 2) @ F
+            MXn = self.mu0[None, :, None] * Xn + Y @ (Ca @ (Yt @ Xn))
             Mr = np.swapaxes(Xn, 1, 2) @ MXn
             try:
                 L = np.linalg.cholesky(0.5 * (Ar + np.swapaxes(Ar, 1, 2)))
@@ -398,26 +397,17 @@ class LowRankSystem:
             X[active] = Xn @ R
             MX[active] = MXn @ R
             mu[active] = w
-            moved = np.max(np.abs(w[:, :k] - mu_old[active, :k]), axis=1) / w[:, 0]
+            moved = np.max(np.abs(w[:, :kc] - mu_old[active, :kc]), axis=1) / w[:, 0]
             mu_old[active] = w
-            active = active[moved > rtol]
+            active = np.arange(B)[active][moved > rtol]
             if active.size == 0 or m == self.n_a:  # a full subspace is exact after one step
                 break
+            if active.size == B:
+                active = slice(None)
         else:
-            raise SolverError(f"subspace iteration did not settle for {active.size} configuration(s)")
+            raise SolverError(f"subspace iteration did not settle for {np.arange(B)[active].size} configuration(s)")
         w2 = 1.0 / mu[:, :k] - self.shift
-        f = np.sign(w2) * np.sqrt(np.abs(w2)) / TWO_PI
-        return f, X[:, : self.n_a, :k]
-
-    def _mass_apply(self, X, Cm):
-        """``M(p) X`` for a stack of blocks X (B, n, m)."""
-        if not self.Y.shape[1] or not np.any(Cm):
-            return np.matmul(self.M, X)
-        return np.matmul(self.M, X) + np.matmul(self.Y, Cm @ np.matmul(self.Y.T, X))
-
-    def _inv_apply(self, F, H):
-        """``A(p)^-1 F`` (Woodbury on the nominal inverse)."""
-        return np.matmul(self.Ainv, F) - np.matmul(self.Z0, H @ np.matmul(self.Z0.T, F))
+        return np.sign(w2) * np.sqrt(np.abs(w2)) / TWO_PI, X[:, :, :k]
 
 
 def _row_vectors(system, T, stiffness: dict) -> np.ndarray:

@@ -70,6 +70,7 @@ class Evaluator:
     note: str = ""
     nominal: np.ndarray = field(default=None, repr=False)
     dofs: np.ndarray = field(default=None, repr=False)
+    out: np.ndarray = field(default=None, repr=False)
     weights: np.ndarray = field(default=None, repr=False)
     system: object = field(default=None, repr=False)
     columns_of_system: np.ndarray = field(default=None, repr=False)
@@ -91,8 +92,13 @@ class Evaluator:
         self.labels = _unique(analyse(self.built, k).labels)
         system = build_system(self.built.model)
         cond = condense(system)
-        self.dofs = system.constraints.q_dofs[cond.kept]
-        self.weights = np.sqrt(np.diag(cond.M))
+        kept = system.constraints.q_dofs[cond.kept]
+        # shapes are compared on the lumped masses' DOFs and the vertical motion of every other
+        # mass node (bar nodes): enough to tell every mode apart, a third of the DOFs
+        lumped = np.isin(kept // 6, [system.model.node_index(int(n)) for n in system.model.mss[:, 0]])
+        self.out = np.flatnonzero(lumped | (kept % 6 == 2))
+        self.dofs = kept
+        self.weights = np.sqrt(np.diag(cond.M))[self.out]
         self.used = "naive"
         if self.method == "fast":
             slow = [n for n in self.names if not self._low_rank_cells(n)]
@@ -109,7 +115,7 @@ class Evaluator:
 
     @property
     def n_candidates(self) -> int:
-        return min(self.k + EXTRA_CANDIDATES, self.weights.size)
+        return min(self.k + EXTRA_CANDIDATES, self.dofs.size)
 
     def columns(self) -> list[str]:
         """Result columns after ``config_id`` and the parameters."""
@@ -135,13 +141,13 @@ class Evaluator:
         self.columns_of_system = np.array([self.names.index(n) for n in self.system.names], dtype=int)
 
     def solve(self, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Candidate frequencies [Hz] (B, m) and mass-weighted shapes (B, n_a, m) of each row of P."""
+        """Candidate frequencies [Hz] (B, m) and mass-weighted shapes (B, n_out, m) of each row of P."""
         P = np.atleast_2d(np.asarray(P, dtype=float))
         m = self.n_candidates
         if self.used == "fast":
-            f, X = self.system.modes(P[:, self.columns_of_system], m)
+            f, X = self.system.modes(P[:, self.columns_of_system], m, out=self.out, converged=self.k)
             return f, X * self.weights[None, :, None]
-        return _naive(self.built, self.names, P, m, self.dofs, self.weights)
+        return _naive(self.built, self.names, P, m, self.dofs[self.out], self.weights)
 
     def evaluate(self, P: np.ndarray) -> dict:
         """Tracked columns for the configurations ``P`` (B, n_p): the nominal point is solved in
