@@ -130,3 +130,27 @@ relative_std = "5 %"
     assert front["spring_front_n_per_m"]["total_order"] > front["wheel_mass_rear_kg"]["total_order"]
     assert rear["wheel_mass_rear_kg"]["total_order"] > rear["spring_front_n_per_m"]["total_order"]
     assert all(k in front["spring_front_n_per_m"] for k in ("first_order", "first_order_conf", "total_order_conf"))
+
+
+def test_damped_sweep_gives_damping_ratios_that_grow_with_the_dampers(tmp_path, capsys):
+    spec = tmp_path / "spec.toml"
+    spec.write_text("""
+[base]
+damped = true
+[sweep]
+mode = "zip"
+[[sweep.parameter]]
+name = "strut_front_n_s_per_m"
+values = [2.0, 8.0]
+[[sweep.parameter]]
+name = "strut_rear_n_s_per_m"
+values = [2.0, 8.0]
+""")
+    rc, stdout, err = _run(capsys, "sweep", str(spec), "--out", str(tmp_path / "out"), "--json")
+    assert rc == 0 and "undamped modes only" in err  # the fast path's fallback, said once
+    summary = json.loads(stdout)
+    table = results(tmp_path / "out")
+    zeta = [c for c in table.column_names if c.endswith("_damping_ratio")]
+    assert len(zeta) == len(summary["labels"]) and summary["method"] == "naive"
+    bounce = table.column("bounce+pitch_damping_ratio").to_numpy()
+    assert 0 < bounce[0] < bounce[1] < 1  # stronger struts damp the sprung-mass modes more

@@ -73,7 +73,7 @@ def test_stiffer_springs_do_not_lower_any_mode():
                                          {"name": "tyre_n_per_m", "values": [12000.0]}], samples=None)  # fmt: skip
     prep = prepare(spec, "fast")
     with threadpool_limits(limits=1):
-        f, _ = prep.evaluator.solve(prep.values)
+        f, _, _ = prep.evaluator.solve(prep.values)
     assert np.all(np.diff(f, axis=0) >= -1e-9 * f[1:])
 
 

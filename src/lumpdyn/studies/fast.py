@@ -65,6 +65,7 @@ class Evaluator:
     names: tuple
     method: str = "fast"
     n_modes: int | None = None
+    damped: bool = False
     labels: tuple = ()
     used: str = "naive"
     note: str = ""
@@ -89,7 +90,12 @@ class Evaluator:
                 raise InputError(f"unknown parameter {name!r}; `lumpdyn sweep --list-parameters` lists them")
         self.nominal = np.array([known[n].nominal for n in self.names], dtype=float)
         k = default_mode_count(self.built) if self.n_modes is None else int(self.n_modes)
-        self.labels = _unique(analyse(self.built, k).labels)
+        if self.damped:
+            from lumpdyn.vehicles.damped import analyse_damped
+
+            self.labels = _unique(analyse_damped(self.built, k).labels)
+        else:
+            self.labels = _unique(analyse(self.built, k).labels)
         system = build_system(self.built.model)
         cond = condense(system)
         kept = system.constraints.q_dofs[cond.kept]
@@ -102,7 +108,9 @@ class Evaluator:
         self.used = "naive"
         if self.method == "fast":
             slow = [n for n in self.names if not self._low_rank_cells(n)]
-            if slow:
+            if self.damped:
+                self.note = "--method fast solves undamped modes only: a damped sweep builds and solves every configuration (naive)"
+            elif slow:
                 self.note = (f"--method fast cannot vary {', '.join(slow)} (not a stiffness or mass cell): "
                              "every configuration is built and solved (naive)")  # fmt: skip
             else:
@@ -119,7 +127,8 @@ class Evaluator:
 
     def columns(self) -> list[str]:
         """Result columns after ``config_id`` and the parameters."""
-        return [column_name(lab) for lab in self.labels] + ["lost_modes"]
+        zeta = [column_name(lab, "damping_ratio") for lab in self.labels] if self.damped else []
+        return [column_name(lab) for lab in self.labels] + zeta + ["lost_modes"]
 
     def _low_rank_cells(self, name: str) -> bool:
         cells = self.built.parameters.get(name)
@@ -140,14 +149,15 @@ class Evaluator:
             raise InputError("internal: the low-rank system's coordinates differ from the model's mass DOFs")
         self.columns_of_system = np.array([self.names.index(n) for n in self.system.names], dtype=int)
 
-    def solve(self, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Candidate frequencies [Hz] (B, m) and mass-weighted shapes (B, n_out, m) of each row of P."""
+    def solve(self, P: np.ndarray) -> tuple:
+        """Candidate frequencies [Hz] (B, m), mass-weighted shapes (B, n_out, m) and damping ratios
+        (B, m) (None when undamped) of each row of P."""
         P = np.atleast_2d(np.asarray(P, dtype=float))
         m = self.n_candidates
         if self.used == "fast":
             f, X = self.system.modes(P[:, self.columns_of_system], m, out=self.out, converged=self.k)
-            return f, X * self.weights[None, :, None]
-        return _naive(self.built, self.names, P, m, self.dofs[self.out], self.weights)
+            return f, X * self.weights[None, :, None], None
+        return _naive(self.built, self.names, P, m, self.dofs[self.out], self.weights, self.damped)
 
     def evaluate(self, P: np.ndarray) -> dict:
         """Tracked columns for the configurations ``P`` (B, n_p): the nominal point is solved in
@@ -158,66 +168,42 @@ class Evaluator:
         P = np.atleast_2d(np.asarray(P, dtype=float))
         Q = np.vstack([self.nominal, P])
         with threadpool_limits(limits=1):
-            f, shapes = self.solve(Q)
+            f, shapes, zeta = self.solve(Q)
         tr = track_modes(Q, f, shapes, self.labels)
         out = {column_name(lab): tr.frequencies_hz[1:, j] for j, lab in enumerate(self.labels)}
+        if zeta is not None:
+            z = np.take_along_axis(zeta, tr.index, axis=1)[1:]
+            out.update({column_name(lab, "damping_ratio"): z[:, j] for j, lab in enumerate(self.labels)})
         out["lost_modes"] = tr.lost[1:].sum(axis=1).astype(np.int16)
         return out
 
 
-def _naive(built, names, P, m, dofs, weights):
-    """Build and solve every configuration from scratch (the reference the fast path must equal)."""
-    from lumpdyn.fe import build_system, solve_modal
+def _naive(built, names, P, m, dofs, weights, damped=False):
+    """Build and solve every configuration from scratch (the reference the fast path must equal);
+    complex modes (sorted by ``|lambda|``, shapes complex) when ``damped``."""
+    from lumpdyn.fe import build_system, solve_complex, solve_modal
     from lumpdyn.vehicles.parameters import with_parameters
 
     F = np.empty((P.shape[0], m))
-    S = np.empty((P.shape[0], dofs.size, m))
+    Z = np.empty((P.shape[0], m)) if damped else None
+    S = np.empty((P.shape[0], dofs.size, m), dtype=complex if damped else float)
     for b, p in enumerate(P):
         model = with_parameters(built, dict(zip(names, p.tolist()))).model
-        res = solve_modal(build_system(model), n_modes=m)
+        res = (solve_complex if damped else solve_modal)(build_system(model), n_modes=m)
         if res.frequencies_hz.size < m:
             raise InputError(f"configuration {b}: the model has only {res.frequencies_hz.size} modes")
         F[b] = res.frequencies_hz[:m]
         S[b] = res.shapes.reshape(-1, res.shapes.shape[-1])[dofs, :m] * weights[:, None]
-    return F, S
+        if damped:
+            Z[b] = res.damping_ratios[:m]
+    return F, S, Z
 
 
 def track_modes(coords, frequencies_hz, shapes, labels):
-    """Modes followed from configuration 0 (the nominal); see :func:`lumpdyn.studies.tracking.track`."""
-    try:
-        from lumpdyn.studies.tracking import track
-    except ImportError:  # until the tracking module lands: MAC against the nominal alone
-        return _track_against_nominal(frequencies_hz, shapes, labels)
+    """Modes followed from configuration 0 (the nominal): :func:`lumpdyn.studies.tracking.track`."""
+    from lumpdyn.studies.tracking import track
+
     return track(coords, frequencies_hz, shapes, labels, nominal=0, threshold=MAC_THRESHOLD)
-
-
-@dataclass(frozen=True)
-class _Tracked:
-    frequencies_hz: np.ndarray
-    lost: np.ndarray
-
-
-def _track_against_nominal(frequencies_hz, shapes, labels):
-    """Pair each configuration's candidates with the nominal's first k shapes by MAC (greedy
-    largest-MAC-first assignment, vectorised over configurations)."""
-    k = len(labels)
-    ref = shapes[0][:, :k]
-    num = np.einsum("ni,bnj->bij", ref, shapes) ** 2
-    den = np.einsum("ni,ni->i", ref, ref)[None, :, None] * np.einsum("bnj,bnj->bj", shapes, shapes)[:, None, :]
-    mac = num / den
-    B, _, m = mac.shape
-    work = mac.copy()
-    index = np.zeros((B, k), dtype=int)
-    best = np.zeros((B, k))
-    rows = np.arange(B)
-    for _ in range(k):
-        flat = work.reshape(B, -1).argmax(axis=1)
-        i, j = np.divmod(flat, m)
-        index[rows, i] = j
-        best[rows, i] = mac[rows, i, j]
-        work[rows, i, :] = -1.0
-        work[rows, :, j] = -1.0
-    return _Tracked(np.take_along_axis(frequencies_hz, index, axis=1), best < MAC_THRESHOLD)
 
 
 __all__ = ["METHODS", "Evaluator", "column_name", "track_modes"]

@@ -71,7 +71,7 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
     modes = spec.base.get("modes")
     if modes is not None and modes < 1:
         raise InputError(f"[base] modes must be at least 1, got {modes}")
-    return Prepared(spec, P, Evaluator(built, spec.names, method, n_modes=modes))
+    return Prepared(spec, P, Evaluator(built, spec.names, method, n_modes=modes, damped=spec.base.get("damped", False)))
 
 
 def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: str | None = None,
