@@ -48,10 +48,11 @@ def _case(opts: dict, args) -> dict:
     P = fast.nominal * rng.uniform(0.7, 1.3, size=(args.chunk, len(NAMES)))
     P[:, 2] = rng.uniform(7000.0, 19000.0, args.chunk)  # the tyres of Table 3.1.6 span this
     fast.evaluate(P[:8])
-    t_fast, out_fast = run_timed(lambda: fast.evaluate(P), args.repeat)
+    t_fast, _ = run_timed(lambda: fast.evaluate(P), args.repeat)
     t_naive, out_naive = run_timed(lambda: naive.evaluate(P[: args.naive]), max(3, args.repeat // 2))
     cols = [column_name(lab) for lab in fast.labels]
-    diff = max(float(np.max(np.abs(out_fast[c][: args.naive] - out_naive[c]) / out_naive[c])) for c in cols)
+    same = fast.evaluate(P[: args.naive])  # the same chunk as naive's (tracking depends on the chunk)
+    diff = max(float(np.max(np.abs(same[c] - out_naive[c]) / out_naive[c])) for c in cols)
     rate = lambda ts, n: (n / statistics.median(ts), n / min(ts))  # noqa: E731
     return {"case": built.config.key, "fast": rate(t_fast, args.chunk), "naive": rate(t_naive, args.naive),
             "agreement": diff, "modes": len(cols)}  # fmt: skip

@@ -360,7 +360,8 @@ class LowRankSystem:
             raise InputError(f"expected {len(self.names)} parameter values ({', '.join(self.names)}), got {P.shape[1]}")
         k = min(int(n_modes), self.n_a)
         kc = k if converged is None else min(int(converged), k)
-        m = min(self.n_a, k + (max(3, k // 4) if guard is None else int(guard)))
+        g = max(3, k // 4) if guard is None else int(guard)
+        m = self.n_a if self.n_a <= k + 2 * g else k + g  # a small model: the whole space, exact in one step
         phi = self.phi if out is None else self.phi[np.asarray(out)]
         parts = [self._modes(P[i : i + chunk], k, kc, m, rtol, max_iter) for i in range(0, P.shape[0], chunk)]
         f = np.concatenate([p[0] for p in parts])
