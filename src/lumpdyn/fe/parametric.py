@@ -342,7 +342,7 @@ class LowRankSystem:
                    c(Phi[: a_r.size]), system.constraints.q_dofs[a_r], float(shift))  # fmt: skip
 
     def modes(self, values, n_modes: int, out=None, converged: int | None = None, guard: int | None = None,
-              rtol: float = 1e-13, max_iter: int = 60, chunk: int = 64) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+              rtol: float = 1e-13, max_iter: int = 60, chunk: int = 128) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """Lowest ``n_modes`` frequencies [Hz] (B, k) and shapes (B, n_out, k) for rows of ``values``.
 
         Subspace iteration ``X <- A(p)^-1 M(p) X`` from the nominal modes, with a Rayleigh-Ritz
