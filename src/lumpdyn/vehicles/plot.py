@@ -1,7 +1,12 @@
 """3D wireframe pictures of the vehicle model and its mode shapes (matplotlib, Agg, no pyplot).
 
 The functions return :class:`matplotlib.figure.Figure` objects; writing them (atomically) is the
-caller's job, e.g. ``fig.savefig(binary_file, format="png")``.
+caller's job, e.g. ``fig.savefig(binary_file, format="png")``.  Axes have equal scales (one metre
+is as long along x, y and z), so the car is not squashed and roll reads as roll.
+
+:func:`edge_groups` and :func:`drawn_shape` are the drawing data shared with the interactive
+report (:mod:`lumpdyn.report`): which node pairs to draw in which style, and the displacement
+of every node scaled for drawing.
 """
 
 from __future__ import annotations
@@ -22,6 +27,11 @@ _STYLE = {
     "Els": {"color": "tab:blue", "lw": 0.9, "ls": "--"},
 }
 
+#: Rod colour and name by the LUPOS ``col`` the builder writes: arm, hub, support, body, bar, strut
+_ROD_GROUPS = {1: ("arms", "tab:orange"), 2: ("hubs", "tab:red"), 3: ("supports", "tab:pink"),
+               4: ("body links", "tab:cyan"), 6: ("anti-roll bars", "tab:green"), 7: ("struts", "tab:blue")}  # fmt: skip
+_KIND_NAMES = {"Rod": "rods", "Lks": "links", "RJs": "rigid joints", "Els": "springs"}
+
 
 def edges(model) -> dict:
     """Node pairs to draw, per kind: Rod, Lks, RJs, Els (each an (n, 2) int array)."""
@@ -34,31 +44,68 @@ def edges(model) -> dict:
     return out
 
 
-#: Rod colour by the LUPOS ``col`` the builder writes: arm, hub, support, body, -, bar, strut
-_ROD_COLOURS = {1: "tab:orange", 2: "tab:red", 3: "tab:pink", 4: "tab:cyan", 6: "tab:green", 7: "tab:blue"}
+def edge_groups(model) -> list[dict]:
+    """Edges to draw grouped by style: ``[{"name", "color", "width", "dash", "rows"}]``.
+
+    ``rows`` is an (n, 2) int array of node *rows* (indices into ``model.geo``); Rod edges are
+    split by their LUPOS ``col`` (arms, hubs, supports, body links, bars, struts).  Colours are
+    matplotlib names; ``dash`` is True for springs.
+    """
+    index = {int(n): i for i, n in enumerate(model.node_ids)}
+    rod_col = {tuple(sorted((int(r[0]), int(r[1])))): int(r[2]) for r in model.rod}
+    groups: dict = {}
+    for kind, pairs in edges(model).items():
+        for a, b in pairs:
+            if kind == "Rod":
+                name, color = _ROD_GROUPS.get(rod_col.get((int(a), int(b))), ("rods", _STYLE["Rod"]["color"]))
+            else:
+                name, color = _KIND_NAMES[kind], _STYLE[kind]["color"]
+            g = groups.setdefault(name, {"name": name, "color": color, "width": _STYLE[kind]["lw"],
+                                         "dash": kind == "Els", "rows": []})  # fmt: skip
+            g["rows"].append((index[int(a)], index[int(b)]))
+    for g in groups.values():
+        g["rows"] = np.array(g["rows"], dtype=np.int64).reshape(-1, 2)
+    return list(groups.values())
 
 
 def _draw(ax, model, xyz: np.ndarray, alpha: float, grey: bool) -> None:
-    index = {int(n): i for i, n in enumerate(model.node_ids)}
-    rod_col = {tuple(sorted((int(r[0]), int(r[1])))): int(r[2]) for r in model.rod}
-    for kind, pairs in edges(model).items():
-        for a, b in pairs:
-            style = dict(_STYLE[kind])
-            if kind == "Rod":
-                style["color"] = _ROD_COLOURS.get(rod_col.get((int(a), int(b))), style["color"])
-            if grey:
-                style.update(color="0.6", lw=0.7)
-            p = xyz[[index[int(a)], index[int(b)]]]
+    for g in edge_groups(model):
+        style = {"color": g["color"], "lw": g["width"], "ls": "--" if g["dash"] else "-"}
+        if grey:
+            style.update(color="0.6", lw=0.7)
+        for a, b in g["rows"]:
+            p = xyz[[a, b]]
             ax.plot(p[:, 0], p[:, 1], p[:, 2], alpha=alpha, **style)
 
 
-def _frame(ax, xyz: np.ndarray) -> None:
-    lo, hi = xyz.min(axis=0), xyz.max(axis=0)
-    span = np.maximum(hi - lo, 1e-3)
-    ax.set_box_aspect(tuple(span))
+def equal_axes(ax, xyz: np.ndarray, pad: float = 0.02) -> None:
+    """Equal scales on a 3D axes: limits ``lo - pad .. hi + pad`` [m] and a box of those spans.
+
+    Matplotlib's default pads each axis by a share of its own span, which stretches the short
+    axes (the car's height); here every axis gets the same absolute pad, and the box aspect
+    equals the limit spans, so one metre has one length along x, y and z.
+    """
+    xyz = np.asarray(xyz, float)
+    lo, hi = xyz.min(axis=0) - pad, xyz.max(axis=0) + pad
+    for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi):
+        setter(a, b)
+    ax.set_box_aspect(tuple(hi - lo))
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
+
+
+def _masses(ax, model, xyz: np.ndarray) -> None:
+    """The lumped masses as points, area growing with mass^(2/3) (a ball of that mass)."""
+    if not model.mss.shape[0]:
+        return
+    rows = [model.node_index(int(n)) for n in model.mss[:, 0]]
+    m = model.mss[:, 1]
+    ax.scatter(*xyz[rows].T, s=10 + 110 * np.cbrt(m / m.max()) ** 2, color="0.15", depthshade=False, zorder=5)
+
+
+def _frame(ax, xyz: np.ndarray) -> None:
+    equal_axes(ax, xyz)
     ax.view_init(elev=22, azim=-125)
 
 
@@ -74,8 +121,34 @@ def model_figure(model, title: str = "") -> Figure:
     return fig
 
 
+def drawn_shape(vm, k: int, shapes=None) -> np.ndarray:
+    """Translations of every node in mode ``k``, scaled so the largest drawn one is 1, (n, 3).
+
+    Body and hop modes are scaled on every node but the anti-roll bars (a light bar sliding in its
+    hooks would otherwise flatten them), and the bars' slide is clipped to that peak; bar modes
+    and unnamed ones are scaled on every node.  ``shapes`` (n, 6, k), real or complex, replaces
+    the real shapes of ``vm`` (complex modes keep their phase; the peak is taken on magnitudes).
+    """
+    if not 0 <= int(k) < vm.modes.n_modes:
+        raise InputError(f"mode {k + 1} is not among the {vm.modes.n_modes} computed modes")
+    model = vm.system.model
+    u = (vm.modes.shapes if shapes is None else np.asarray(shapes))[:, :3, k]
+    local = "ARB" in vm.labels[k] or vm.labels[k] == "other"
+    bars = {int(n) for name, ids in vm.built.groups.items() if name.endswith("_bar") for n in ids}
+    is_bar = np.array([int(n) in bars for n in model.node_ids], dtype=bool)
+    rows = np.flatnonzero(~is_bar) if not local else np.arange(model.n_nodes)
+    mag = np.abs(u)
+    peak = float(mag[rows].max()) if rows.size else 0.0
+    peak = peak if peak > 0 else float(mag.max())
+    u = u.copy()
+    if not local and is_bar.any():  # the bars are drawn, but their slide is clipped to the peak
+        big = mag[is_bar].max(axis=1, keepdims=True)
+        u[is_bar] *= np.minimum(1.0, peak / np.maximum(big, 1e-300))
+    return u / peak if peak > 0 else u
+
+
 def mode_figure(vm, k: int, amplitude: float | None = None) -> Figure:
-    """Undeformed (grey) and deformed (coloured) wireframe of mode ``k`` (0-based).
+    """Undeformed (grey) and deformed (coloured) wireframe of mode ``k`` (0-based), equal axes.
 
     Parameters
     ----------
@@ -85,30 +158,17 @@ def mode_figure(vm, k: int, amplitude: float | None = None) -> Figure:
     amplitude : float, optional
         Largest drawn displacement [m]; default :data:`AMPLITUDE_SHARE` of the car length.
     """
-    if not 0 <= int(k) < vm.modes.n_modes:
-        raise InputError(f"mode {k + 1} is not among the {vm.modes.n_modes} computed modes")
+    u = drawn_shape(vm, k)
     model = vm.system.model
     xyz = model.geo[:, 1:4]
-    u = vm.modes.shapes[:, :3, k]
-    # body and hop modes are scaled on every node but the anti-roll bars (a light bar sliding in
-    # its hooks would otherwise flatten them); bar modes and unnamed ones on every node
-    local = "ARB" in vm.labels[k] or vm.labels[k] == "other"
-    bars = {int(n) for name, ids in vm.built.groups.items() if name.endswith("_bar") for n in ids}
-    rows = np.array([i for i, n in enumerate(model.node_ids) if local or int(n) not in bars], dtype=int)
-    peak = float(np.abs(u[rows]).max()) if rows.size else 0.0
-    peak = peak if peak > 0 else float(np.abs(u).max())
-    if not local and bars:  # the bars are drawn, but their slide is clipped to the drawing amplitude
-        u = u.copy()
-        brow = np.array([i for i, n in enumerate(model.node_ids) if int(n) in bars], dtype=int)
-        big = np.abs(u[brow]).max(axis=1, keepdims=True)
-        u[brow] *= np.minimum(1.0, peak / np.maximum(big, 1e-300))
     amp = AMPLITUDE_SHARE * vm.built.data.length if amplitude is None else float(amplitude)
-    moved = xyz + (amp / peak if peak > 0 else 0.0) * u
+    moved = xyz + amp * u
     fig = Figure(figsize=(8, 5.5))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d")
     _draw(ax, model, xyz, 0.6, grey=True)
     _draw(ax, model, moved, 1.0, grey=False)
+    _masses(ax, model, moved)
     _frame(ax, np.vstack([xyz, moved]))
     f = vm.frequencies_hz[k]
     ax.set_title(f"{vm.built.config.key}  mode {k + 1}: {f:.3f} Hz  {vm.labels[k]}")

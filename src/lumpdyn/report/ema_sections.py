@@ -1,0 +1,222 @@
+"""Report sections of a test: identified modes, stabilization diagram, FRF synthesis, shapes on the
+test geometry, MAC against the model and the Table 5.3.4.2-style comparison."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+from lumpdyn.report.ema_data import load, model_at_sensors, point_shapes, sensor_layout, wireframe
+from lumpdyn.report.html import Section
+from lumpdyn.report.modeview import viewer
+
+__all__ = ["load", "sections"]
+
+_LETTER_STYLE = {"o": ("circle-open", "#9a9a9a", "new"), "f": ("triangle-up", "#ff7f0e", "f: frequency stable"),
+                 "d": ("diamond", "#1f77b4", "d: + damping"), "v": ("square", "#9467bd", "v: + vector"),
+                 "s": ("cross", "#d62728", "s: all stable")}  # fmt: skip
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    return buf.getvalue()
+
+
+def stabilization_figure(result, frf) -> dict:
+    """Poles per model order by stability letter, over the sum of the FRF magnitudes."""
+    from lumpdyn.ema.stabilization import sum_frf
+
+    d = result.diagram
+    many = d.status.size > 4000
+    data = []
+    for letter, (symbol, color, name) in _LETTER_STYLE.items():
+        sel = d.status == letter
+        data.append({"type": "scattergl" if many else "scatter", "mode": "markers", "x": d.frequency_hz[sel],
+                     "y": d.order[sel], "name": f"{name} ({int(sel.sum())})",
+                     "marker": {"symbol": symbol, "color": color, "size": 5}})  # fmt: skip
+    fb, yb = sum_frf(frf, d.poles.band_hz)
+    data.append({"type": "scatter", "mode": "lines", "x": fb, "y": yb, "yaxis": "y2", "name": "sum of |FRF|",
+                 "line": {"color": "black", "width": 1}})  # fmt: skip
+    shapes = [{"type": "line", "x0": f, "x1": f, "yref": "paper", "y0": 0, "y1": 1,
+               "line": {"color": "black", "width": 1, "dash": "dash"}} for f in result.frequency_hz]  # fmt: skip
+    layout = {"height": 470, "margin": {"l": 60, "r": 70, "t": 30, "b": 50}, "shapes": shapes,
+              "xaxis": {"title": {"text": "frequency [Hz]"}, "range": list(d.poles.band_hz)},
+              "yaxis": {"title": {"text": "model order"}},
+              "yaxis2": {"title": {"text": f"sum of |FRF| ({frf.kind})"}, "type": "log", "overlaying": "y",
+                         "side": "right"}, "legend": {"orientation": "h", "y": -0.15}}  # fmt: skip
+    return {"kind": "plot", "data": data, "layout": layout}
+
+
+def _band(result, frf):
+    from lumpdyn.ema.lsfd import synthesize
+
+    lo, hi = result.band_hz
+    keep = (frf.frequency_hz >= lo) & (frf.frequency_hz <= hi) & (frf.frequency_hz > 0)
+    f = frf.frequency_hz[keep]
+    return f, frf.frf[:, :, keep], synthesize(result.lsfd, f)
+
+
+def frf_figure(result, frf) -> dict:
+    """Measured against synthesized FRF magnitude, one panel per output channel (first reference)."""
+    f, h, hs = _band(result, frf)
+    n = h.shape[0]
+    cols = 2
+    nrow = -(-n // cols)
+    data, layout = [], {"height": 180 * nrow + 60, "margin": {"l": 60, "r": 10, "t": 30, "b": 40},
+                        "showlegend": True, "annotations": []}  # fmt: skip
+    for i in range(n):
+        r, c = divmod(i, cols)
+        ax = "" if i == 0 else str(i + 1)
+        x0, y1 = c / cols + 0.04, 1 - r / nrow
+        layout[f"xaxis{ax}"] = {"domain": [x0, (c + 1) / cols - 0.02], "anchor": f"y{ax}",
+                                "title": {"text": "frequency [Hz]"} if r == nrow - 1 else {}}  # fmt: skip
+        layout[f"yaxis{ax}"] = {"domain": [y1 - 1 / nrow + 0.07, y1 - 0.02], "type": "log", "anchor": f"x{ax}"}
+        layout["annotations"].append({"text": f"{frf.outputs[i]} / {frf.references[0]}", "showarrow": False,
+                                      "xref": f"x{ax} domain", "yref": f"y{ax} domain", "x": 0.98, "y": 0.95,
+                                      "xanchor": "right", "font": {"size": 11}})  # fmt: skip
+        for y, name, style in ((h[i, 0], "measured", {"color": "#444", "width": 1}),
+                               (hs[i, 0], "synthesized", {"color": "#d62728", "width": 1.4, "dash": "dash"})):
+            data.append({"type": "scatter", "mode": "lines", "x": f, "y": np.abs(y), "name": name, "line": style,
+                         "xaxis": f"x{ax}", "yaxis": f"y{ax}", "legendgroup": name, "showlegend": i == 0})  # fmt: skip
+    return {"kind": "plot", "data": data, "layout": layout}
+
+
+def png_frf(result, frf) -> bytes:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    f, h, hs = _band(result, frf)
+    n = h.shape[0]
+    nrow = -(-n // 2)
+    fig = Figure(figsize=(10, 2.2 * nrow + 0.6))
+    FigureCanvasAgg(fig)
+    for i in range(n):
+        ax = fig.add_subplot(nrow, 2, i + 1)
+        ax.semilogy(f, np.abs(h[i, 0]), color="0.3", lw=0.8, label="measured")
+        ax.semilogy(f, np.abs(hs[i, 0]), "--", color="tab:red", lw=1.0, label="synthesized")
+        ax.set_title(f"{frf.outputs[i]} / {frf.references[0]}", fontsize=8)
+        ax.tick_params(labelsize=7)
+        if i == 0:
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    return _png(fig)
+
+
+def mac_figure(mac, exp_labels, num_labels) -> dict:
+    text = [[f"{v:.2f}" for v in row] for row in mac]
+    return {"kind": "plot", "data": [{"type": "heatmap", "z": mac, "x": num_labels, "y": exp_labels, "zmin": 0,
+                                      "zmax": 1, "colorscale": "Viridis", "text": text, "texttemplate": "%{text}",
+                                      "colorbar": {"title": {"text": "MAC"}}}],
+            "layout": {"height": 160 + 40 * len(exp_labels), "margin": {"l": 90, "r": 10, "t": 20, "b": 140},
+                       "xaxis": {"title": {"text": "model mode"}, "tickangle": -35},
+                       "yaxis": {"title": {"text": "identified mode"}, "autorange": "reversed"}}}  # fmt: skip
+
+
+def png_mac(mac, exp_labels, num_labels) -> bytes:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2.5 + 0.7 * mac.shape[1], 2.6 + 0.5 * mac.shape[0]))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(111)
+    im = ax.imshow(mac, vmin=0, vmax=1, cmap="viridis")
+    for (i, j), v in np.ndenumerate(mac):
+        ax.text(j, i, f"{v:.2f}", ha="center", va="center", color="w" if v < 0.6 else "k", fontsize=8)
+    ax.set_xticks(range(mac.shape[1]), num_labels, rotation=45, ha="right", fontsize=7)
+    ax.set_yticks(range(mac.shape[0]), exp_labels, fontsize=7)
+    fig.colorbar(im, ax=ax, label="MAC")
+    fig.tight_layout()
+    return _png(fig)
+
+
+def png_shape(xyz, edges, u, title) -> bytes:
+    """One identified shape on the test geometry (real part, equal axes)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from lumpdyn.vehicles.plot import equal_axes
+
+    amp = 0.08 * np.ptp(xyz, axis=0).max()
+    moved = xyz + amp * u.real
+    fig = Figure(figsize=(7, 4.5))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(projection="3d")
+    for pts, style in ((xyz, {"color": "0.6", "lw": 0.8}), (moved, {"color": "tab:blue", "lw": 1.6})):
+        for a, b in edges:
+            ax.plot(*pts[[a, b]].T, **style)
+    ax.scatter(*moved.T, color="k", s=12)
+    equal_axes(ax, np.vstack([xyz, moved]))
+    ax.view_init(elev=22, azim=-125)
+    ax.set_title(title, fontsize=9)
+    return _png(fig)
+
+
+def sections(test, vm, pngs=None) -> list:
+    """The test's sections against the model ``vm`` (PNG bytes added to ``pngs`` when given)."""
+    s = Section("Test: identified modes", "test")
+    srcs = ", ".join(test.sources)
+    rows = [(k + 1, f, 100 * z if np.isfinite(z) else None, test.extra["mpc"][k], test.extra["mpd_deg"][k],
+             test.extra["flags"][k]) for k, (f, z) in enumerate(zip(test.frequency_hz, test.damping_ratio))]  # fmt: skip
+    s.table(("mode", "f [Hz]", "damping ratio [%]", "MPC", "MPD [deg]", "flags"), rows, f"Identified modes ({srcs})")
+    for n in test.notes:
+        s.note(n)
+    out = [s]
+    res, frf = test.result, test.frf
+    if res is not None:
+        s.figure(stabilization_figure(res, frf), f"Stabilization diagram, orders up to {res.max_order}, over the "
+                 "sum FRF; dashed lines: the selected modes")  # fmt: skip
+        if res.lsfd is not None:
+            s.figure(frf_figure(res, frf), "Measured and synthesized FRFs (modal model of the identified modes)")
+        if pngs is not None:
+            from lumpdyn.ema.stabilization import plot_stabilization
+
+            pngs["ema_stabilization.png"] = _png(plot_stabilization(res.diagram, frf, selected_hz=res.frequency_hz))
+            if res.lsfd is not None:
+                pngs["ema_frf_synthesis.png"] = png_frf(res, frf)
+    else:
+        s.note("The stabilization diagram and the FRF synthesis need the FRF files: give them to --ema instead "
+               "of the identification JSON.")  # fmt: skip
+    ids, xyz, rows_, dirs, groups = sensor_layout(test)
+    u = point_shapes(test, rows_, dirs, len(ids))
+    peak = np.abs(u).reshape(-1, u.shape[2]).max(axis=0)
+    u = u / np.where(peak > 0, peak, 1.0)
+    edges = wireframe(xyz, groups)
+    modes = [(f"{k + 1}: {f:.3f} Hz", f"{f:.3f} Hz, damping {100 * z:.2f} %" if np.isfinite(z) else f"{f:.3f} Hz",
+              u[:, :, k]) for k, (f, z) in enumerate(zip(test.frequency_hz, test.damping_ratio))]  # fmt: skip
+    amp = 0.08 * float(np.ptp(xyz, axis=0).max() or 1.0)
+    masses = {"rows": list(range(len(ids))), "mass": np.ones(len(ids)), "text": [f"point {p}" for p in ids],
+              "name": "sensor points"}  # fmt: skip
+    s.figure(viewer(xyz, [{"name": "test geometry", "color": "tab:blue", "width": 1.4, "dash": False, "rows": edges}],
+                    modes, amp, masses=masses, height=460),
+             "Identified shapes on the test geometry (thesis Tables 5.2.2 and 5.3.3.1, test coordinates; complex "
+             "shapes animated with their phase)")  # fmt: skip
+    if pngs is not None:
+        for k, (title, _, uk) in enumerate(modes):
+            pngs[f"ema_shape_{k + 1:02d}.png"] = png_shape(xyz, edges, uk, f"identified mode {title}")
+    out.append(_correlation(test, vm, pngs))
+    return out
+
+
+def _correlation(test, vm, pngs) -> Section:
+    from lumpdyn.ema.correlate import correlate
+
+    s = Section("Test against the model", "correlation")
+    phi_num = model_at_sensors(vm, test)
+    c = correlate(test.frequency_hz, test.shapes, vm.frequencies_hz, phi_num)
+    exp_labels = [f"{k + 1}: {f:.3g} Hz" for k, f in enumerate(test.frequency_hz)]
+    num_labels = [f"{lab} {f:.3g} Hz" for lab, f in zip(vm.labels, vm.frequencies_hz)]
+    rows = [(p.experimental + 1, p.frequency_exp_hz,
+             100 * test.damping_ratio[p.experimental] if np.isfinite(test.damping_ratio[p.experimental]) else None,
+             vm.labels[p.numerical], p.frequency_num_hz, f"{p.frequency_error_pct:+.1f}", p.mac) for p in c.pairs]  # fmt: skip
+    s.table(("mode", "f exp [Hz]", "damping exp [%]", "model mode", "f num [Hz]", "num - exp [%]", "MAC"), rows,
+            "Experimental against numerical (as thesis Table 5.3.4.2, with the pairing by MAC)")  # fmt: skip
+    if c.unpaired_experimental:
+        s.note("Identified modes with no model mode of MAC >= 0.3: "
+               + ", ".join(exp_labels[i] for i in c.unpaired_experimental))  # fmt: skip
+    s.figure(mac_figure(c.mac, exp_labels, num_labels), "MAC of the identified shapes against the model's shapes "
+             "at the same sensors (model carried rigidly to each sensor)")  # fmt: skip
+    if pngs is not None:
+        pngs["ema_mac.png"] = png_mac(c.mac, exp_labels, num_labels)
+    return s
