@@ -11,7 +11,6 @@ import shutil
 from pathlib import Path
 
 import pytest
-from .conftest import lumpdyn
 
 from lumpdyn.report.browser import FIGURE_STATE, chromium, errors, open_report
 
@@ -80,9 +79,11 @@ def test_nominal_report_renders_and_plays(browser, nominal_report, tmp_path):
 
 def test_full_report_renders_every_figure(browser, tmp_path, study_dir, sweep_dir, ema_files):
     out = tmp_path / "full.html"
-    r = lumpdyn("report", "--ema", ema_files["uff"], "--order", "40", "--sweep", sweep_dir, "--study", study_dir,
-                "--out", out)  # fmt: skip
-    assert r.returncode == 0, r.stderr
+    from lumpdyn.cli.main import main
+
+    argv = ["report", "--ema", ema_files["uff"], "--order", "40", "--sweep", sweep_dir, "--study", study_dir,
+            "--out", out]  # fmt: skip
+    assert main([str(a) for a in argv]) == 0
     page, messages = open_report(browser, out, timeout_ms=60000)
     assert not errors(messages), errors(messages)
     state = _all_drawn(page)

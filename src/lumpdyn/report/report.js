@@ -71,7 +71,7 @@
     var r = f.ranges;
     var layout = {height: f.height || 520, margin: {l: 0, r: 0, t: 10, b: 0}, showlegend: true,
       legend: {x: 0, y: 1, bgcolor: "rgba(255,255,255,0.6)"}, uirevision: "keep",
-      scene: {aspectmode: "data", camera: f.camera || {eye: {x: -1.05, y: -1.25, z: 0.7}},
+      scene: {aspectmode: "data", camera: f.camera || {eye: {x: -1.15, y: -1.35, z: 0.75}},
         xaxis: {title: {text: "x [m]"}, range: r[0], autorange: false},
         yaxis: {title: {text: "y [m]"}, range: r[1], autorange: false},
         zaxis: {title: {text: "z [m]"}, range: r[2], autorange: false}}};
