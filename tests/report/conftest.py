@@ -38,28 +38,33 @@ def nominal_report(tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
-def study_dir(tmp_path_factory, nominal_vm):
-    """springs.csv over every front/rear catalogue pair, from the model."""
+def study_dir(tmp_path_factory):
+    """springs.csv of ``lumpdyn study springs`` (every front/rear catalogue pair, modes tracked by MAC)."""
+    from lumpdyn.studies.catalogue import spring_study
+
     d = tmp_path_factory.mktemp("study")
-    data = nominal_vm.built.data
-    labels = nominal_vm.labels
-    rows = []
-    for front in data.colours("front"):
-        for rear in data.colours("rear"):
-            vm = analyse(build(front=front, rear=rear))
-            rows.append([front, rear, vm.built.values["spring_front_n_per_m"], vm.built.values["spring_rear_n_per_m"],
-                         *vm.frequencies_hz])  # fmt: skip
-    with open(d / "springs.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["front", "rear", "spring_front_n_per_m", "spring_rear_n_per_m",
-                    *[f"{lab.replace(' ', '_')}_frequency_hz" for lab in labels]])  # fmt: skip
-        w.writerows(rows)
+    (d / "springs.csv").write_text(spring_study().csv())
+    return d
+
+
+@pytest.fixture(scope="session")
+def sobol_dir(tmp_path_factory):
+    """A Sobol sweep of ``lumpdyn sweep`` (8 samples of 2 parameters: 32 configurations)."""
+    from lumpdyn.studies.spec import parse_spec
+    from lumpdyn.studies.sweep import prepare, run_sweep
+
+    d = tmp_path_factory.mktemp("sobol") / "out"
+    spec = parse_spec({"base": {"arb": "none"}, "sweep": {"mode": "sobol", "samples": 8, "seed": 1, "parameter": [
+        {"name": "spring_front_n_per_m", "range": [1800.0, 2300.0]},
+        {"name": "tyre_n_per_m", "range": [7000.0, 19000.0]}]}})  # fmt: skip
+    run_sweep(prepare(spec), d)
     return d
 
 
 @pytest.fixture(scope="session")
 def sweep_dir(tmp_path_factory, nominal_vm):
-    """A random sweep of spring_front and tyre stiffness in two Parquet chunks, and a sobol.json."""
+    """A random sweep of spring_front and tyre stiffness in two Parquet chunks (the format of
+    ``lumpdyn sweep``, no manifest), and a sobol.json in SALib's own key names."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 

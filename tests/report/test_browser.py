@@ -77,11 +77,11 @@ def test_nominal_report_renders_and_plays(browser, nominal_report, tmp_path):
     assert not errors(messages), errors(messages)
 
 
-def test_full_report_renders_every_figure(browser, tmp_path, study_dir, sweep_dir, ema_files):
+def test_full_report_renders_every_figure(browser, tmp_path, study_dir, sobol_dir, ema_files):
     out = tmp_path / "full.html"
     from lumpdyn.cli.main import main
 
-    argv = ["report", "--ema", ema_files["uff"], "--order", "40", "--sweep", sweep_dir, "--study", study_dir,
+    argv = ["report", "--ema", ema_files["uff"], "--order", "40", "--sweep", sobol_dir, "--study", study_dir,
             "--out", out]  # fmt: skip
     assert main([str(a) for a in argv]) == 0
     page, messages = open_report(browser, out, timeout_ms=60000)

@@ -42,6 +42,8 @@ def test_mode_viewer_frame_holds_the_largest_drawn_shape(nominal_report):
     amp = v["amplitude"] * v["amplitude_max"]
     for m in v["modes"]:
         u = np.column_stack([m["re"][a] for a in "xyz"])
+        if m["im"] is not None:  # complex shapes of the damped model
+            u = u + 1j * np.column_stack([m["im"][a] for a in "xyz"])
         assert np.abs(u).max() == pytest.approx(1.0, abs=1e-4)  # normalised: the slider sets metres
         for k, (lo, hi) in enumerate(v["ranges"]):
             assert lo <= (xyz[:, k] - amp * np.abs(u[:, k])).min() and (xyz[:, k] + amp * np.abs(u[:, k])).max() <= hi
@@ -115,6 +117,19 @@ def test_sobol_layouts_agree(sweep_dir, tmp_path):
     for k in a:
         for key in ("S1", "S1_conf", "ST", "ST_conf"):
             np.testing.assert_array_equal(a[k][key], b[k][key])
+
+
+def test_sweep_of_lumpdyn_sweep_is_read_with_its_manifest(sobol_dir):
+    import json as _json
+
+    t = read_sweep(sobol_dir)
+    assert t.n_rows == 32 and list(t.parameters) == ["spring_front_n_per_m", "tyre_n_per_m"]
+    assert t.meta["mode"] == "sobol" and "lost_modes" not in t.parameters
+    idx = read_sobol(sobol_dir / "sobol.json")
+    raw = _json.loads((sobol_dir / "sobol.json").read_text())["modes"]["roll_frequency_hz"]
+    np.testing.assert_array_equal(idx["roll"]["ST"], [raw[p]["total_order"] for p in idx["roll"]["parameters"]])
+    np.testing.assert_array_equal(idx["roll"]["S1_conf"],
+                                  [raw[p]["first_order_conf"] for p in idx["roll"]["parameters"]])  # fmt: skip
 
 
 def test_test_modes_pair_with_the_model_they_came_from(ema_files, nominal_vm):

@@ -6,11 +6,13 @@ Parsing and printing only; the work is in :mod:`lumpdyn.report`.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 
 def register(subparsers) -> None:
     """Add the ``report`` sub-command."""
-    from lumpdyn.cli.vehicle import add_model_options
+    from lumpdyn.cli.common import positive_int
+    from lumpdyn.cli.vehicle import add_damping_option, add_model_options
 
     p = subparsers.add_parser(
         "report",
@@ -22,36 +24,53 @@ def register(subparsers) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_model_options(p)
-    p.add_argument("--modes", type=int, default=None, metavar="N",
+    add_damping_option(p)
+    p.add_argument("--modes", type=positive_int, default=None, metavar="N",
                    help="number of modes (default: sprung, hop and bar modes, 7 to 9)")  # fmt: skip
     p.add_argument("--ema", nargs="+", default=(), metavar="FILE",
                    help="a test: RESULT.json of `lumpdyn ema identify --json`, or FRF files (.uff, .csv, .npz) "
-                   "identified here")  # fmt: skip
-    p.add_argument("--order", type=int, default=150, help="with FRF files: highest model order (default 150)")
-    p.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"), help="with FRF files: band [Hz]")
-    p.add_argument("--sweep", default=None, metavar="DIR", help="a sweep folder (Parquet chunks, sobol.json)")
-    p.add_argument("--study", default=None, metavar="DIR", help="a study folder (springs.csv, dh.csv, tyres.csv)")
-    p.add_argument("--out", required=True, metavar="REPORT.html", help="the HTML file to write")
-    p.add_argument("--png", default=None, metavar="DIR", help="also write every figure as PNG (matplotlib) to DIR")
+                   "identified here (default: no test)")  # fmt: skip
+    p.add_argument("--order", type=positive_int, default=150,
+                   help="with FRF files: highest model order (default 150)")  # fmt: skip
+    p.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"),
+                   help="with FRF files: band [Hz] (default: all lines)")  # fmt: skip
+    p.add_argument("--sweep", default=None, metavar="DIR", help="a sweep folder: Parquet chunks, sobol.json")
+    p.add_argument("--study", default=None, metavar="DIR", help="a study folder: springs.csv, dh.csv, tyres.csv")
+    p.add_argument("--out", required=True, metavar="REPORT.html", help="the HTML file to write (its folder must exist)")
+    p.add_argument("--png", default=None, metavar="DIR", help="also write every figure as PNG to DIR (default: none)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from lumpdyn.cli.vehicle import config_from_args
+    from lumpdyn.cli.common import Outputs, input_file
+    from lumpdyn.cli.vehicle import config_from_args, damping_from_args
     from lumpdyn.errors import InputError
-    from lumpdyn.report.build import build_report, check_inputs, write_report
+    from lumpdyn.report.build import build_report, check_folders
     from lumpdyn.vehicles.losi5ive import build
 
-    check_inputs(args.out, args.ema, args.sweep, args.study, args.png)
+    outs = Outputs()
+    for path in args.ema:
+        input_file(path, "--ema")
+    check_folders(sweep=args.sweep, study=args.study)
+    out = outs.file(args.out, "--out", (".html", ".htm"))
+    if not out.parent.is_dir():
+        raise InputError(f"--out {args.out}: folder {out.parent} does not exist")
+    png = outs.directory(args.png, "--png") if args.png else None
     if args.order < 2:
         raise InputError(f"--order: {args.order} is too low (at least 2)")
+    damping = damping_from_args(args)
     built = build(config_from_args(args))
-    options = {"max_order": args.order, "band_hz": args.band}
-    report = build_report(built, args.modes, ema=args.ema, ema_options=options, sweep=args.sweep,
-                          study=args.study, png=args.png is not None)  # fmt: skip
-    paths = write_report(report, args.out, args.png)
-    size = len(report.html.encode("utf-8"))
-    print(f"wrote {args.out} ({size / 1e6:.2f} MB: {', '.join(report.sections)})")
-    if args.png:
-        print(f"wrote {len(paths) - 1} PNG figures to {args.png}")
+    if damping:
+        from lumpdyn.vehicles.damped import with_damping
+
+        built = with_damping(built, damping)
+    report = build_report(built, args.modes, ema=args.ema, ema_options={"max_order": args.order, "band_hz": args.band},
+                          sweep=args.sweep, study=args.study, png=png is not None)  # fmt: skip
+    for name, data in report.pngs.items():
+        outs.add(Path(png) / name, data, "--png")
+    outs.add(out, report.html, "--out")
+    outs.commit()
+    print(f"wrote {args.out} ({len(report.html.encode('utf-8')) / 1e6:.2f} MB: {', '.join(report.sections)})")
+    if png is not None:
+        print(f"wrote {len(report.pngs)} PNG figures to {args.png}")
     return 0

@@ -1,8 +1,9 @@
 """One report from a configuration and, where given, a test (EMA), a sweep and a study.
 
-:func:`check_inputs` refuses a bad input before any work starts; :func:`build_report` computes
-every section and figure in memory (HTML text and, if asked, PNG bytes); :func:`write_report`
-writes them, each file whole (atomically), so a failure leaves no partial HTML.
+:func:`check_folders` refuses a bad sweep or study folder before any work starts;
+:func:`build_report` computes every section and figure in memory (HTML text and, if asked, PNG
+bytes), which the caller writes whole (``lumpdyn report`` does it through
+:class:`lumpdyn.cli.common.Outputs`, atomically, so a failure leaves no partial HTML).
 """
 
 from __future__ import annotations
@@ -12,7 +13,6 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lumpdyn._files import write_atomic
 from lumpdyn._progress import progress
 from lumpdyn.errors import InputError
 from lumpdyn.report.html import assemble
@@ -27,50 +27,28 @@ class Report:
     sections: tuple = ()
 
 
-def _readable_file(path, option: str) -> None:
-    p = Path(path)
-    if not p.exists():
-        raise InputError(f"{option} {path}: no such file")
-    if not p.is_file():
-        raise InputError(f"{option} {path}: not a file")
-    if not os.access(p, os.R_OK):
-        raise InputError(f"{option} {path}: not readable")
-
-
-def _readable_dir(path, option: str) -> None:
+def _folder(path, option: str) -> None:
     p = Path(path)
     if not p.exists():
         raise InputError(f"{option} {path}: no such directory")
     if not p.is_dir():
         raise InputError(f"{option} {path}: not a directory")
     if not os.access(p, os.R_OK | os.X_OK):
-        raise InputError(f"{option} {path}: not readable")
+        raise InputError(f"{option} {path}: cannot be read (permission denied)")
 
 
-def check_inputs(out, ema=(), sweep=None, study=None, png=None) -> None:
-    """Refuse, in one line, what cannot work: a missing or unreadable input, an ``out`` whose
-    folder does not exist (or that is a directory), a ``png`` target that is a file.
+def check_folders(sweep=None, study=None) -> None:
+    """Refuse, in one line and before any work, a ``sweep`` or ``study`` folder that is missing,
+    not a folder or unreadable (what is inside is checked when it is read).
 
     Raises
     ------
     InputError
     """
-    for path in ema or ():
-        _readable_file(path, "--ema")
     if sweep is not None:
-        _readable_dir(sweep, "--sweep")
+        _folder(sweep, "--sweep")
     if study is not None:
-        _readable_dir(study, "--study")
-    o = Path(out)
-    parent = o.parent if str(o.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError(f"--out {out}: folder {parent} does not exist")
-    if o.is_dir():
-        raise InputError(f"--out {out}: is a directory, not a file name")
-    if not os.access(parent, os.W_OK):
-        raise InputError(f"--out {out}: folder {parent} is not writable")
-    if png is not None and Path(png).exists() and not Path(png).is_dir():
-        raise InputError(f"--png {png}: exists and is not a directory")
+        _folder(study, "--study")
 
 
 def _png_bytes(fig) -> bytes:
@@ -106,13 +84,11 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, sweep=None, s
     Report
     """
     from lumpdyn.report import model_sections as ms
-    from lumpdyn.vehicles.analysis import analyse
 
     steps = 3 + bool(ema) * 2 + (sweep is not None) + (study is not None) + bool(png)
     pngs = {}
     with progress(steps, "report", quiet=quiet, unit="step") as bar:
-        vm = analyse(built, n_modes)
-        damped = ms.damped_modes(vm)
+        vm, damped = ms.analyse_model(built, n_modes)
         bar.update()
         sections = [ms.summary_section(built), ms.modal_section(vm, damped)]
         bar.update()
@@ -148,27 +124,4 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, sweep=None, s
     return Report(text, pngs, tuple(s.title for s in sections))
 
 
-def write_report(report: Report, out, png_dir=None) -> list:
-    """Write the HTML (atomically) and the PNGs into ``png_dir`` (created if needed).
-
-    Returns
-    -------
-    list of str
-        The paths written.
-    """
-    written = []
-    if png_dir is not None and report.pngs:
-        d = Path(png_dir)
-        try:
-            d.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise InputError(f"--png {png_dir}: cannot create ({exc.strerror or exc})") from None
-        for name, data in report.pngs.items():
-            write_atomic(d / name, lambda f, data=data: f.write(data))
-            written.append(str(d / name))
-    write_atomic(out, lambda f: f.write(report.html.encode("utf-8")))
-    written.append(str(out))
-    return written
-
-
-__all__ = ["Report", "build_report", "check_inputs", "write_report"]
+__all__ = ["Report", "build_report", "check_folders"]

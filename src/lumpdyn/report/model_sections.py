@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from lumpdyn.fe import solve_complex
 from lumpdyn.report.html import Section, esc
 from lumpdyn.report.modeview import viewer
+from lumpdyn.vehicles.analysis import analyse
 from lumpdyn.vehicles.geometry import BARYCENTRE, BODY
 from lumpdyn.vehicles.plot import AMPLITUDE_SHARE, drawn_shape, edge_groups
 
@@ -17,33 +17,43 @@ _STIFFNESS_SOURCE = {
     "measured": "fit of the shipped tension-test readings (lumpdyn.springs.tension), computed",
 }
 
+#: where the mass and barycentre parameters come from (the data file labels each value so)
+_MASS_TABLES = (("chassis_", "Table 3.1.1"), ("wheel_mass_", "Table 3.1.1"), ("body_", "Table 3.3.1"),
+                ("barycentre_", "Table 3.1.3 (z derived, data file [geometry])"))  # fmt: skip
+
 #: thesis count tables (reference.counts) that apply to a configuration key
 _COUNT_KEYS = {"chassis-none": "chassis", "body-none": "body", "chassis-both": "chassis_both"}
 
 
-def damped_modes(vm):
-    """Complex modes of ``vm``'s model when it has any damping, else None.
+def analyse_model(built, n_modes=None):
+    """The real modes and, when the model has damping, the complex modes paired with them.
 
-    Returns ``(frequencies_hz, damping_ratios, shapes (n, 6, k))`` for the first ``k`` complex
-    modes (``k`` = the real modes' count), each paired with the real mode of largest MAC on the
-    node translations.
+    Returns
+    -------
+    (VehicleModes, dict or None)
+        The dict holds, per real mode, ``frequency_hz`` and ``damped_frequency_hz`` [Hz],
+        ``damping_ratio`` [-] of its complex partner (NaN when it has none: overdamped or
+        unpaired, see :func:`lumpdyn.vehicles.damped.analyse_damped`) and ``shapes`` (n, 6, k):
+        the complex shapes, the real shape where there is no partner.
     """
-    model = vm.built.model
-    if not (model.dmp.shape[0] and np.any(model.dmp[:, 4] > 0)):
-        return None
-    cm = solve_complex(model)
-    k = vm.modes.n_modes
-    if cm.n_modes < k:
-        return None
-    a = vm.modes.shapes[:, :3, :].reshape(-1, k)
-    b = cm.shapes[:, :3, :].reshape(-1, cm.n_modes)
-    num = np.abs(a.T @ b) ** 2
-    mac = num / np.outer(np.sum(a * a, axis=0), np.sum(np.abs(b) ** 2, axis=0))
-    from scipy.optimize import linear_sum_assignment
+    from lumpdyn.vehicles.damped import DAMPING_PARAMETERS, analyse_damped
 
-    rows, cols = linear_sum_assignment(-mac)
-    j = cols[np.argsort(rows)]
-    return cm.frequencies_hz[j], cm.damping_ratios[j], cm.shapes[:, :, j]
+    if not any(built.values.get(name, 0.0) > 0 for name in DAMPING_PARAMETERS):
+        return analyse(built, n_modes), None
+    dm = analyse_damped(built, n_modes)
+    vm = dm.real
+    k = vm.modes.n_modes
+    out = {key: np.full(k, np.nan) for key in ("frequency_hz", "damped_frequency_hz", "damping_ratio")}
+    shapes = vm.modes.shapes.astype(complex)
+    for j, r in enumerate(dm.real_index):
+        if r >= 0:
+            out["frequency_hz"][r] = dm.modes.frequencies_hz[j]
+            out["damped_frequency_hz"][r] = dm.modes.damped_frequencies_hz[j]
+            out["damping_ratio"][r] = dm.modes.damping_ratios[j]
+            shapes[:, :, r] = dm.modes.shapes[:, :, j]
+    out["shapes"] = shapes
+    out["missing"] = dm.missing
+    return vm, out
 
 
 def _mass_names(built) -> dict:
@@ -74,10 +84,17 @@ def _parameter_rows(built) -> list:
         elif name == "tyre_n_per_m":
             src = f"tyre {cfg.tyre}: Table 3.1.6"
         elif name.endswith("_n_s_per_m"):
-            src = ("data file [damping]; the thesis has no damping data (section 3.1): assumed 0, undamped"
-                   if value == 0 else "data file [damping] (assumed; the thesis has none)")  # fmt: skip
+            part = {"strut_front": "front shock oil and piston, laminar flow ([damping.shock_front])",
+                    "strut_rear": "rear shock oil and piston, laminar flow ([damping.shock_rear])",
+                    "tyre": "tyre loss factor at the wheel-hop frequency ([damping.tyre])"}[name[: -len("_n_s_per_m")]]
+            src = f"ASSUMED (the thesis has no damping data, section 3.1): derived from the {part}"
+            if value != data.damping.get(name[: -len("_n_s_per_m")], 0.0):
+                src = "given by the user (--damping), in place of the data file's assumed value"
+            elif value == 0:
+                src = "zero: undamped (the thesis has no damping data, section 3.1)"
         else:
-            src = info.description if info is not None else "data file"
+            table = next((t for prefix, t in _MASS_TABLES if name.startswith(prefix)), "data file")
+            src = f"{info.description if info is not None else name}: {table}"
         rows.append((name, float(value), info.unit if info is not None else _unit(name), src))
     rows.append(("gravity", data.gravity, "m/s^2", "standard value; the thesis does not state it"))
     return rows
@@ -107,6 +124,9 @@ def _assumptions(built) -> list:
                    f"row sets {'exchanged' if data.arb.rows_exchanged else 'as labelled'} (docs/vehicle.md).")  # fmt: skip
     if not any(v > 0 for k, v in built.values.items() if k.endswith("_n_s_per_m")):
         out.append("No damping: the modes are real (undamped) modes.")
+    else:
+        out.append("Damping of struts and tyres is ASSUMED (the thesis has none): derived in the data file from "
+                   "the shock oil, the piston holes and a tyre loss factor (docs/vehicle.md).")  # fmt: skip
     return out
 
 
@@ -129,7 +149,7 @@ def summary_section(built) -> Section:
            + _table_html(("mass", "node", "m [kg]", "Jxx [kg m^2]", "Jyy [kg m^2]", "Jzz [kg m^2]"), mrows,
                          "Masses and inertias (Mss)") + "</div>")  # fmt: skip
     s.table(("parameter", "value", "unit", "where it came from"), _parameter_rows(built),
-            "Stiffness and damping values used")
+            "Stiffness, damping and mass values used")
     s.html("<h3>What was assumed</h3><ul>" + "".join(f"<li>{esc(a)}</li>" for a in _assumptions(built)) + "</ul>")
     return s
 
@@ -162,14 +182,14 @@ def modal_section(vm, damped=None) -> Section:
     ref = vm.reference()
     head = ["mode", "f [Hz]", "label"]
     if damped is not None:
-        head += ["f damped model [Hz]", "damping ratio [%]"]
+        head += ["f complex [Hz]", "f damped [Hz]", "damping ratio [%]"]
     if ref:
         head += [f"{ref['table']} [Hz]", "diff [%]", "thesis description"]
     rows = []
     for k, (f, lab) in enumerate(zip(vm.frequencies_hz, vm.labels)):
         row = [k + 1, float(f), lab]
         if damped is not None:
-            row += [float(damped[0][k]), 100 * float(damped[1][k])]
+            row += [damped["frequency_hz"][k], damped["damped_frequency_hz"][k], 100 * damped["damping_ratio"][k]]
         if ref and k < len(ref["frequency_hz"]):
             f0 = ref["frequency_hz"][k]
             row += [f0, f"{100 * (f - f0) / f0:+.2f}", ref["description"][k]]
@@ -180,6 +200,11 @@ def modal_section(vm, damped=None) -> Section:
                "dh = 0, the nominal tyre and nominal parameters).")  # fmt: skip
     if damped is None:
         s.note("Real modes: the model has no damping (the thesis gives none), so no damping ratio is shown.")
+    else:
+        s.note("f [Hz] and the labels are the real (undamped) modes, as the thesis's tables; the complex modes of "
+               "the damped model (ASSUMED damping, see the values above; |lambda|/2pi, Im(lambda)/2pi and the "
+               "damping ratio) are paired with them by mass-weighted MAC. The shapes drawn are the complex ones."
+               + (f" No complex partner (overdamped?): {', '.join(damped['missing'])}." if damped["missing"] else ""))  # fmt: skip
     s.figure(mode_viewer(vm, damped), "Mode shapes: pick a mode, press play; the grey wireframe is the undeformed "
              "model, points are the masses (size grows with mass). Equal axis scales; drag to turn, scroll to zoom.")  # fmt: skip
     return s
@@ -193,13 +218,13 @@ def mode_viewer(vm, damped=None) -> dict:
               "text": [f"{names.get(int(r[0]), int(r[0]))}: {r[1]:.4g} kg" for r in model.mss]}  # fmt: skip
     modes = []
     for k in range(vm.modes.n_modes):
-        u = drawn_shape(vm, k, None if damped is None else damped[2])
+        u = drawn_shape(vm, k, None if damped is None else damped["shapes"])
         info = f"{vm.frequencies_hz[k]:.3f} Hz, {vm.labels[k]}"
-        if damped is not None:
-            info += f", damping {100 * damped[1][k]:.2f} %"
+        if damped is not None and np.isfinite(damped["damping_ratio"][k]):
+            info += f", damping ratio {100 * damped['damping_ratio'][k]:.2f} %"
         modes.append((f"{k + 1}: {vm.labels[k]} ({vm.frequencies_hz[k]:.3f} Hz)", info, u))
     return viewer(model.geo[:, 1:4], edge_groups(model), modes, AMPLITUDE_SHARE * vm.built.data.length,
                   masses=masses)  # fmt: skip
 
 
-__all__ = ["damped_modes", "modal_section", "mode_viewer", "summary_section"]
+__all__ = ["analyse_model", "modal_section", "mode_viewer", "summary_section"]

@@ -7,7 +7,9 @@ Formats (written by ``lumpdyn study`` and ``lumpdyn sweep``):
   ``LABEL_frequency_hz`` per tracked mode;
 * a sweep folder holds Parquet chunks (any ``*.parquet`` below it): ``config_id``, one column per
   parameter, ``LABEL_frequency_hz`` (and ``LABEL_damping_ratio`` when damped) per tracked mode;
-  and, for a Sobol sweep, ``sobol.json`` (see :func:`read_sobol`).
+  an optional ``manifest.json`` (its ``parameters`` list says which columns are parameters; a
+  ``lost_modes`` column counts the tracked modes lost per configuration); and, for a Sobol
+  sweep, ``sobol.json`` (see :func:`read_sobol`).
 """
 
 from __future__ import annotations
@@ -40,6 +42,9 @@ class ResultTable:
     frequencies : dict mode label -> (n,) frequency [Hz]
     damping : dict mode label -> (n,) damping ratio [-]
     source : str
+    meta : dict
+        What the sweep's ``manifest.json`` says (``mode``, ``config``), and the number of
+        configurations where a tracked mode was lost (``configurations_with_lost_modes``).
     """
 
     name: str
@@ -48,16 +53,22 @@ class ResultTable:
     frequencies: dict
     damping: dict
     source: str
+    meta: dict = None
 
     @property
     def n_rows(self) -> int:
         return next(iter(self.frequencies.values())).size
 
 
-def _split(name: str, columns: dict, source: str) -> ResultTable:
+#: columns that are neither parameters nor results (bookkeeping of ``lumpdyn sweep``)
+_SKIP = ("config_id", "lost_modes")
+
+
+def _split(name: str, columns: dict, source: str, parameters=None, meta=None) -> ResultTable:
     params, cats, freq, damp = {}, {}, {}, {}
     for col, values in columns.items():
-        if col == "config_id":
+        if col in _SKIP or col.endswith(("_mac", "_lost")) or (parameters is not None and col not in parameters
+                                                                and not col.endswith((FREQ, DAMP))):  # fmt: skip
             continue
         if col.endswith(FREQ):
             freq[col[: -len(FREQ)].replace("_", " ")] = np.asarray(values, float)
@@ -73,7 +84,10 @@ def _split(name: str, columns: dict, source: str) -> ResultTable:
         raise DataFileError(f"{source}: no LABEL_frequency_hz column")
     if not params and not cats:
         raise DataFileError(f"{source}: no parameter column beside the frequencies")
-    return ResultTable(name, params, cats, freq, damp, source)
+    meta = dict(meta or {})
+    if "lost_modes" in columns:
+        meta["configurations_with_lost_modes"] = int(np.count_nonzero(np.asarray(columns["lost_modes"])))
+    return ResultTable(name, params, cats, freq, damp, source, meta)
 
 
 def _read_csv(path: Path) -> dict:
@@ -144,7 +158,15 @@ def read_sweep(directory) -> ResultTable:
         ids = np.asarray(cols["config_id"])
         _, first = np.unique(ids, return_index=True)
         cols = {n: np.asarray(v)[first] for n, v in cols.items()}
-    return _split("sweep", cols, str(d))
+    manifest = {}
+    if (d / "manifest.json").is_file():
+        try:
+            manifest = json.loads((d / "manifest.json").read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise DataFileError(f"--sweep {d / 'manifest.json'}: not readable JSON ({exc})") from None
+    names = manifest.get("parameters") if isinstance(manifest, dict) else None
+    meta = {k: manifest[k] for k in ("mode", "config", "n_configs") if isinstance(manifest, dict) and k in manifest}
+    return _split("sweep", cols, str(d), names if isinstance(names, list) else None, meta)
 
 
 _FIRST = ("s1", "first", "first_order")

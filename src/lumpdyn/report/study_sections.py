@@ -215,8 +215,15 @@ def sweep_section(directory, pngs=None) -> Section:
     """Frequency curves of a sweep and, when ``sobol.json`` is there, its Sobol indices."""
     s = Section("Sweep", "sweep")
     table = read_sweep(directory)
-    s.note(f"{table.source}: {table.n_rows} configurations, parameters {', '.join(table.parameters)}, "
-           f"{len(table.frequencies)} tracked modes" + (", damped" if table.damping else "") + ".")  # fmt: skip
+    meta = table.meta or {}
+    s.note(f"{table.source}: {table.n_rows} configurations" + (f" ({meta['mode']} sweep)" if "mode" in meta else "")
+           + f", parameters {', '.join(table.parameters)}, {len(table.frequencies)} tracked modes"
+           + (", damped" if table.damping else "") + ".")  # fmt: skip
+    if isinstance(meta.get("config"), dict):
+        s.note("Base configuration: " + ", ".join(f"{k} {v}" for k, v in meta["config"].items()) + ".")
+    if meta.get("configurations_with_lost_modes"):
+        s.note(f"{meta['configurations_with_lost_modes']} configurations have a tracked mode lost (MAC below the "
+               "tracking threshold); their frequencies are the best candidates.")  # fmt: skip
     _curve_figures(s, table, pngs, "sweep")
     sobol = Path(directory) / "sobol.json"
     if sobol.is_file():
