@@ -72,7 +72,8 @@ def frf_figure(result, frf) -> dict:
         x0, y1 = c / cols + 0.04, 1 - r / nrow
         layout[f"xaxis{ax}"] = {"domain": [x0, (c + 1) / cols - 0.02], "anchor": f"y{ax}",
                                 "title": {"text": "frequency [Hz]"} if r == nrow - 1 else {}}  # fmt: skip
-        layout[f"yaxis{ax}"] = {"domain": [y1 - 1 / nrow + 0.07, y1 - 0.02], "type": "log", "anchor": f"x{ax}"}
+        layout[f"yaxis{ax}"] = {"domain": [y1 - 1 / nrow + 0.07, y1 - 0.02], "type": "log", "anchor": f"x{ax}",
+                                "title": {"text": f"|H| ({frf.kind})"} if c == 0 else {}}  # fmt: skip
         layout["annotations"].append({"text": f"{frf.outputs[i]} / {frf.references[0]}", "showarrow": False,
                                       "xref": f"x{ax} domain", "yref": f"y{ax} domain", "x": 0.98, "y": 0.95,
                                       "xanchor": "right", "font": {"size": 11}})  # fmt: skip
