@@ -150,12 +150,12 @@ def assemble(title: str, sections: list, subtitle: str = "") -> str:
     return (
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
         f"<meta name='viewport' content='width=device-width, initial-scale=1'><title>{esc(title)}</title>"
-        f"<style>{_asset('report.css')}</style>"
-        f"<script>{plotly_js()}</script></head><body>"
+        f"<style>{_asset('report.css')}</style></head><body>"
         f"<header><h1>{esc(title)}</h1><p class='sub'>{esc(subtitle)}</p>"
         f"<nav><ul>{''.join(toc)}</ul></nav></header><main>{''.join(parts)}</main>"
         f"<script type='application/json' id='lumpdyn-figures'>{_script_json(figures)}</script>"
-        f"<script>{_asset('report.js')}</script></body></html>"
+        # plotly.js last: the tables show while the browser compiles it
+        f"<script>{plotly_js()}</script><script>{_asset('report.js')}</script></body></html>"
     )
 
 
