@@ -79,7 +79,7 @@ def test_study_curves_follow_each_spring_with_the_other_held(study_dir):
     assert spec["grid"]
     series = [s for p in spec["panels"] for s in p["series"]]
     assert len(series) == 3 * len(table.frequencies)  # one line per mode and rear spring
-    assert {s["name"].split("(")[1][:-1] for s in series} == {"rear blue", "rear red", "rear orange"}
+    assert {s["group"] for s in series} == {"rear blue", "rear red", "rear orange"}
     for s in series:  # physics: no frequency falls as the front spring stiffens
         assert np.all(np.diff(s["x"]) > 0)
         assert np.all(np.diff(s["y"]) >= -1e-9 * s["y"][:-1])

@@ -49,7 +49,9 @@ def curves(table, pname) -> dict:
     Returns
     -------
     dict
-        ``{"x_title", "panels": [{"title", "series": [{"x", "y", "name", "color", "dash", "points", "text"}]}]}``.
+        ``{"x_title", "grid", "panels": [{"title", "series": [{"x", "y", "name", "mode", "group", "color",
+        "dash", "points", "text"}]}]}``: ``mode`` the mode label, ``group`` what the other parameters
+        are held at (grids), ``points`` True for sample points.
     """
     x = table.parameters[pname]
     groups = _groups(table, pname)
@@ -67,20 +69,21 @@ def curves(table, pname) -> dict:
                 if table.categories:
                     text = [", ".join(f"{c} {v[r]}" for c, v in table.categories.items()) for r in rows]
                 panel.append({"x": x[rows], "y": f[rows], "name": f"{lab}" + (f" ({glabel})" if glabel else ""),
-                              "color": color, "dash": DASHES[j % len(DASHES)], "points": False, "text": text})  # fmt: skip
+                              "mode": lab, "group": glabel, "color": color, "dash": DASHES[j % len(DASHES)],
+                              "points": False, "text": text})  # fmt: skip
             continue
         ok = np.isfinite(f) & np.isfinite(x)
         rows = np.flatnonzero(ok)
         shown = rows if rows.size <= MAX_POINTS else np.sort(rng.choice(rows, MAX_POINTS, replace=False))
         panel.append({"x": x[shown], "y": f[shown], "name": f"{lab} ({shown.size} of {rows.size} points)",
-                      "color": color, "dash": "solid", "points": True, "text": None})  # fmt: skip
+                      "mode": lab, "group": "", "color": color, "dash": "solid", "points": True, "text": None})  # fmt: skip
         edges = np.unique(np.quantile(x[rows], np.linspace(0, 1, 13))) if rows.size else np.zeros(0)
         if edges.size > 2:
             b = np.clip(np.searchsorted(edges, x[rows], side="right") - 1, 0, edges.size - 2)
             med = np.array([np.median(f[rows][b == k]) if np.any(b == k) else np.nan for k in range(edges.size - 1)])
             mid = 0.5 * (edges[1:] + edges[:-1])
-            panel.append({"x": mid, "y": med, "name": f"{lab}, median in bins", "color": color, "dash": "solid",
-                          "points": False, "text": None})  # fmt: skip
+            panel.append({"x": mid, "y": med, "name": f"{lab}, median in bins", "mode": lab, "group": "median",
+                          "color": color, "dash": "solid", "points": False, "text": None})  # fmt: skip
     return {"x_title": pname, "panels": [p for p in panels if p["series"]], "grid": grid}
 
 
@@ -89,6 +92,7 @@ def plotly_curves(spec: dict, title: str) -> dict:
     n = len(spec["panels"])
     data, layout = [], {"height": 430, "margin": {"l": 60, "r": 10, "t": 40, "b": 50}, "title": {"text": title},
                         "legend": {"font": {"size": 10}}, "hovermode": "closest", "annotations": []}  # fmt: skip
+    shown = set()
     gap = 0.08
     width = (1 - gap * (n - 1)) / n
     for i, panel in enumerate(spec["panels"]):
@@ -99,8 +103,11 @@ def plotly_curves(spec: dict, title: str) -> dict:
         layout["annotations"].append({"text": panel["title"], "x": lo + width / 2, "y": 1.0, "xref": "paper",
                                       "yref": "paper", "showarrow": False, "yanchor": "bottom"})  # fmt: skip
         for s in panel["series"]:
-            tr = {"type": "scatter", "x": s["x"], "y": s["y"], "name": s["name"], "xaxis": f"x{sx}",
-                  "yaxis": f"y{sx}"}  # fmt: skip
+            tr = {"type": "scatter", "x": s["x"], "y": s["y"], "name": s["mode"], "xaxis": f"x{sx}", "yaxis": f"y{sx}",
+                  "legendgroup": s["mode"], "showlegend": s["mode"] not in shown}  # fmt: skip
+            shown.add(s["mode"])
+            if s["group"]:
+                tr["hovertemplate"] = f"{s['mode']}, {s['group']}<br>%{{x:.4g}}, %{{y:.4g}} Hz<extra></extra>"
             if s["points"]:
                 tr.update(mode="markers", marker={"color": s["color"], "size": 4, "opacity": 0.45})
             else:
@@ -109,6 +116,11 @@ def plotly_curves(spec: dict, title: str) -> dict:
             if s["text"]:
                 tr["text"] = s["text"]
             data.append(tr)
+    if spec["grid"]:  # one legend entry per held value: its dash style
+        groups = {(s["group"], s["dash"]) for p in spec["panels"] for s in p["series"] if s["group"]}
+        for group, dash in sorted(groups, key=lambda g: DASHES.index(g[1])):
+            data.append({"type": "scatter", "x": [None], "y": [None], "mode": "lines", "name": group,
+                         "line": {"color": "#333", "dash": dash, "width": 1.6}, "hoverinfo": "skip"})  # fmt: skip
     layout["title"]["y"] = 0.98
     return {"kind": "plot", "data": data, "layout": layout}
 
@@ -123,12 +135,19 @@ def png_curves(spec: dict, title: str) -> bytes:
     FigureCanvasAgg(fig)
     for i, panel in enumerate(spec["panels"]):
         ax = fig.add_subplot(1, n, i + 1)
+        seen = set()
         for s in panel["series"]:
+            label = s["name"] if not spec["grid"] else (s["mode"] if s["mode"] not in seen else None)
+            seen.add(s["mode"])
             if s["points"]:
-                ax.plot(s["x"], s["y"], ".", color=s["color"], ms=3, alpha=0.4, label=s["name"])
+                ax.plot(s["x"], s["y"], ".", color=s["color"], ms=3, alpha=0.4, label=label)
             else:
                 ax.plot(s["x"], s["y"], marker="o", ms=3, lw=1.3, color=s["color"], ls=_MPL_DASH[s["dash"]],
-                        label=s["name"])  # fmt: skip
+                        label=label)  # fmt: skip
+        if spec["grid"]:
+            for group, dash in sorted({(s["group"], s["dash"]) for s in panel["series"] if s["group"]},
+                                      key=lambda g: DASHES.index(g[1])):  # fmt: skip
+                ax.plot([], [], color="0.2", ls=_MPL_DASH[dash], label=group)
         ax.set_xlabel(spec["x_title"])
         ax.set_ylabel("frequency [Hz]")
         ax.set_title(panel["title"])
@@ -147,9 +166,11 @@ def _curve_figures(section, table, pngs, prefix: str) -> None:
             continue
         spec = curves(table, pname)
         title = f"{table.name}: tracked frequencies against {pname}"
+        n_shown = min(table.n_rows, MAX_POINTS)
         section.figure(plotly_curves(spec, title), f"{title} ({table.source}); "
-                       + ("one line per mode and held value of the other parameters" if spec["grid"]
-                          else "sample points and their median in bins of the parameter"))  # fmt: skip
+                       + ("one line per mode and held value of the other parameters (dash style)" if spec["grid"]
+                          else f"{n_shown} of {table.n_rows} sample points per mode and their median in 12 bins of "
+                          "the parameter (the other parameters vary too)"))  # fmt: skip
         if pngs is not None:
             pngs[f"{prefix}_{pname}.png"] = png_curves(spec, title)
 
