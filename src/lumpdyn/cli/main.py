@@ -16,7 +16,7 @@ import warnings
 from lumpdyn.errors import LumpdynError
 
 # Modules of lumpdyn.cli that register sub-commands, in help order.
-COMMANDS = ("solve", "springs", "vehicle", "ema")
+COMMANDS = ("solve", "springs", "vehicle", "ema", "plan", "update")
 
 
 class _Parser(argparse.ArgumentParser):

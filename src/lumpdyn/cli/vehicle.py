@@ -36,6 +36,12 @@ def register(subparsers) -> None:
     p.add_argument("--modes", type=int, default=None, metavar="N",
                    help="number of modes (default: sprung, hop and bar modes, 7 to 9)")  # fmt: skip
     p.add_argument("--plot", default=None, metavar="DIR", help="write a PNG of every mode shape to DIR")
+    from lumpdyn.cli.update import add_parameter_options
+
+    add_parameter_options(p)
+    p.add_argument("--sensors", default=None, metavar="test1|test3|CSV",
+                   help="add each mode's shape at these sensor points (Tables 5.2.2, 5.3.3.1, or a points CSV), "
+                   "in the form `ema identify --json` writes")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_modal)
 
@@ -174,15 +180,20 @@ def _write_plots(vm, directory: str) -> list[str]:
 
 
 def run_modal(args) -> int:
+    from lumpdyn.cli.update import built_from_args
     from lumpdyn.vehicles.analysis import analyse
-    from lumpdyn.vehicles.losi5ive import build
 
-    built = build(config_from_args(args))
+    built = built_from_args(args)
     vm = analyse(built, args.modes)
     plots = _write_plots(vm, args.plot) if args.plot else []
     cfg = built.config
+    rows = vm.rows()
+    if args.sensors:
+        from lumpdyn.updating.modes import layout, model_modes
+
+        rows = model_modes(vm, layout(built, args.sensors))["modes"]
     if args.json:
-        print_json({"config": cfg.to_dict(), "counts": built.model.summary(), "modes": vm.rows()})
+        print_json({"config": cfg.to_dict(), "counts": built.model.summary(), "modes": rows})
         return 0
     bars = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
             "both": "both anti-roll bars"}[cfg.arb]  # fmt: skip
