@@ -46,7 +46,8 @@ def test_round_trip_recovers_the_parameters(cli, measured, tmp_path):
         assert abs(p["updated"] - value) < 0.01 * value  # within 1 %
         assert abs(p["updated"] - value) < 3 * p["std"]  # and within 3 reported std
     for name in HIDDEN:
-        assert par[name] == {"initial": 0.0, "updated": None, "std": None, "determined": False}
+        assert {k: par[name][k] for k in ("initial", "updated", "std", "determined")} == {
+            "initial": 0.0, "updated": None, "std": None, "determined": False}
     before = [abs(p["frequency_error_pct"]) for p in obj["pairs_before"]]
     after = [abs(p["frequency_error_pct"]) for p in obj["pairs_after"]]
     assert len(after) == 7 and max(after) < 0.5 < max(before)

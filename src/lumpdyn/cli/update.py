@@ -207,10 +207,12 @@ def run(args) -> int:
     if args.out:
         d = Path(args.out)
         d.mkdir(parents=True, exist_ok=True)
-        kept = {**values, **rig, **res.values}
-        atomic_write_text(d / "updated.toml", config_text(base, kept, rig_point,
-                          f"lumpdyn update {args.measured}: updated {', '.join(res.values) or 'nothing'}\n"
-                          f"read back with: lumpdyn modal --config {d / 'updated.toml'}"))  # fmt: skip
+        fitted = {p.name: p.fitted for p in res.parameters if p.fitted != p.initial}
+        loose = [p.name for p in res.parameters if not p.determined and p.name in fitted]
+        note = f"\nfitted but undetermined by the data (kept so the model is the one fitted): {', '.join(loose)}"
+        atomic_write_text(d / "updated.toml", config_text(base, {**values, **rig, **fitted}, rig_point,
+                          f"lumpdyn update {args.measured}: updated {', '.join(res.values) or 'nothing'}"
+                          f"{note if loose else ''}\nread back with: lumpdyn modal --config {d / 'updated.toml'}"))  # fmt: skip
         atomic_write_text(d / "update.json", dumps(out) + "\n")
     if args.json:
         print_json(out)
@@ -251,11 +253,12 @@ def _print(res, args) -> None:
     print(f"{'parameter':<26} {'initial':>12} {'updated':>12} {'std':>10} {'change':>8}")
     for p in res.parameters:
         if p.determined:
-            print(f"{p.name:<26} {p.initial:12.5g} {p.updated:12.5g} {p.std:10.3g} "
-                  f"{100 * (p.updated - p.initial) / p.initial if p.initial else float('nan'):+7.1f}%")  # fmt: skip
+            change = f"{100 * (p.updated - p.initial) / p.initial:+7.1f}%" if p.initial else "       -"
+            print(f"{p.name:<26} {p.initial:12.5g} {p.updated:12.5g} {p.std:10.3g} {change}")
         else:
-            print(f"{p.name:<26} {p.initial:12.5g} {'undetermined':>12} (the modes cannot see it: relative std "
-                  f"{p.relative_std:.3g})")  # fmt: skip
+            held = "held at its start" if p.fitted == p.initial else f"fitted to {p.fitted:.5g} but not pinned"
+            print(f"{p.name:<26} {p.initial:12.5g} {'undetermined':>12} (relative std {p.relative_std:.3g}; "
+                  f"{held})")  # fmt: skip
     for title, pairs in (("before", res.pairs_before), ("after", res.pairs_after)):
         print(f"correlation {title}:")
         print(f"  {'meas':>4} {'f_meas [Hz]':>11} {'model':>5} {'label':<24} {'f_model [Hz]':>12} {'error':>8} {'MAC':>6}")

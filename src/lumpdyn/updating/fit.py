@@ -6,8 +6,8 @@ Residuals, one per paired measured mode ``i`` (model mode ``j(i)``)::
     r_mac_i = w_mac (1 - MAC_i(p))               (optional, ``mac_weight > 0``)
     r_reg_k = sqrt(alpha) (x_k - x_k0)           (optional, ``regularisation = alpha > 0``)
 
-with ``x = p / s`` the parameters relative to their scale ``s`` (the start value, or 1 SI unit
-for a start value of 0).  ``scipy.optimize.least_squares`` (trust-region reflective, bounded)
+with ``x = p / s`` the parameters relative to their scale ``s`` (the start value, or for a start
+value of 0 the largest bound, so that the relative std below is relative to the range allowed).  ``scipy.optimize.least_squares`` (trust-region reflective, bounded)
 minimises them with the analytic frequency Jacobian of :mod:`lumpdyn.updating.sensitivity`
 (finite differences only for geometry/data parameters and for the MAC terms).  Modes are
 re-paired at every evaluation: by MAC with the measured shapes (optimal assignment, the
@@ -64,9 +64,11 @@ class ParameterResult:
     std: float | None
     determined: bool
     relative_std: float  #: at the solution (inf when the data cannot see it)
+    fitted: float  #: the value the model holds at the end (the start value when it was held)
 
     def to_dict(self) -> dict:
-        return {"initial": self.initial, "updated": self.updated, "std": self.std, "determined": self.determined}
+        return {"initial": self.initial, "updated": self.updated, "std": self.std, "determined": self.determined,
+                "fitted": self.fitted, "relative_std": self.relative_std if np.isfinite(self.relative_std) else None}
 
 
 @dataclass(frozen=True)
@@ -214,7 +216,9 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
     if len(names) > rows.size and regularisation <= 0:
         raise InputError(f"{len(names)} parameters but {rows.size} paired modes: give --regularisation "
                          "or fewer parameters")  # fmt: skip
-    scale = np.array([abs(start[n]) if start[n] != 0 else 1.0 for n in names])
+    # relative units: the start value, or for a start of 0 the largest bound (the range allowed)
+    scale = np.array([abs(start[n]) if start[n] != 0 else (max(abs(a), abs(b)) or 1.0)
+                      for n, a, b in zip(names, lo, hi)])  # fmt: skip
     x0 = np.array([start[n] for n in names]) / scale
 
     def freq_rows(x):
@@ -280,7 +284,8 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
         std[determined] = np.sqrt(np.diag(np.linalg.pinv(A))) * scale[determined]
     results = tuple(
         ParameterResult(n, float(start[n]), float(values[n]) if determined[k] else None,
-                        float(std[k]) if determined[k] else None, bool(determined[k]), float(rel[k]))
+                        float(std[k]) if determined[k] else None, bool(determined[k]), float(rel[k]),
+                        float(values[n]))
         for k, n in enumerate(names)
     )  # fmt: skip
     cost_after = 0.5 * float(np.sum(((sol.modes.frequencies_hz[c] - f_meas) / sigma) ** 2))

@@ -1,0 +1,60 @@
+"""Analytic eigenvalue sensitivities against finite differences of independent solves."""
+
+import numpy as np
+import pytest
+
+from lumpdyn.updating.sensitivity import Evaluator, _repair
+from lumpdyn.vehicles.analysis import default_mode_count
+from lumpdyn.vehicles.losi5ive import build, parametric
+
+STIFFNESS = ("spring_front_n_per_m", "spring_rear_n_per_m", "tyre_n_per_m")
+DAMPING = ("strut_front_n_s_per_m", "strut_rear_n_s_per_m", "tyre_n_s_per_m")
+TOL = 1e-5  # on the elasticities d ln f / d ln p
+
+
+def _elasticity(ev, names, values=None):
+    values = values or {}
+    sol = ev.solve(values)
+    J = ev.frequency_jacobian(sol, values, names)
+    p = np.array([values.get(n, ev.nominal(n)) for n in names])
+    return sol, J * p[None, :] / sol.modes.frequencies_hz[:, None]
+
+
+@pytest.mark.parametrize("arb", ["none", "both"])
+def test_stiffness_sensitivities_match_finite_differences(arb):
+    built = build(arb=arb)
+    n = default_mode_count(built)
+    ev = Evaluator(built, n)
+    sol, E = _elasticity(ev, STIFFNESS)
+    # finite differences on the parametric system (structure condensed once: smooth in p)
+    ps = parametric(built, STIFFNESS)
+    h = 1e-4
+    for j in range(len(STIFFNESS)):
+        P = np.tile(ps.nominal, (2, 1))
+        P[:, j] *= [1 - h, 1 + h]
+        f = ps.frequencies(P, n)
+        fd = (f[1] - f[0]) / (2 * h) / sol.modes.frequencies_hz
+        np.testing.assert_allclose(E[:, j], fd, atol=TOL, err_msg=STIFFNESS[j])
+    assert np.all(E > -1e-12)  # no frequency falls as a spring stiffens
+
+
+def test_rig_sensitivities_match_finite_differences():
+    built = build()
+    ev = Evaluator(built, 7, rig_point="10", rig_values={"rig_ground_n_per_m": 800.0, "rig_stiffness_n_per_m": 2e4})
+    names = ("rig_stiffness_n_per_m", "rig_mass_kg", "rig_ground_n_per_m")
+    sol, E = _elasticity(ev, names)
+    base = sol.modes.vector()
+    for j, name in enumerate(names):
+        p0 = ev.nominal(name)
+        f = [_repair(base, s.modes.vector(), s.modes.frequencies_hz)
+             for s in (ev.solve({name: p0 * (1 - 1e-3)}), ev.solve({name: p0 * (1 + 1e-3)}))]  # fmt: skip
+        fd = (f[1] - f[0]) / 2e-3 / sol.modes.frequencies_hz
+        np.testing.assert_allclose(E[:, j], fd, atol=TOL, err_msg=name)
+    assert np.all(E[:, 1] <= 1e-12) and np.all(E[:, 2] >= -1e-12)  # mass lowers, ground spring raises
+
+
+def test_damping_does_not_move_real_modes():
+    ev = Evaluator(build(), 7)
+    sol = ev.solve({})
+    J = ev.frequency_jacobian(sol, {}, DAMPING)
+    assert np.all(J == 0.0)
