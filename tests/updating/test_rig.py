@@ -56,3 +56,16 @@ def test_bad_rig_values(car, values, words):
         attach(car, "10", values)
     with pytest.raises(InputError, match="point 9 or 10"):
         attach(car, "5")
+
+
+def test_rig_parameters_are_listed_and_set_by_name(car):
+    from lumpdyn.vehicles.parameters import list_parameters, with_parameters
+
+    rigged = attach(car, "10")
+    info = {p.name: p for p in list_parameters(rigged)}
+    assert info["rig_mass_kg"].kind == "mass" and info["rig_ground_n_per_m"].unit == "N/m"
+    assert "rig_mass_kg" not in {p.name for p in list_parameters(car)}  # off by default
+    heavier = with_parameters(rigged, {"rig_mass_kg": 2.0})
+    assert solve_modal(heavier.model, 1).frequencies_hz[0] < solve_modal(rigged.model, 1).frequencies_hz[0]
+    with pytest.raises(InputError, match="rig_mass_kg"):
+        with_parameters(rigged, {"rig_mass_kg": 0.0})

@@ -58,3 +58,31 @@ def test_damping_does_not_move_real_modes():
     sol = ev.solve({})
     J = ev.frequency_jacobian(sol, {}, DAMPING)
     assert np.all(J == 0.0)
+
+
+@pytest.mark.parametrize("body", [False, True])
+def test_mass_and_inertia_sensitivities_match_finite_differences(body):
+    from lumpdyn.vehicles.parameters import list_parameters
+
+    built = build(body=body)
+    names = [p.name for p in list_parameters(built) if p.kind == "mass"]
+    assert {"chassis_mass_kg", "chassis_ixx_kg_m2", "chassis_iyy_kg_m2", "chassis_izz_kg_m2"} <= set(names)
+    assert body == ("body_mass_kg" in names)
+    ev = Evaluator(built, 7)
+    sol, E = _elasticity(ev, names)
+    base = sol.modes.vector()
+    for j, name in enumerate(names):
+        p0 = ev.nominal(name)
+        f = [_repair(base, s.modes.vector(), s.modes.frequencies_hz)
+             for s in (ev.solve({name: p0 * (1 - 1e-3)}), ev.solve({name: p0 * (1 + 1e-3)}))]  # fmt: skip
+        fd = (f[1] - f[0]) / 2e-3 / sol.modes.frequencies_hz
+        np.testing.assert_allclose(E[:, j], fd, atol=TOL, err_msg=name)
+    assert np.all(E <= 1e-12)  # no frequency rises as a mass grows
+
+
+def test_geometry_parameters_by_finite_differences():
+    ev = Evaluator(build(), 7)
+    sol = ev.solve({})
+    J = ev.frequency_jacobian(sol, {}, ["barycentre_x_m"])
+    assert not ev.is_cell_parameter(sol, "barycentre_x_m")
+    assert np.all(np.isfinite(J)) and np.abs(J[:3, 0]).max() > 0  # moving the barycentre moves the body modes

@@ -5,9 +5,10 @@ import json
 import numpy as np
 import pytest
 
-# perturbed by up to 20 %; the damping is invisible to real modes (and so is not perturbed)
-TRUE = {"spring_front_n_per_m": 1.18, "spring_rear_n_per_m": 0.83, "tyre_n_per_m": 1.12}
-HIDDEN = ("strut_front_n_s_per_m",)
+# perturbed by up to 20 %; the yaw inertia is perturbed too but vertical sensors cannot see it (the
+# chassis barycentre's rz is fixed), nor can real modes see a damper
+TRUE = {"spring_front_n_per_m": 1.18, "spring_rear_n_per_m": 0.83, "tyre_n_per_m": 1.12, "chassis_ixx_kg_m2": 1.15}
+HIDDEN = {"chassis_izz_kg_m2": 1.2, "strut_front_n_s_per_m": 1.0}
 NOISE = 1e-3
 
 
@@ -18,7 +19,7 @@ def measured(tmp_path_factory):
     from lumpdyn.vehicles.losi5ive import build
 
     nominal = build().values
-    true = {k: nominal[k] * v for k, v in TRUE.items()}
+    true = {k: nominal[k] * v for k, v in {**TRUE, **HIDDEN}.items()}
     path = tmp_path_factory.mktemp("update") / "measured.json"
     import contextlib
     import io
@@ -40,14 +41,14 @@ def test_round_trip_recovers_the_parameters(cli, measured, tmp_path):
     names = ",".join([*TRUE, *HIDDEN])
     obj = cli.json("update", path, "--parameters", names, "--out", tmp_path / "out")
     par = obj["parameters"]
-    for name, value in true.items():
-        p = par[name]
+    for name in TRUE:
+        p, value = par[name], true[name]
         assert p["determined"] and p["initial"] == pytest.approx(nominal[name])
         assert abs(p["updated"] - value) < 0.01 * value  # within 1 %
         assert abs(p["updated"] - value) < 3 * p["std"]  # and within 3 reported std
     for name in HIDDEN:
         assert {k: par[name][k] for k in ("initial", "updated", "std", "determined")} == {
-            "initial": 0.0, "updated": None, "std": None, "determined": False}
+            "initial": nominal[name], "updated": None, "std": None, "determined": False}
     before = [abs(p["frequency_error_pct"]) for p in obj["pairs_before"]]
     after = [abs(p["frequency_error_pct"]) for p in obj["pairs_after"]]
     assert len(after) == 7 and max(after) < 0.5 < max(before)

@@ -33,17 +33,9 @@ FD_STEP = 1e-4  #: relative central-difference step for geometry and data parame
 
 def with_values(built, values: dict):
     """``built`` with parameter values by name (:func:`lumpdyn.vehicles.parameters.with_parameters`)."""
-    if not values:
-        return built
-    try:
-        from lumpdyn.vehicles.parameters import with_parameters
-    except ImportError:  # TEMPORARY until main's parameters module is merged
-        from dataclasses import replace
+    from lumpdyn.vehicles.parameters import with_parameters
 
-        from lumpdyn.vehicles.losi5ive import with_parameters as old
-
-        return replace(built, model=old(built, **values), values={**dict(built.values), **values})
-    return with_parameters(built, values)
+    return with_parameters(built, values) if values else built
 
 
 @dataclass(frozen=True)
@@ -88,10 +80,8 @@ class Evaluator:
             raise InputError(f"parameter {name} needs the test rig: give --rig-point 9|10")
         if name in self.base.values:
             return float(self.base.values[name])
-        try:
-            from lumpdyn.vehicles.parameters import data_paths
-        except ImportError:  # TEMPORARY until main's parameters module is merged
-            raise InputError(f"unknown parameter {name!r}") from None
+        from lumpdyn.vehicles.parameters import data_paths
+
         paths = data_paths(self.base)
         if name in paths:
             return float(paths[name])
