@@ -20,6 +20,17 @@ def _elasticity(ev, names, values=None):
     return sol, J * p[None, :] / sol.modes.frequencies_hz[:, None]
 
 
+def _check_by_solves(ev, sol, E, names, h=1e-3):
+    """Central differences of whole solves (modes re-paired by MAC) against the elasticities ``E``."""
+    base = sol.modes.vector()
+    for j, name in enumerate(names):
+        p0 = ev.nominal(name)
+        f = [_repair(base, s.modes.vector(), s.modes.frequencies_hz)
+             for s in (ev.solve({name: p0 * (1 - h)}), ev.solve({name: p0 * (1 + h)}))]  # fmt: skip
+        fd = (f[1] - f[0]) / (2 * h) / sol.modes.frequencies_hz
+        np.testing.assert_allclose(E[:, j], fd, atol=TOL, err_msg=name)
+
+
 @pytest.mark.parametrize("arb", ["none", "both"])
 def test_stiffness_sensitivities_match_finite_differences(arb):
     built = build(arb=arb)
@@ -43,13 +54,7 @@ def test_rig_sensitivities_match_finite_differences():
     ev = Evaluator(built, 7, rig_point="10", rig_values={"rig_ground_n_per_m": 800.0, "rig_stiffness_n_per_m": 2e4})
     names = ("rig_stiffness_n_per_m", "rig_mass_kg", "rig_ground_n_per_m")
     sol, E = _elasticity(ev, names)
-    base = sol.modes.vector()
-    for j, name in enumerate(names):
-        p0 = ev.nominal(name)
-        f = [_repair(base, s.modes.vector(), s.modes.frequencies_hz)
-             for s in (ev.solve({name: p0 * (1 - 1e-3)}), ev.solve({name: p0 * (1 + 1e-3)}))]  # fmt: skip
-        fd = (f[1] - f[0]) / 2e-3 / sol.modes.frequencies_hz
-        np.testing.assert_allclose(E[:, j], fd, atol=TOL, err_msg=name)
+    _check_by_solves(ev, sol, E, names)
     assert np.all(E[:, 1] <= 1e-12) and np.all(E[:, 2] >= -1e-12)  # mass lowers, ground spring raises
 
 
@@ -70,13 +75,7 @@ def test_mass_and_inertia_sensitivities_match_finite_differences(body):
     assert body == ("body_mass_kg" in names)
     ev = Evaluator(built, 7)
     sol, E = _elasticity(ev, names)
-    base = sol.modes.vector()
-    for j, name in enumerate(names):
-        p0 = ev.nominal(name)
-        f = [_repair(base, s.modes.vector(), s.modes.frequencies_hz)
-             for s in (ev.solve({name: p0 * (1 - 1e-3)}), ev.solve({name: p0 * (1 + 1e-3)}))]  # fmt: skip
-        fd = (f[1] - f[0]) / 2e-3 / sol.modes.frequencies_hz
-        np.testing.assert_allclose(E[:, j], fd, atol=TOL, err_msg=name)
+    _check_by_solves(ev, sol, E, names)
     assert np.all(E <= 1e-12)  # no frequency rises as a mass grows
 
 

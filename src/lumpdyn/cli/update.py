@@ -200,9 +200,13 @@ def run(args) -> int:
     sensors = _sensors(base, measured, args.sensors)
     if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
         raise InputError(f"--out {args.out}: not a directory")
-    res = update(ev, measured, sensors, names, bounds, labels_of=lambda s: analyse(s.built, n_modes).labels,
-                 min_mac=args.min_mac, mac_weight=args.mac_weight, regularisation=args.regularisation,
-                 frequency_std=args.frequency_std / 100.0)  # fmt: skip
+    from lumpdyn._progress import progress
+
+    with progress(None, "updating", quiet=args.json, unit="solve") as bar:
+        ev.on_solve = lambda: bar.update(1)
+        res = update(ev, measured, sensors, names, bounds, labels_of=lambda s: analyse(s.built, n_modes).labels,
+                     min_mac=args.min_mac, mac_weight=args.mac_weight, regularisation=args.regularisation,
+                     frequency_std=args.frequency_std / 100.0)  # fmt: skip
     out = {"measured": str(args.measured), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict()}
     if args.out:
         d = Path(args.out)

@@ -71,6 +71,7 @@ class Evaluator:
         self._rig_names = RIG_PARAMETERS
         self.rig_values = {**defaults()["values"], **dict(rig_values or {})} if self.rig_point else {}
         self._derivatives: dict = {}
+        self.on_solve = None  #: optional callable, called after every solve (a progress bar's tick)
 
     def nominal(self, name: str) -> float:
         """Value of ``name`` in the base configuration (rig values included)."""
@@ -105,6 +106,8 @@ class Evaluator:
         modes = solve_modal(system, n_modes=self.n_modes)
         if modes.n_modes < self.n_modes:
             raise InputError(f"the model has only {modes.n_modes} modes, {self.n_modes} asked")
+        if self.on_solve is not None:
+            self.on_solve()
         return Solution(built, system, modes)
 
     def is_cell_parameter(self, sol: Solution, name: str) -> bool:
