@@ -180,7 +180,7 @@ def _parse_bounds(items) -> dict:
 def run(args) -> int:
     from pathlib import Path
 
-    from lumpdyn.updating.fit import update
+    from lumpdyn.updating.fit import inertia_checks, update
     from lumpdyn.updating.modes import read_modes
     from lumpdyn.updating.sensitivity import Evaluator, with_values
     from lumpdyn.vehicles.analysis import analyse, default_mode_count
@@ -207,7 +207,10 @@ def run(args) -> int:
         res = update(ev, measured, sensors, names, bounds, labels_of=lambda s: analyse(s.built, n_modes).labels,
                      min_mac=args.min_mac, mac_weight=args.mac_weight, regularisation=args.regularisation,
                      frequency_std=args.frequency_std / 100.0)  # fmt: skip
-    out = {"measured": str(args.measured), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict()}
+    model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
+    warnings = inertia_checks(model_values)
+    out = {"measured": str(args.measured), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),
+           "warnings": warnings}  # fmt: skip
     if args.out:
         d = Path(args.out)
         d.mkdir(parents=True, exist_ok=True)
@@ -222,6 +225,8 @@ def run(args) -> int:
         print_json(out)
         return 0
     _print(res, args)
+    for w in warnings:
+        print(f"warning: {w}")
     return 0
 
 

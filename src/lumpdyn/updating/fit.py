@@ -293,6 +293,28 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
                         cost_after, iterations, message, {r.name: r.updated for r in results if r.determined})  # fmt: skip
 
 
+def inertia_checks(values: dict, owners=("chassis", "body")) -> list:
+    """Warnings where principal moments of inertia break ``I_a <= I_b + I_c`` (any rigid body must obey).
+
+    Parameters
+    ----------
+    values : mapping name -> value with ``OWNER_ixx_kg_m2``, ``OWNER_iyy_kg_m2``, ``OWNER_izz_kg_m2``
+        (the model's values after the update, updated or held).
+    """
+    out = []
+    for owner in owners:
+        keys = [f"{owner}_i{a}{a}_kg_m2" for a in "xyz"]
+        if not all(k in values for k in keys):
+            continue
+        i = np.array([float(values[k]) for k in keys])
+        for a in range(3):
+            rest = i.sum() - i[a]
+            if i[a] > rest * (1 + 1e-12):
+                out.append(f"{keys[a]} = {i[a]:.4g} exceeds the sum of the other two ({rest:.4g}): no rigid body "
+                           f"has these inertias; {keys[a]} must be <= {rest:.4g}")  # fmt: skip
+    return out
+
+
 def _sigma(measured, frequency_std: float) -> np.ndarray:
     if measured.frequency_std_hz is not None:
         return np.asarray(measured.frequency_std_hz, float)
@@ -365,4 +387,4 @@ def _mac_jacobian(problem, x, scale, free, active, weight) -> np.ndarray:
     return out
 
 
-__all__ = ["MAX_RELATIVE_STD", "Pair", "ParameterResult", "UpdateResult", "update"]
+__all__ = ["MAX_RELATIVE_STD", "Pair", "ParameterResult", "UpdateResult", "inertia_checks", "update"]
