@@ -23,7 +23,18 @@ from lumpdyn import __version__
 from lumpdyn.errors import LumpdynError
 
 # Modules of lumpdyn.cli that register sub-commands, in help order.
-COMMANDS = ("solve", "springs", "vehicle", "ema", "study", "sweep", "frf", "report")
+COMMANDS = (
+    "solve",
+    "springs",
+    "vehicle",
+    "ema",
+    "frf",
+    "study",
+    "sweep",
+    "plan",
+    "update",
+    "report",
+)
 
 #: exit code of an interrupted run (128 + SIGINT), as shells report it
 EXIT_INTERRUPTED = 130
