@@ -9,8 +9,8 @@ each axle's wheels, each anti-roll bar).  The group with the largest share names
 * an axle's wheels: a hop mode when the wheel centres move mostly vertically (``uz^2`` more than
   :data:`VERTICAL_SHARE` of their translation), ``front hop in-phase`` when the two move with the
   same sign, ``... out-of-phase`` otherwise;
-* a bar or wheel mode that fails its test is :data:`OTHER` (the 1.1 kHz fore-aft and 12 kHz
-  lateral wheel modes on the stiff "rigid" rods, the bars' symmetric bending modes above 90 Hz);
+* a bar or wheel mode that fails its test is :data:`OTHER` (the bars' symmetric bending modes
+  above 90 Hz; with the rigid rods as exact links the wheels have no modes past the hop modes);
 * the sprung mass: its rigid motion at the chassis barycentre is split into bounce
   (``M uz^2``), pitch (``Jyy ry^2``) and roll (``Jxx rx^2``) with the sprung mass properties
   about that node.  Roll largest -> ``roll``.  Otherwise the point of the wheelbase line that
