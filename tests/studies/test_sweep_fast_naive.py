@@ -7,12 +7,10 @@ from threadpoolctl import threadpool_limits
 from lumpdyn.studies.spec import parse_spec
 from lumpdyn.studies.sweep import prepare
 
-#: Relative agreement fast vs naive that holds today.  The target is 1e-9 (issue 8); what stops
-#: it is the double-precision condensation of the "rigid" rods (E = 2.1e14 Pa), which costs both
-#: paths ~2-3e-6 against the exact solution of their own model (and a different amount each, as
-#: they condense in a different order).  When the kernel keeps those digits (rigid rods as exact
-#: links), set this to TARGET_RTOL and drop the xfail below.
-AGREEMENT_RTOL = 1e-5
+#: Relative agreement fast vs naive (issue 8's target).  It holds since the kernel keeps the
+#: digits of the "rigid" rods (exact rigid links, see docs/vehicle.md); with elastic rods of
+#: E = 2.1e14 Pa both paths were 2-3e-6 off their own model and 1e-5 was all that held.
+AGREEMENT_RTOL = 1e-9
 TARGET_RTOL = 1e-9
 
 
@@ -49,7 +47,6 @@ def test_fast_equals_naive_on_200_configurations(nominal_200):
     np.testing.assert_array_equal(fast["lost_modes"], naive["lost_modes"])
 
 
-@pytest.mark.xfail(strict=True, reason="rigid-rod condensation digits (issue 8 precision item, helper precision)")
 def test_fast_equals_naive_to_the_issue_target(nominal_200):
     prep, fast, naive = nominal_200
     assert _worst(fast, naive, prep.evaluator.labels) < TARGET_RTOL

@@ -230,7 +230,7 @@ def _mass_factors(system, T, cells) -> tuple[np.ndarray, np.ndarray]:
             raise InputError(f"Mss cell ({row + 1}, {col + 1}) does not exist")
         unit = np.zeros((1, 8))
         unit[0, col] = float(coef)
-        dofs, blocks = node_mass_blocks(SimpleNamespace(mss=unit, node_index=lambda _: 0))
+        dofs, blocks = node_mass_blocks(SimpleNamespace(mss=unit, node_index=lambda _: 0, node_indices=lambda ids: np.zeros(len(ids), dtype=int)))
         lam, Q = np.linalg.eigh(blocks[0])
         nz = np.abs(lam) > 1e-14 * np.abs(lam).max()
         Tn = T[m.dof_index(int(m.mss[row, 0]), 1) + np.arange(6)].toarray()  # (6, n_q)
