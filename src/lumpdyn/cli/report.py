@@ -9,6 +9,9 @@ import argparse
 from pathlib import Path
 
 
+#: the help line ``lumpdyn --help`` shows without importing this module
+COMMAND_HELP = {"report": "one self-contained HTML report (model, modes, test, sweep, study)"}
+
 def register(subparsers) -> None:
     """Add the ``report`` sub-command."""
     from lumpdyn.cli.common import positive_int
@@ -16,7 +19,7 @@ def register(subparsers) -> None:
 
     p = subparsers.add_parser(
         "report",
-        help="one self-contained HTML report (model, modes, test, sweep, study)",
+        help=COMMAND_HELP["report"],
         description="One self-contained HTML file (plotly inlined, opens without network): the configuration "
         "and model summary, the modal table beside the thesis's, animated 3D mode shapes, and, where given, "
         "a study's or sweep's frequency curves and Sobol indices and a test's stabilization diagram, FRF "

@@ -16,6 +16,9 @@ from lumpdyn.errors import DataFileError, InputError
 CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
 
 
+#: the help line ``lumpdyn --help`` shows without importing this module
+COMMAND_HELP = {"update": "update model parameters against measured modes (bounded least squares)"}
+
 def add_parameter_options(p) -> None:
     """``--set``, ``--config`` and ``--rig-point`` on a model command's parser."""
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
@@ -136,7 +139,7 @@ def register(subparsers) -> None:
     from lumpdyn.cli.vehicle import add_model_options
 
     p = subparsers.add_parser(
-        "update", help="update model parameters against measured modes (bounded least squares)",
+        "update", help=COMMAND_HELP["update"],
         description="Pair measured and model modes by MAC and fit the chosen model parameters to the measured "
         "frequencies (scipy least_squares, trust-region reflective, analytic eigenvalue sensitivities). "
         "Parameters the data cannot determine are named, not returned as numbers. See docs/updating.md.",
