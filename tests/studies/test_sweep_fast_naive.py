@@ -7,11 +7,11 @@ from threadpoolctl import threadpool_limits
 from lumpdyn.studies.spec import parse_spec
 from lumpdyn.studies.sweep import prepare
 
-#: Relative agreement fast vs naive: the issue's 1e-9.  It was 1e-5 while the "rigid" rods were
-#: E = 2.1e14 Pa beams, whose double-precision condensation cost both paths ~2-3e-6; they are exact
-#: rigid links now (Model.rigid_modulus, docs/vehicle.md).
+#: Relative agreement fast vs naive (issue 8's target).  It holds since the kernel keeps the
+#: digits of the "rigid" rods (exact rigid links, see docs/vehicle.md); with elastic rods of
+#: E = 2.1e14 Pa both paths were 2-3e-6 off their own model and 1e-5 was all that held.
+AGREEMENT_RTOL = 1e-9
 TARGET_RTOL = 1e-9
-AGREEMENT_RTOL = TARGET_RTOL  # the rigid rods are exact links now (helper precision)
 
 
 def _spec(mode="random", base=None, samples=200, params=None):
