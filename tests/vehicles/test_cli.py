@@ -30,10 +30,10 @@ def test_modal_default_is_the_nominal_table(run, data):
 def test_modal_json_shape(run, data):
     rc, out, _ = run("modal", "--body", "--arb", "both", "--json")
     doc = json.loads(out)
-    assert rc == 0 and set(doc) == {"config", "counts", "modes"}
+    assert rc == 0 and set(doc) == {"config", "counts", "modes", "reference"}
     assert doc["config"]["body"] is True and doc["config"]["arb"] == "both" and doc["config"]["dh_m"] == 0.0
     assert doc["counts"]["Geo"] == data.reference("counts")["chassis_both"]["Geo"] + 5
-    assert len(doc["modes"]) == 9 and set(doc["modes"][0]) == {"frequency_hz", "label"}
+    assert len(doc["modes"]) == 9 and {"frequency_hz", "label", "thesis_frequency_hz"} <= set(doc["modes"][0])
     f = [m["frequency_hz"] for m in doc["modes"]]
     assert f == sorted(f)
 
@@ -79,7 +79,7 @@ def test_help_lists_the_tyres(run, data, capsys):
 
 
 def test_plot_writes_a_png_per_mode(run, tmp_path):
-    rc, _, _ = run("modal", "--modes", "2", "--plot", str(tmp_path / "png"))
+    rc, _, _ = run("modal", "--modes", "2", "--png", str(tmp_path / "png"))
     files = sorted((tmp_path / "png").glob("*.png"))
     assert rc == 0 and [f.name for f in files] == ["mode_01_bounce+pitch.png", "mode_02_pitch.png"]
     assert all(f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for f in files)

@@ -123,7 +123,7 @@ def test_dh_at_minus_the_plate_clearance_is_refused(data, run):
 def test_plot_dir_that_is_a_file_is_refused_before_rendering(run, tmp_path):
     f = tmp_path / "figs"
     f.write_text("x")
-    rc, out, err = run("modal", "--plot", str(f))
+    rc, out, err = run("modal", "--png", str(f))
     assert rc == 2 and not out and "not a directory" in err and err.count("\n") == 1
     assert f.read_text() == "x" and sorted(p.name for p in tmp_path.iterdir()) == ["figs"]
 

@@ -270,12 +270,12 @@ def test_scale_factor_out_of_range_is_a_clean_error(capsys):
 def test_modal_plot_below_a_regular_file_is_a_clean_error(tmp_path, capsys):
     blocker = tmp_path / "file.txt"
     blocker.write_text("x")
-    assert main(["modal", "--modes", "1", "--plot", str(blocker / "figs")]) == 2
+    assert main(["modal", "--modes", "1", "--png", str(blocker / "figs")]) == 2
 
 
 def test_modal_plot_failure_leaves_nothing_half_written(tmp_path, capsys):
     (tmp_path / "mode_03_roll.png").mkdir()
-    rc = main(["modal", "--modes", "3", "--plot", str(tmp_path)])
+    rc = main(["modal", "--modes", "3", "--png", str(tmp_path)])
     assert rc == 2 and sorted(p.name for p in tmp_path.iterdir()) == ["mode_03_roll.png"]
 
 

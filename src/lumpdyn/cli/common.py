@@ -234,7 +234,7 @@ def _number(kind: str, test: Callable[[float], bool], cast=float):
 #: argparse ``type=`` callables: the message names the option (argparse adds it) and the rule
 positive_float = _number("a positive number", lambda v: v > 0)
 non_negative_float = _number("zero or a positive number", lambda v: v >= 0)
-positive_int = _number("a positive integer", lambda v: v >= 1, int)
+positive_int = _number("an integer, at least 1", lambda v: v >= 1, int)
 fraction = _number("between 0 and 1", lambda v: 0 <= v <= 1)
 finite_float = _number("a finite number", lambda v: True)
 

@@ -9,7 +9,7 @@ import argparse
 import io
 from pathlib import Path
 
-from lumpdyn.cli.common import print_json, write_atomic
+from lumpdyn.cli.common import add_alias, format_table, print_json, write_atomic
 from lumpdyn.errors import InputError, LumpdynError
 
 #: one-line help of each command this module registers (main lists them without importing more)
@@ -42,7 +42,9 @@ def register(subparsers) -> None:
     add_model_options(p, data)
     p.add_argument("--modes", type=int, default=None, metavar="N",
                    help="number of modes (default: sprung, hop and bar modes, 7 to 9)")  # fmt: skip
-    p.add_argument("--plot", default=None, metavar="DIR", help="write a PNG of every mode shape to DIR")
+    p.add_argument("--png", dest="plot", default=None, metavar="DIR",
+                   help="write a PNG of every mode shape to DIR (default none)")
+    add_alias(p, "--plot", "--png", dest="plot")
     p.add_argument("--damped", action="store_true",
                    help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
                    "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
@@ -181,12 +183,12 @@ def _write_plots(vm, directory: str) -> list[str]:
     blocker = next((d for d in (out, *out.parents) if d.exists()), None)
     if blocker is not None and not blocker.is_dir():
         what = "" if blocker == out else f" {blocker} is"
-        raise InputError(f"--plot {directory}:{what} not a directory")
+        raise InputError(f"--png {directory}:{what} not a directory")
     pngs = _render_plots(vm)
     paths = [out / name for name in pngs]
     taken = [p for p in paths if p.exists() and not p.is_file()]
     if taken:
-        raise InputError(f"--plot {directory}: {taken[0]} exists and is not a file")
+        raise InputError(f"--png {directory}: {taken[0]} exists and is not a file")
     written = []
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -205,7 +207,7 @@ def _write_plots(vm, directory: str) -> list[str]:
                 break
         if isinstance(exc, LumpdynError):
             raise
-        raise InputError(f"--plot {directory}: {exc.strerror or exc}") from None
+        raise InputError(f"--png {directory}: {exc.strerror or exc}") from None
     return [str(p) for p in paths]
 
 
@@ -213,6 +215,8 @@ def run_modal(args) -> int:
     from lumpdyn.vehicles.analysis import analyse
     from lumpdyn.vehicles.losi5ive import build
 
+    if args.modes is not None and args.modes < 1:
+        raise InputError(f"--modes must be at least 1, got {args.modes}")
     built = build(config_from_args(args))
     damping = damping_from_args(args)
     if damping and not args.damped:
@@ -222,8 +226,14 @@ def run_modal(args) -> int:
     vm = analyse(built, args.modes)
     plots = _write_plots(vm, args.plot) if args.plot else []
     cfg = built.config
+    ref = vm.reference()
+    rows = _with_reference(vm.rows(), ref)
     if args.json:
-        print_json({"config": cfg.to_dict(), "counts": built.model.summary(), "modes": vm.rows()})
+        obj = {"config": cfg.to_dict(), "counts": built.model.summary(), "modes": rows}
+        if ref:
+            obj["reference"] = {"table": ref["table"], "frequency_hz": list(ref["frequency_hz"]),
+                                "description": list(ref["description"])}
+        print_json(obj)
         return 0
     bars = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
             "both": "both anti-roll bars"}[cfg.arb]  # fmt: skip
@@ -239,20 +249,40 @@ def run_modal(args) -> int:
         print("note: dh < 0 lies below the ring-nut's highest position (the measured condition); "
               "the car cannot reach it, the model can")  # fmt: skip
     print("model: " + ", ".join(f"{k} {v}" for k, v in built.model.summary().items() if v))
-    ref = vm.reference()
-    head = f"{'mode':>4}  {'f [Hz]':>8}  {'label':<24}"
+    head = ["mode", "f [Hz]", "label"]
+    table = [[k + 1, r["frequency_hz"], r["label"] + (" *" if r.get("named_differently_on_purpose") else "")]
+             for k, r in enumerate(rows)]
     if ref:
-        head += f"  {ref['table'] + ' [Hz]':>24}  {'diff':>7}  thesis description"
-    print(head)
-    for k, row in enumerate(vm.rows()):
-        line = f"{k + 1:>4}  {row['frequency_hz']:8.3f}  {row['label']:<24}"
-        if ref and k < len(ref["frequency_hz"]):
-            f0 = ref["frequency_hz"][k]
-            line += f"  {f0:24.3f}  {100 * (row['frequency_hz'] - f0) / f0:+6.1f}%  {ref['description'][k]}"
-        print(line)
+        head += [ref["table"] + " [Hz]", "diff [%]", "thesis description"]
+        for line, r in zip(table, rows):
+            f0 = r.get("thesis_frequency_hz")
+            line += [f0, None if f0 is None else 100 * (r["frequency_hz"] - f0) / f0, r.get("thesis_description", "")]
+    print(format_table(head, table, ["d", ".3f", "", ".3f", "+.1f", ""]))
+    if any(r.get("named_differently_on_purpose") for r in rows):
+        print("* lumpdyn names this mode differently from the thesis table on purpose: the thesis contradicts "
+              "itself there (see docs/vehicle.md, 'Thesis naming slips')")
     for p in plots:
         print(f"wrote {p}")
     return 0
+
+
+def _with_reference(rows: list[dict], ref: dict) -> list[dict]:
+    """Mode rows with the thesis's frequency and description beside them, and a flag where the
+    lumpdyn name differs from the thesis's on purpose (``label_corrected`` in the data file)."""
+    if not ref:
+        return rows
+    out = []
+    for k, row in enumerate(rows):
+        row = dict(row)
+        if k < len(ref["frequency_hz"]):
+            row["thesis_frequency_hz"] = float(ref["frequency_hz"][k])
+            row["thesis_description"] = ref["description"][k]
+            printed = ref.get("label", ())
+            corrected = ref.get("label_corrected", printed)
+            if k < len(printed) and k < len(corrected):
+                row["named_differently_on_purpose"] = bool(printed[k] != corrected[k] and row["label"] == corrected[k])
+        out.append(row)
+    return out
 
 
 def _run_damped(args, built, damping) -> int:
@@ -338,9 +368,8 @@ def run_scale(args) -> int:
     names = ["model car", "full car", "full car + body"] + list(veh)
     cols = [c["car"]["chassis"]["model"], c["car"]["chassis"]["full_size"], c["car"]["body"]["full_size"]]
     cols += [{**v, "track_m": v["track_front_m"]} for v in veh.values()]
-    print(f"{'':<22}" + "".join(f"{n[:18]:>19}" for n in names))
-    for key in keys:
-        print(f"{key:<22}" + "".join(f"{col.get(key, float('nan')):19.3f}" for col in cols))
+    print(format_table(["", *names], [[key, *(col.get(key) for col in cols)] for key in keys],
+                       [""] + [".3f"] * len(cols), align="<" + ">" * len(cols)))
     for case in ("chassis", "body"):
         e = c["car"][case]["estimates"]
         full = c["car"][case]["full_size"]

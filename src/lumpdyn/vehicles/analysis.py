@@ -74,11 +74,11 @@ def analyse(built: BuiltVehicle, n_modes: int | None = None) -> VehicleModes:
     """
     n = default_mode_count(built) if n_modes is None else int(n_modes)
     if n < 1:
-        raise InputError(f"--modes must be at least 1, got {n_modes}")
+        raise InputError(f"the number of modes must be at least 1, got {n_modes}")
     system = build_system(built.model)
     modes = solve_modal(system, n_modes=n)
     if modes.n_modes < n:
-        raise InputError(f"--modes {n}: the {built.config.key} model has {modes.n_modes} modes; "
+        raise InputError(f"{n} modes asked for: the {built.config.key} model has {modes.n_modes} modes; "
                          f"ask for at most {modes.n_modes}")  # fmt: skip
     return VehicleModes(
         built=built,
