@@ -45,6 +45,12 @@ def register(subparsers) -> None:
     p.add_argument("--png", dest="plot", default=None, metavar="DIR",
                    help="write a PNG of every mode shape to DIR (default none)")
     add_alias(p, "--plot", "--png", dest="plot")
+    from lumpdyn.cli.update import add_parameter_options
+
+    add_parameter_options(p)
+    p.add_argument("--sensors", default=None, metavar="test1|test3|CSV",
+                   help="add each mode's shape at these sensor points (Tables 5.2.2, 5.3.3.1, or a points CSV), "
+                   "in the form `ema identify --json` writes")  # fmt: skip
     p.add_argument("--damped", action="store_true",
                    help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
                    "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
@@ -212,12 +218,12 @@ def _write_plots(vm, directory: str) -> list[str]:
 
 
 def run_modal(args) -> int:
+    from lumpdyn.cli.update import built_from_args
     from lumpdyn.vehicles.analysis import analyse
-    from lumpdyn.vehicles.losi5ive import build
 
     if args.modes is not None and args.modes < 1:
         raise InputError(f"--modes must be at least 1, got {args.modes}")
-    built = build(config_from_args(args))
+    built = built_from_args(args)
     damping = damping_from_args(args)
     if damping and not args.damped:
         raise InputError("--damping changes the damped analysis only; add --damped")
@@ -226,8 +232,13 @@ def run_modal(args) -> int:
     vm = analyse(built, args.modes)
     plots = _write_plots(vm, args.plot) if args.plot else []
     cfg = built.config
+    rows = vm.rows()
+    if args.sensors:
+        from lumpdyn.updating.modes import layout, model_modes
+
+        rows = model_modes(vm, layout(built, args.sensors))["modes"]
     ref = vm.reference()
-    rows = _with_reference(vm.rows(), ref)
+    rows = _with_reference(rows, ref)
     if args.json:
         obj = {"config": cfg.to_dict(), "counts": built.model.summary(), "modes": rows}
         if ref:
