@@ -7,12 +7,10 @@ figures in :mod:`lumpdyn.report.study_figures`.
 from __future__ import annotations
 
 import argparse
-import io
-from pathlib import Path
 
-from lumpdyn.cli.common import atomic_write_text, print_json, write_atomic
+from lumpdyn.cli.common import Outputs, figure_png, finite_float, format_table, fraction, positive_int, print_json
 from lumpdyn.cli.vehicle import add_model_options, config_from_args
-from lumpdyn.errors import InputError, LumpdynError
+from lumpdyn.errors import InputError
 
 #: options a study varies itself, per study: giving them is an error (dest -> option text)
 SWEPT = {
@@ -48,12 +46,13 @@ def register(subparsers) -> None:
         add_model_options(s, data)
         s.set_defaults(**{dest: _UNSET for dest in SWEPT[name]})
         if name == "dh":
-            s.add_argument("--dh-min", type=float, default=None, metavar="METRES",
+            s.add_argument("--dh-min", type=finite_float, default=None, metavar="METRES",
                            help="lowest dh [m] (default 0: the ring nut in its highest position)")  # fmt: skip
-            s.add_argument("--dh-max", type=float, default=None, metavar="METRES",
+            s.add_argument("--dh-max", type=finite_float, default=None, metavar="METRES",
                            help="highest dh [m] (default: up to, not including, the low arm's length)")  # fmt: skip
-            s.add_argument("--steps", type=int, default=None, metavar="N", help="number of dh values (default 40)")
-        s.add_argument("--mac-threshold", type=float, default=0.8, metavar="MAC",
+            s.add_argument("--steps", type=positive_int, default=None, metavar="N",
+                           help="number of dh values, at least 2 (default 40)")  # fmt: skip
+        s.add_argument("--mac-threshold", type=fraction, default=0.8, metavar="MAC",
                        help="a tracked mode whose MAC with its neighbour falls below this is reported lost "
                        "(default 0.8)")  # fmt: skip
         s.add_argument("--out", required=True, metavar="DIR", help="folder for the CSV and the PNG figures")
@@ -73,15 +72,6 @@ def _config(args):
     return config_from_args(args)
 
 
-def _check_out(directory: str) -> Path:
-    out = Path(directory)
-    blocker = next((d for d in (out, *out.parents) if d.exists()), None)
-    if blocker is not None and not blocker.is_dir():
-        what = "" if blocker == out else f" {blocker} is"
-        raise InputError(f"--out {directory}:{what} not a directory")
-    return out
-
-
 def _render(study) -> dict:
     """Every figure as PNG bytes, keyed by file name (nothing written yet)."""
     import matplotlib
@@ -89,44 +79,7 @@ def _render(study) -> dict:
     matplotlib.use("Agg")
     from lumpdyn.report.study_figures import study_figures
 
-    out = {}
-    for stem, fig in study_figures(study).items():
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=110)
-        out[f"{stem}.png"] = buf.getvalue()
-    return out
-
-
-def _write_all(out: Path, files: dict) -> list[str]:
-    """Write ``files`` (name -> bytes or str) into ``out``; on a failure remove what this call created."""
-    taken = [out / n for n in files if (out / n).exists() and not (out / n).is_file()]
-    if taken:
-        raise InputError(f"--out {out}: {taken[0]} exists and is not a file")
-    missing = [d for d in (out, *out.parents) if not d.exists()]
-    written = []
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        for name, content in files.items():
-            path = out / name
-            existed = path.exists()
-            if isinstance(content, str):
-                atomic_write_text(path, content)
-            else:
-                write_atomic(path, lambda f, c=content: f.write(c))
-            if not existed:
-                written.append(path)
-    except (OSError, LumpdynError) as exc:
-        for path in written:
-            path.unlink(missing_ok=True)
-        for d in missing:
-            try:
-                d.rmdir()
-            except OSError:
-                break
-        if isinstance(exc, LumpdynError):
-            raise
-        raise InputError(f"--out {out}: {exc.strerror or exc}") from None
-    return [str(out / n) for n in files]
+    return {f"{stem}.png": figure_png(fig, dpi=110) for stem, fig in study_figures(study).items()}
 
 
 def run_study(args) -> int:
@@ -134,7 +87,8 @@ def run_study(args) -> int:
     from lumpdyn.studies import catalogue
 
     cfg = _config(args)
-    out = _check_out(args.out)
+    outs = Outputs()
+    out = outs.directory(args.out, "--out")
     kw = {"threshold": args.mac_threshold}
     if args.study == "dh":
         kw["values"] = catalogue.dh_values(steps=args.steps or catalogue.DH_STEPS, low=args.dh_min, high=args.dh_max)
@@ -150,8 +104,9 @@ def run_study(args) -> int:
         total = len(load().tyres)
     with progress(total, f"study {args.study}", quiet=args.json, unit="config") as bar:
         study = catalogue.STUDIES[args.study](cfg, step=bar.update, **kw)
-    files = {f"{study.name}.csv": study.csv(), **_render(study)}
-    paths = _write_all(out, files)
+    for name, content in {f"{study.name}.csv": study.csv(), **_render(study)}.items():
+        outs.add(out / name, content, "--out")
+    paths = outs.commit()
     lost = study.lost()
     if args.json:
         print_json({
@@ -182,12 +137,10 @@ def _print_table(study) -> None:
     sec = f" (thesis section {study.section})" if study.section and study.name == "springs" else ""
     print(f"study {study.name}{sec}: {len(study.points)} configurations, {len(study.labels)} tracked modes "
           f"named at {', '.join(str(v) for v in study.points[study.nominal])}; frequencies [Hz]")  # fmt: skip
-    heads = {"dh_m": "dh [mm]", "tyre": "tyre", "tyre_n_per_m": "k_tyre [N/m]", "spring_front_n_per_m": "k_f [N/m]",
+    heads = {"dh_m": "dh [mm]", "tyre_n_per_m": "k_tyre [N/m]", "spring_front_n_per_m": "k_f [N/m]",
              "spring_rear_n_per_m": "k_r [N/m]"}  # fmt: skip
-    width = {k: (24 if k == "tyre" else 10) for k in study.keys}
     short = [lab.replace("front hop ", "F ").replace("rear hop ", "R ").replace(" torsion", "") for lab in study.labels]
-    print("  ".join(f"{heads.get(k, k):>{width[k]}}" for k in study.keys) + "  " + "  ".join(f"{s:>14}" for s in short))
-    for p, f in zip(study.points, study.frequencies_hz):
-        cells = [f"{v:>{width[k]}}" if isinstance(v, str) else f"{v * (1e3 if k == 'dh_m' else 1):>{width[k]}.2f}"
-                 for k, v in zip(study.keys, p)]  # fmt: skip
-        print("  ".join(cells) + "  " + "  ".join(f"{x:14.4f}" for x in f))
+    rows = [[v * 1e3 if k == "dh_m" else v for k, v in zip(study.keys, p)] + list(map(float, f))
+            for p, f in zip(study.points, study.frequencies_hz)]  # fmt: skip
+    formats = ["" if isinstance(v, str) else ".2f" for v in study.points[0]] + [".4f"] * len(short)
+    print(format_table([heads.get(k, k) for k in study.keys] + short, rows, formats))
