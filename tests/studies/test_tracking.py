@@ -195,3 +195,16 @@ def test_bad_input_is_one_clear_error(kwargs, match):
     args.update(kwargs)
     with pytest.raises(InputError, match=match):
         track(**args)
+
+
+def test_complex_shapes_track_as_their_real_parts_do():
+    """MAC ignores a complex scale per mode: shapes with arbitrary phases track exactly as the real ones."""
+    k1 = 1000.0
+    k2 = np.linspace(200.0, 3000.0, 30)
+    f, v = _two_dof(k1, k2, 5.0)
+    rng = np.random.default_rng(7)
+    vc = v * np.exp(2j * np.pi * rng.random((k2.size, 1, 2)))
+    real = track(k2, f, v, ["a", "b"], nominal=15)
+    cplx = track(k2, f, vc, ["a", "b"], nominal=15)
+    np.testing.assert_array_equal(cplx.index, real.index)
+    np.testing.assert_allclose(cplx.mac, real.mac, atol=1e-12)

@@ -17,7 +17,7 @@ by its shape:
    found, so a lost mode is never silently taken over by another.
 
 It solves nothing: the caller gives frequencies and shapes (mass-weighted if mass-weighted MAC
-is wanted).  All configurations of one tree level are compared in one batched array operation.
+is wanted).  All configurations of one tree level are compared in one batched matrix product.
 """
 
 from __future__ import annotations
@@ -185,7 +185,8 @@ def track(coords, frequencies_hz, shapes, labels, nominal: int = 0, threshold: f
         raise InputError("track: configuration coordinates must be finite")
     nominal = int(nominal)
     order, parent = spanning_tree(X, nominal)
-    norms = np.real(np.sum(S.conj() * S, axis=1))  # (B, m)
+    complex_shapes = np.iscomplexobj(S)
+    norms = np.real(np.einsum("bnm,bnm->bm", S.conj() if complex_shapes else S, S))  # (B, m)
     index = np.zeros((b, k), dtype=int)
     mac = np.zeros((b, k))
     lost = np.zeros((b, k), dtype=bool)
@@ -199,9 +200,10 @@ def track(coords, frequencies_hz, shapes, labels, nominal: int = 0, threshold: f
     for level in _levels(order, parent)[1:]:
         p = parent[level]
         rc, rk = ref_cfg[p], ref_col[p]  # (L, k)
-        R = np.moveaxis(S[rc, :, rk], 1, 2)  # S[rc, :, rk] is (L, k, n) -> (L, n, k)
-        C = S[level]  # (L, n, m)
-        cross = np.abs(np.einsum("lnk,lnm->lkm", R.conj(), C)) ** 2
+        R = S[rc, :, rk]  # (L, k, n): each tracked mode's reference shape
+        if complex_shapes:
+            R = R.conj()
+        cross = np.abs(np.matmul(R, S[level])) ** 2  # (L, k, m), batched BLAS
         den = norms[rc, rk][:, :, None] * norms[level][:, None, :]
         with np.errstate(invalid="ignore", divide="ignore"):
             M = np.where(den > 0, cross / np.where(den > 0, den, 1.0), 0.0)
