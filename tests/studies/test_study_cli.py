@@ -65,3 +65,14 @@ def test_figures_return_a_figure_and_draw_on_given_axes():
     assert len(single.get_lines()) == len(sweep.labels)
     with pytest.raises(ValueError, match="rear gold"):
         fixed_spring_figure(study, "rear", "gold")
+
+
+@pytest.mark.parametrize("name", ["springs", "dh", "tyres"])
+def test_help_works_and_marks_the_varied_options(name, capsys):
+    from lumpdyn.cli.main import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["study", name, "--help"])
+    assert exc.value.code == 0
+    text = capsys.readouterr().out
+    assert "--out DIR" in text and "not accepted: this study varies it" in text
