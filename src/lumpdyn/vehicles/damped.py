@@ -147,13 +147,13 @@ def analyse_damped(built: BuiltVehicle, n_modes: int | None = None) -> DampedMod
     from scipy.optimize import linear_sum_assignment
 
     real = analyse(built, n_modes)
-    cm = solve_complex(real.system)
+    # candidates: the lowest complex modes, with spares for the reordering damping causes (and for
+    # modes gone overdamped, which leave their slot to the next mode up)
+    cm = solve_complex(real.system, n_modes=2 * real.modes.n_modes + 4)
     M = real.system.assembly.M
     phi = real.modes.vector()
     psi = cm.shapes.reshape(-1, cm.n_modes)
-    # candidates: the complex modes nearest in frequency (a few spare for the reordering damping causes)
-    spare = min(cm.n_modes, 2 * real.modes.n_modes + 4)
-    mac = weighted_mac(phi, psi[:, :spare], M)  # (n_real, spare)
+    mac = weighted_mac(phi, psi, M)  # (n_real, n_candidates)
     rows, cols = linear_sum_assignment(-mac)
     keep = [(c, r) for r, c in zip(rows, cols)]
     keep.sort(key=lambda rc: cm.frequencies_hz[rc[0]])
