@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
-
 from lumpdyn.cli.common import atomic_write_text, print_json
 from lumpdyn.errors import InputError
 
@@ -83,7 +81,9 @@ def parse_points(text: str, known) -> list[str]:
     return out
 
 
-def frequency_lines(band, df) -> np.ndarray:
+def frequency_lines(band, df):
+    import numpy as np
+
     lo, hi = (float(v) for v in band)
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo < 0:
         raise InputError(f"--band: {lo:g} {hi:g} must be finite, non-negative frequencies [Hz]")
@@ -107,6 +107,8 @@ def _check_out(path: str) -> str:
 
 
 def run(args) -> int:
+    import numpy as np
+
     from lumpdyn.cli.vehicle import config_from_args, damping_from_args
     from lumpdyn.ema.geometry import thesis_points
     from lumpdyn.vehicles import frf as vfrf
@@ -162,6 +164,8 @@ def run(args) -> int:
 
 def _peaks(res) -> list[dict]:
     """The largest |H| of each FRF and its line."""
+    import numpy as np
+
     mag = np.abs(res.H)
     k = np.argmax(mag, axis=2)
     return [{"output": o, "input": r, "frequency_hz": float(res.frequency_hz[k[i, j]]),
@@ -187,6 +191,8 @@ def _write(path: str, ext: str, res, built) -> None:
 
 def _write_road(path, ext, res, built, outs) -> None:
     """Transmissibilities: CSV with its own kind line, or UFF 58 acceleration over acceleration."""
+    import numpy as np
+
     from lumpdyn.vehicles.geometry import corner_nodes
 
     refs = [f"{corner_nodes(c)['contact']}+Z" for c in res.inputs]
