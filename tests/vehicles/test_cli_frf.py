@@ -77,7 +77,7 @@ def test_road_frf_writes_transmissibilities(run, tmp_path):
     assert text.startswith("# kind: transmissibility")
     rows = np.loadtxt(text.splitlines()[3:], delimiter=",")
     re0 = rows[0, 1::2].reshape(8, 4)  # at 0 Hz the four corners together lift every point by 1
-    np.testing.assert_allclose(re0.sum(axis=1), 1.0, atol=5e-5)
+    np.testing.assert_allclose(re0.sum(axis=1), 1.0, atol=1e-8)
     assert run("frf", "--road", "FL", "--band", "1", "5", "--df", "1", "--out", tmp_path / "r.uff")[0] == 0
     assert (tmp_path / "r.uff").stat().st_size > 0
 

@@ -11,9 +11,9 @@ from lumpdyn.vehicles.geometry import corner_nodes
 from lumpdyn.vehicles.losi5ive import build
 
 F = np.linspace(0.5, 40.0, 80)
-#: the "rigid" rods (E = 2.1e14 Pa) cost the double-precision condensation about six digits
-#: (issue 8, precision): two solution paths agree to ~1e-5 relative, not to machine precision
-RTOL = 5e-5
+#: two solution paths (direct, complex modes; force and road) agree to ~1e-11 now that the rigid
+#: rods are exact links (issue 8, precision; before, they agreed to only ~1e-5)
+RTOL = 1e-8
 
 
 @pytest.fixture(scope="module")
