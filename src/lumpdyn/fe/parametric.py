@@ -70,7 +70,7 @@ class ParametricSystem:
         if system.n_q > 2500:
             raise SolverError("parametric systems use dense algebra: at most 2500 reduced DOFs")
         T = system.constraints.T.tocsr()
-        names, nominal, vecs, weights, owner = [], [], [], [], []
+        names, nominal, weights, owner = [], [], [], []
         used = set()
         for i, (name, rows) in enumerate(parameters.items()):
             values = []
@@ -83,21 +83,16 @@ class ParametricSystem:
                 if w == 0:
                     raise InputError(f"parameter {name!r}: zero weight on Els row {row + 1}")
                 used.add(row)
-                n1, d1, n2, d2, k = m.els[row]
-                t = T[m.dof_index(n1, d1)].toarray().ravel()
-                if n2 != 0:
-                    t = t - T[m.dof_index(n2, d2)].toarray().ravel()
-                vecs.append(t)
                 weights.append(float(w))
                 owner.append(i)
-                values.append(k / w)
+                values.append(m.els[row, 4] / w)
             if not values:
                 raise InputError(f"parameter {name!r} touches no Els row")
             if np.ptp(values) > 1e-9 * max(abs(np.mean(values)), 1e-300):
                 raise InputError(f"parameter {name!r}: its Els rows imply different nominal values {values}")
             names.append(str(name))
             nominal.append(float(np.mean(values)))
-        V = np.array(vecs).T if vecs else np.zeros((system.n_q, 0))
+        V = _row_vectors(system, T, parameters)
         w = np.array(weights)
         own = np.array(owner, dtype=int)
         p0 = np.array(nominal)
