@@ -26,7 +26,7 @@ def run_serial(evaluator, chunks: dict, on_result) -> None:
 
 
 def run_dask(evaluator, chunks: dict, on_result, workers: int | None = None, scheduler: str | None = None,
-             timeout_s: float = 30.0) -> None:  # fmt: skip
+             timeout_s: float = 10.0) -> None:  # fmt: skip
     """Solve ``chunks`` on Dask: a new local cluster of ``workers`` processes (one thread each), or
     the cluster whose scheduler listens at ``scheduler`` (``tcp://HOST:PORT``).
 

@@ -64,10 +64,17 @@ class ResultStore:
             for p in d.glob(".chunk-*.tmp"):
                 p.unlink(missing_ok=True)
         self.manifest = dict(manifest)
-        atomic_write_text(d / MANIFEST, json.dumps(self.manifest, indent=1) + "\n")
+        self._manifest_written = False  # written with the first chunk: a run that fails first leaves nothing
+
+    def write_manifest(self) -> None:
+        """Write ``manifest.json`` (atomically; creates the folder)."""
+        atomic_write_text(self.directory / MANIFEST, json.dumps(self.manifest, indent=1) + "\n")
+        self._manifest_written = True
 
     def done(self) -> set:
         """Chunk ids whose file exists."""
+        if not self.directory.is_dir():
+            return set()
         return {int(m.group(1)) for p in self.directory.iterdir() if (m := CHUNK_RE.match(p.name))}
 
     def write(self, chunk_id: int, columns: dict) -> bool:
@@ -75,6 +82,8 @@ class ResultStore:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
+        if not self._manifest_written:
+            self.write_manifest()
         path = chunk_path(self.directory, chunk_id)
         if path.exists():
             return False

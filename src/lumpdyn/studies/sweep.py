@@ -106,6 +106,7 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
     t0 = time.perf_counter()
     where = executors.run(prepared.evaluator, todo, on_result, workers, scheduler) if todo else "nothing to do"
     wall = time.perf_counter() - t0
+    store.write_manifest()
     n_new = int(sum(prepared.chunk(c).shape[0] for c in written))
     summary = {"out": str(out), "method": prepared.evaluator.used, "executor": where,
                "n_configs": int(prepared.values.shape[0]), "n_chunks": prepared.n_chunks,
