@@ -213,8 +213,6 @@ def _pinv_solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
 
 def _mass_factors(system, T, cells) -> tuple[np.ndarray, np.ndarray]:
     """``M_i = W E W^T`` (q-space) of one mass parameter: its Mss ``(row, col, coefficient)`` cells."""
-    from types import SimpleNamespace
-
     from lumpdyn.fe.assembly import node_mass_blocks
 
     m = system.model
@@ -224,8 +222,8 @@ def _mass_factors(system, T, cells) -> tuple[np.ndarray, np.ndarray]:
         if not 0 <= row < m.mss.shape[0] or not 1 <= col <= 7:
             raise InputError(f"Mss cell ({row + 1}, {col + 1}) does not exist")
         unit = np.zeros((1, 8))
-        unit[0, col] = float(coef)
-        dofs, blocks = node_mass_blocks(SimpleNamespace(mss=unit, node_index=lambda _: 0))
+        unit[0, 0], unit[0, col] = 1, float(coef)
+        _, blocks = node_mass_blocks(Model(geo=[[1, 0.0, 0.0, 0.0]], mss=unit))  # d(block) / d(value)
         lam, Q = np.linalg.eigh(blocks[0])
         nz = np.abs(lam) > 1e-14 * np.abs(lam).max()
         Tn = T[m.dof_index(int(m.mss[row, 0]), 1) + np.arange(6)].toarray()  # (6, n_q)
