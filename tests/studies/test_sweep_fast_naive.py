@@ -7,13 +7,21 @@ from threadpoolctl import threadpool_limits
 from lumpdyn.studies.spec import parse_spec
 from lumpdyn.studies.sweep import prepare
 
-#: Relative agreement fast vs naive that holds today.  The target is 1e-9 (issue 8); what stops
-#: it is the double-precision condensation of the "rigid" rods (E = 2.1e14 Pa), which costs both
-#: paths ~2-3e-6 against the exact solution of their own model (and a different amount each, as
-#: they condense in a different order).  When the kernel keeps those digits (rigid rods as exact
-#: links), set this to TARGET_RTOL and drop the xfail below.
-AGREEMENT_RTOL = 1e-5
+#: The issue's target: fast and naive agree to 1e-9 relative on every tracked frequency.
 TARGET_RTOL = 1e-9
+#: What holds while the vehicle's "rigid" rods are elastic (E = 2.1e14 Pa): both methods condense
+#: them in double precision, which costs each ~2-3e-6 against the exact solution of its own model
+#: (a different amount each, as they condense in a different order).
+ELASTIC_RODS_RTOL = 1e-5
+
+
+def agreement_rtol() -> float:
+    """TARGET_RTOL once the kernel makes the rigid rods exact links (``Model.rigid_modulus``, issue 8's
+    precision item), else ELASTIC_RODS_RTOL: the test tightens by itself when the kernel keeps the digits.
+    Measured on a trial merge with exact links: 1.7e-14 (nominal), 4.2e-10 (body + both bars)."""
+    from lumpdyn.vehicles import build
+
+    return TARGET_RTOL if getattr(build().model, "rigid_modulus", None) is not None else ELASTIC_RODS_RTOL
 
 
 def _spec(mode="random", base=None, samples=200, params=None):
@@ -45,14 +53,8 @@ def _worst(a, b, labels):
 def test_fast_equals_naive_on_200_configurations(nominal_200):
     prep, fast, naive = nominal_200
     assert prep.values.shape == (200, 4)
-    assert _worst(fast, naive, prep.evaluator.labels) < AGREEMENT_RTOL
+    assert _worst(fast, naive, prep.evaluator.labels) < agreement_rtol()
     np.testing.assert_array_equal(fast["lost_modes"], naive["lost_modes"])
-
-
-@pytest.mark.xfail(strict=True, reason="rigid-rod condensation digits (issue 8 precision item, helper precision)")
-def test_fast_equals_naive_to_the_issue_target(nominal_200):
-    prep, fast, naive = nominal_200
-    assert _worst(fast, naive, prep.evaluator.labels) < TARGET_RTOL
 
 
 def test_fast_equals_naive_with_body_and_both_bars():
@@ -64,7 +66,7 @@ def test_fast_equals_naive_with_body_and_both_bars():
     fast, naive = prepare(spec, "fast"), prepare(spec, "naive")
     a, b = fast.evaluator.evaluate(fast.values), naive.evaluator.evaluate(naive.values)
     assert len(fast.evaluator.labels) == 9
-    assert _worst(a, b, fast.evaluator.labels) < AGREEMENT_RTOL
+    assert _worst(a, b, fast.evaluator.labels) < agreement_rtol()
 
 
 def test_stiffer_springs_do_not_lower_any_mode():
