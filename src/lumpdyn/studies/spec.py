@@ -2,8 +2,8 @@
 
 A spec has a ``[base]`` table (any ``lumpdyn modal`` option, by its option name with
 underscores: ``body``, ``arb``, ``front``, ``rear``, ``stiffness``, ``tyre``, ``dh``,
-``ride_height``, ``strut``, ``modes``, ``damped``; the ``--damping`` overrides are parameters here)
-and a ``[sweep]`` table::
+``ride_height``, ``strut``, ``modes``, ``damped``, and ``damping`` as a table of ``--damping``
+overrides, e.g. ``damping = {strut_front_n_s_per_m = 10.0}``) and a ``[sweep]`` table::
 
     [sweep]
     mode = "random"             # product | zip | random | sobol
@@ -40,7 +40,7 @@ MODES = ("product", "zip", "random", "sobol")
 DISTRIBUTIONS = ("uniform", "normal", "lognormal")
 #: [base] keys and their types (the ``lumpdyn modal`` options)
 BASE_KEYS = {"body": bool, "arb": str, "front": str, "rear": str, "stiffness": str, "tyre": str, "dh": float,
-             "ride_height": str, "strut": str, "modes": int, "damped": bool}  # fmt: skip
+             "ride_height": str, "strut": str, "modes": int, "damped": bool, "damping": dict}  # fmt: skip
 SWEEP_KEYS = ("mode", "samples", "seed", "chunk_size", "parameter")
 PARAMETER_KEYS = ("name", "values", "range", "bounds", "steps", "distribution", "mean", "std", "relative_std")
 #: parameter kinds that must stay positive (damping may be zero, geometry may be negative)

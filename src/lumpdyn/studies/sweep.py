@@ -61,6 +61,11 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
     from lumpdyn.vehicles.parameters import list_parameters
 
     built = build(spec.config())
+    if spec.base.get("damping"):
+        from lumpdyn.vehicles.damped import check_damping
+        from lumpdyn.vehicles.parameters import with_parameters
+
+        built = with_parameters(built, check_damping(spec.base["damping"]))
     known = {p.name: p for p in list_parameters(built)}
     for name in spec.names:
         if name not in known:
