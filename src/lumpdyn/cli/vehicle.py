@@ -12,6 +12,13 @@ from pathlib import Path
 from lumpdyn.cli.common import print_json, write_atomic
 from lumpdyn.errors import InputError, LumpdynError
 
+#: one-line help of each command this module registers (main lists them without importing more)
+COMMAND_HELP = {
+    "modal": "real modal analysis of the Losi 5ive-T model, with mode names",
+    "halfcar": "the 4-DOF check model of thesis section 5.3.1",
+    "scale": "mass properties and scale laws against full-size vehicles (chapter 1)",
+}
+
 ARB = ("none", "front", "rear", "both")
 STRUT = ("axial", "decomposed")
 
@@ -25,7 +32,7 @@ def register(subparsers) -> None:
     tyres = _tyre_list(data)
     p = subparsers.add_parser(
         "modal",
-        help="real modal analysis of the Losi 5ive-T model, with mode names",
+        help=COMMAND_HELP["modal"],
         description="Real modal analysis of the Losi 5ive-T model (thesis chapters 3-4). With no options: "
         "the nominal Chassis case, no anti-roll bar, Blue springs, the nominal tyre.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -36,6 +43,12 @@ def register(subparsers) -> None:
     p.add_argument("--modes", type=int, default=None, metavar="N",
                    help="number of modes (default: sprung, hop and bar modes, 7 to 9)")  # fmt: skip
     p.add_argument("--plot", default=None, metavar="DIR", help="write a PNG of every mode shape to DIR")
+    from lumpdyn.cli.update import add_parameter_options
+
+    add_parameter_options(p)
+    p.add_argument("--sensors", default=None, metavar="test1|test3|CSV",
+                   help="add each mode's shape at these sensor points (Tables 5.2.2, 5.3.3.1, or a points CSV), "
+                   "in the form `ema identify --json` writes")  # fmt: skip
     p.add_argument("--damped", action="store_true",
                    help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
                    "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
@@ -43,12 +56,12 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_modal)
 
-    h = subparsers.add_parser("halfcar", help="the 4-DOF check model of thesis section 5.3.1",
+    h = subparsers.add_parser("halfcar", help=COMMAND_HELP["halfcar"],
                               description="The 4-DOF half-car model of section 5.3.1 (eq. 5.3.1.1-5.3.1.4).")  # fmt: skip
     h.add_argument("--json", action="store_true", help="print one JSON object")
     h.set_defaults(func=run_halfcar)
 
-    s = subparsers.add_parser("scale", help="mass properties and scale laws against full-size vehicles (chapter 1)",
+    s = subparsers.add_parser("scale", help=COMMAND_HELP["scale"],
                               description="The 1:5 car scaled up (Froude similarity) beside Table 1.2.1 and "
                               "the estimates of eq. 1.2.1-1.2.4.")  # fmt: skip
     lo, hi = FACTOR_RANGE
@@ -203,10 +216,10 @@ def _write_plots(vm, directory: str) -> list[str]:
 
 
 def run_modal(args) -> int:
+    from lumpdyn.cli.update import built_from_args
     from lumpdyn.vehicles.analysis import analyse
-    from lumpdyn.vehicles.losi5ive import build
 
-    built = build(config_from_args(args))
+    built = built_from_args(args)
     damping = damping_from_args(args)
     if damping and not args.damped:
         raise InputError("--damping changes the damped analysis only; add --damped")
@@ -215,8 +228,13 @@ def run_modal(args) -> int:
     vm = analyse(built, args.modes)
     plots = _write_plots(vm, args.plot) if args.plot else []
     cfg = built.config
+    rows = vm.rows()
+    if args.sensors:
+        from lumpdyn.updating.modes import layout, model_modes
+
+        rows = model_modes(vm, layout(built, args.sensors))["modes"]
     if args.json:
-        print_json({"config": cfg.to_dict(), "counts": built.model.summary(), "modes": vm.rows()})
+        print_json({"config": cfg.to_dict(), "counts": built.model.summary(), "modes": rows})
         return 0
     bars = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
             "both": "both anti-roll bars"}[cfg.arb]  # fmt: skip

@@ -21,9 +21,8 @@ from lumpdyn.vehicles.losi5ive import BuiltVehicle
 
 #: the damping parameters of :data:`lumpdyn.vehicles.losi5ive.PARAMETERS` [N s/m]
 DAMPING_PARAMETERS = ("strut_front_n_s_per_m", "strut_rear_n_s_per_m", "tyre_n_s_per_m")
-#: a complex mode whose best MAC with the real modes lies below this keeps no real label (convention)
+#: a complex mode pairs with a real mode only at this mass-weighted MAC or above (convention)
 PAIR_MAC = 0.5
-UNPAIRED = "unpaired"
 
 
 def check_damping(values: dict) -> dict:
@@ -93,13 +92,15 @@ class DampedModes:
     real : VehicleModes
         The real modes (and the system) the names come from.
     modes : ComplexModalResult
-        The complex modes kept: one per real mode it pairs with, ascending ``|lambda|``.
+        The complex modes kept: one per real mode it pairs with (MAC at least :data:`PAIR_MAC`),
+        ascending ``|lambda|``.
     labels : tuple of str
-        The paired real mode's name, or :data:`UNPAIRED` (best MAC below :data:`PAIR_MAC`).
+        The paired real mode's name.
     mac : (k,) mass-weighted MAC with the paired real mode
-    real_index : (k,) int, the paired real mode (0-based), -1 when unpaired
+    real_index : (k,) int, the paired real mode (0-based)
     missing : tuple of str
-        Real modes without an oscillating complex partner (overdamped, or paired below the limit).
+        Real modes without an oscillating complex partner (overdamped: two real poles, which
+        :func:`lumpdyn.fe.solve_complex` does not return), in real-mode order.
     """
 
     real: VehicleModes
@@ -159,9 +160,10 @@ def analyse_damped(built: BuiltVehicle, n_modes: int | None = None) -> DampedMod
     idx = np.array([c for c, _ in keep], dtype=int)
     real_idx = np.array([r for _, r in keep], dtype=int)
     macs = mac[real_idx, idx]
-    paired = macs >= PAIR_MAC
-    labels = tuple(real.labels[r] if ok else UNPAIRED for r, ok in zip(real_idx, paired))
-    missing = tuple(real.labels[r] for r in range(real.modes.n_modes) if r not in set(real_idx[paired]))
+    paired = macs >= PAIR_MAC  # the rest are other modes (a pitch or roll gone overdamped leaves its slot)
+    idx, real_idx, macs = idx[paired], real_idx[paired], macs[paired]
+    labels = tuple(real.labels[r] for r in real_idx)
+    missing = tuple(real.labels[r] for r in range(real.modes.n_modes) if r not in set(real_idx))
     sub = ComplexModalResult(
         node_ids=cm.node_ids,
         eigenvalues=cm.eigenvalues[idx],
@@ -170,9 +172,72 @@ def analyse_damped(built: BuiltVehicle, n_modes: int | None = None) -> DampedMod
         damping_ratios=cm.damping_ratios[idx],
         shapes=cm.shapes[:, :, idx],
     )
-    return DampedModes(real=real, modes=sub, labels=labels, mac=macs, real_index=np.where(paired, real_idx, -1),
-                       missing=missing)  # fmt: skip
+    return DampedModes(real=real, modes=sub, labels=labels, mac=macs, real_index=real_idx, missing=missing)
 
 
-__all__ = ["DAMPING_PARAMETERS", "DampedModes", "analyse_damped", "check_damping", "damping_values",
+@dataclass(frozen=True)
+class QuarterCar:
+    """The 2-DOF quarter car of one corner, from the 3D model's wheel rate (a closed-form check).
+
+    The strut's spring and damper act through the same geometry (the same eq. 3.2.7-3.2.9 weights,
+    or the same axial rod), so the damping at the wheel is ``c_w = c_strut k_w / k_spring``.
+
+    Attributes
+    ----------
+    axle : str
+    sprung_mass_kg : chassis mass on one wheel of the axle, ``m b / (2 L)`` (Chassis case)
+    wheel_mass_kg, wheel_rate_n_per_m, wheel_damping_n_s_per_m, tyre_n_per_m, tyre_n_s_per_m : float
+    """
+
+    axle: str
+    sprung_mass_kg: float
+    wheel_mass_kg: float
+    wheel_rate_n_per_m: float
+    wheel_damping_n_s_per_m: float
+    tyre_n_per_m: float
+    tyre_n_s_per_m: float
+
+    def poles(self) -> np.ndarray:
+        """The two oscillating poles [rad/s], roots of the characteristic quartic, ascending ``|lambda|``.
+
+        ``(m_s s^2 + c_w s + k_w)(m_u s^2 + (c_w + c_t) s + k_w + k_t) - (c_w s + k_w)^2 = 0``.
+        """
+        ms, mu = self.sprung_mass_kg, self.wheel_mass_kg
+        kw, cw, kt, ct = self.wheel_rate_n_per_m, self.wheel_damping_n_s_per_m, self.tyre_n_per_m, self.tyre_n_s_per_m
+        quartic = np.polysub(np.polymul([ms, cw, kw], [mu, cw + ct, kw + kt]), [0.0, 0.0, cw * cw, 2 * cw * kw, kw * kw])
+        roots = np.roots(quartic)
+        roots = roots[roots.imag > 0]
+        return roots[np.argsort(np.abs(roots))]
+
+    def rows(self) -> list[dict]:
+        """``[{"frequency_hz", "damping_ratio", "label"}]`` for the body and hop modes (oscillating ones)."""
+        names = ("bounce", "hop")
+        lam = self.poles()
+        names = names[-lam.size:] if lam.size < 2 else names
+        return [{"frequency_hz": float(abs(v) / (2 * np.pi)), "damping_ratio": float(-v.real / abs(v)),
+                 "label": f"{self.axle} {n}"} for v, n in zip(lam, names)]  # fmt: skip
+
+
+def quarter_cars(built: BuiltVehicle) -> dict:
+    """:class:`QuarterCar` per axle of ``built`` (wheel rate from a static analysis of the 3D model)."""
+    from lumpdyn.vehicles.halfcar import wheel_rate
+
+    data = built.data
+    out = {}
+    for axle in ("front", "rear"):
+        per_spring = wheel_rate(axle, built.config.strut, data) / data.spring_rate(axle, "blue")
+        other = data.rear_semi_wheelbase if axle == "front" else data.front_semi_wheelbase
+        out[axle] = QuarterCar(
+            axle=axle,
+            sprung_mass_kg=data.chassis_mass * other / data.wheelbase / 2.0,
+            wheel_mass_kg=data.wheel_mass[axle],
+            wheel_rate_n_per_m=per_spring * built.values[f"spring_{axle}_n_per_m"],
+            wheel_damping_n_s_per_m=per_spring * built.values[f"strut_{axle}_n_s_per_m"],
+            tyre_n_per_m=built.values["tyre_n_per_m"],
+            tyre_n_s_per_m=built.values["tyre_n_s_per_m"],
+        )
+    return out
+
+
+__all__ = ["QuarterCar", "quarter_cars", "DAMPING_PARAMETERS", "DampedModes", "analyse_damped", "check_damping", "damping_values",
            "weighted_mac", "with_damping"]  # fmt: skip
