@@ -81,8 +81,8 @@ def test_bad_input_raises_input_error():
         plscf(data, (5.0, 20.0), 10)
     with pytest.raises(InputError, match="empty"):
         band_slice(data, (5.0, 2.0))
-    with pytest.raises(InputError, match="needs more than"):
-        plscf(data, (1.0, 2.0), 40)
+    capped = plscf(data, (1.0, 2.0), 40)  # 21 lines: order 40 is capped, not refused
+    assert capped.info["order_capped"][0] == 40 and capped.orders[-1] == capped.info["order_capped"][1] < 40
     with pytest.raises(InputError, match="weighting"):
         plscf(data, None, 10, weighting="magic")
     with pytest.raises(InputError, match="coherence"):

@@ -126,7 +126,7 @@ def test_mismatched_frequency_axes_between_files(good_bytes, tmp_path, capsys):
     (("--band", "45", "2"), "band"),
     (("--select", "33"), "33"),
     (("--select", ","), "empty"),
-    (("--order", "100000"), "order"),
+    (("--order", "1"), "order"),  # issue 10: a too high order is capped with a warning, not refused
 ])
 def test_bad_options_fail_cleanly(good_bytes, tmp_path, capsys, extra, words):
     (tmp_path / "in.uff").write_bytes(good_bytes)

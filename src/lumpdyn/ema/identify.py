@@ -12,11 +12,11 @@ import warnings
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
-from lumpdyn.ema.data import FRFData, combine_frf
+from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.lsfd import (
     LSFDResult,
+    _rank_one,
     automac,
     lsfd,
     mode_significance,
@@ -25,8 +25,11 @@ from lumpdyn.ema.lsfd import (
     real_shapes,
     synthesis_quality,
 )
+from lumpdyn.ema.nls import refine
 from lumpdyn.ema.plscf import plscf
-from lumpdyn.ema.select import Selection, select_auto, select_near
+from lumpdyn.ema.confirm import select_confirmed
+from lumpdyn.ema.select import Selection, flag_rig, select_auto, select_near
+from lumpdyn.ema.shared import merge, stack
 from lumpdyn.ema.stabilization import DEFAULT_TOLERANCES, StabilizationDiagram, stabilization
 from lumpdyn.errors import InputError
 
@@ -124,20 +127,51 @@ def _diagram(frf, band_hz, max_order, orders, weighting, damping_range, toleranc
     return stabilization(poles, **tolerances)
 
 
-def _select(diagram, select, min_support, rig, rig_tolerance, select_tolerance):
-    if isinstance(select, str):
-        if select != "auto":
-            raise InputError(f"select must be 'auto' or a list of frequencies [Hz], got {select!r}")
-        return select_auto(diagram, min_support=min_support, rig_frequencies_hz=rig,
+def _select(data, diagram, select, min_support, rig, rig_tolerance, select_tolerance, method, residuals,
+            damping_range):
+    if isinstance(select, str) and select != "auto":
+        raise InputError(f"select must be 'auto' or a list of frequencies [Hz], got {select!r}")
+    if method not in ("confirmed", "clusters"):
+        raise InputError(f"unknown selection method {method!r}; expected 'confirmed' or 'clusters'")
+    if method == "clusters":
+        if isinstance(select, str):
+            return select_auto(diagram, min_support=min_support, rig_frequencies_hz=rig,
+                               rig_tolerance=rig_tolerance)
+        return select_near(diagram, select, tolerance=select_tolerance, rig_frequencies_hz=rig,
                            rig_tolerance=rig_tolerance)
-    return select_near(diagram, select, tolerance=select_tolerance, rig_frequencies_hz=rig,
-                       rig_tolerance=rig_tolerance)
+    sel = select_confirmed(data, diagram, residuals=residuals, damping_range=damping_range)
+    if not isinstance(select, str):
+        sel = _nearest(sel, select, select_tolerance)
+    return flag_rig(sel, rig, rig_tolerance)
+
+
+def _nearest(sel: Selection, frequencies_hz, tolerance) -> Selection:
+    """The confirmed modes nearest to each requested frequency (relative distance <= tolerance)."""
+    req = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    if req.size == 0:
+        raise InputError("the selection is empty: give at least one approximate frequency")
+    if not np.all(np.isfinite(req)) or np.any(req <= 0):
+        raise InputError(f"approximate frequencies must be positive, got {req.tolist()}")
+    chosen, missing = [], []
+    for f in req:
+        d = np.abs(sel.frequency_hz - f) / f
+        k = int(np.argmin(d)) if d.size else -1
+        if k < 0 or d[k] > tolerance:
+            missing.append(f)
+        elif k not in chosen:
+            chosen.append(k)
+    keep = np.zeros(len(sel), dtype=bool)
+    keep[chosen] = True
+    note = ("no mode confirmed within " f"{100 * tolerance:g} % of " + ", ".join(f"{f:g}" for f in missing)
+            + " Hz") if missing else ""
+    return _subset(sel, keep, note)
 
 
 def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=None,
              weighting="output", damping_range=(0.0, 0.25), tolerances=None, min_support: float = 0.3,
              select_tolerance: float = 0.05, rig_frequencies_hz=(), rig_tolerance: float = 0.03,
-             residuals: bool = True, min_significance: float = 1.0) -> IdentifiedModes:
+             residuals: bool = True, min_significance: float = 1.0,
+             method: str = "confirmed") -> IdentifiedModes:
     """Identify modes from FRFs in one call.
 
     Parameters
@@ -160,7 +194,7 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
     tolerances : dict, optional
         Stabilization tolerances ``frequency``, ``damping``, ``vector`` (relative) [-].
     min_support : float
-        Fraction of orders a cluster must span for automatic selection [-].
+        Fraction of orders a cluster must span (``method="clusters"`` only) [-].
     select_tolerance : float
         Relative distance [-] for selection from approximate frequencies.
     rig_frequencies_hz : sequence of float
@@ -173,6 +207,11 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         Selected poles whose modes explain less than this many times the synthesis misfit near
         their frequency (:func:`lumpdyn.ema.lsfd.mode_significance`) are dropped as
         computational poles, and the shapes refitted [-].  0 keeps every selected pole.
+    method : str
+        ``confirmed`` (default): candidate clusters confirmed against the FRFs' noise, refined by
+        nonlinear least squares, missing modes recalled (:func:`lumpdyn.ema.confirm.select_confirmed`);
+        ``clusters``: the diagram's clusters of stable poles alone (:func:`lumpdyn.ema.select.select_auto`,
+        :func:`lumpdyn.ema.select.select_near`), as the first version did.
 
     Returns
     -------
@@ -182,10 +221,12 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
     sets = [frf] if isinstance(frf, FRFData) else list(frf)
     if not sets or not all(isinstance(s, FRFData) for s in sets):
         raise InputError("identify needs an FRFData or a non-empty list of them")
-    data = sets[0] if len(sets) == 1 else combine_frf(sets)
+    stacked = None if len(sets) == 1 else stack(sets)
+    data = sets[0] if stacked is None else stacked.data
     tol = dict(DEFAULT_TOLERANCES, **(tolerances or {}))
     diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
-    sel = _select(diagram, select, min_support, rig_frequencies_hz, rig_tolerance, select_tolerance)
+    sel = _select(data, diagram, select, min_support, rig_frequencies_hz, rig_tolerance, select_tolerance,
+                  method, residuals, damping_range)
     band = diagram.poles.band_hz
     fit = None
     while len(sel):
@@ -197,21 +238,30 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         note = f"stable poles at {dropped} Hz dropped: their modes do not stand out from the fit misfit"
         sel = _subset(sel, keep, note)
     notes = []
-    if len(sets) > 1 and len(sel):
-        notes = _cross_check(sets, band, max_order, orders, weighting, damping_range, tol)
-        for n in notes:
-            warnings.warn(n, AcquisitionWarning, stacklevel=2)
-    n_out = data.n_outputs
+    capped = diagram.poles.info.get("order_capped")
+    if capped:
+        notes.append(f"model order {capped[0]} is more than the {diagram.poles.info['n_lines']} lines of the "
+                     f"band determine: order {capped[1]} used")
+    shapes, outputs = (None if fit is None else fit.shapes), data.outputs
+    if stacked is not None and len(sel):
+        if stacked.shared and data.n_references == 1:
+            merged, more = merge(stacked, fit)
+            shapes, outputs = _rank_one(merged[:, None, :])[0], stacked.points
+            notes += more
+        notes += _cross_check(sets, sel, band, residuals)
+    for n in notes:
+        warnings.warn(n, AcquisitionWarning, stacklevel=2)
+    n_out = len(outputs)
     if len(sel) == 0:
         empty = np.zeros(0)
         return IdentifiedModes(empty, empty, empty.astype(complex), np.zeros((n_out, 0), complex),
-                               np.zeros((n_out, 0)), empty, empty, (), data.outputs, data.references,
+                               np.zeros((n_out, 0)), empty, empty, (), outputs, data.references,
                                band, int(diagram.poles.orders[-1]), diagram, sel, None,
                                warnings=tuple(notes), message=sel.message)
     corr, err = synthesis_quality(data, fit, band)
-    return IdentifiedModes(sel.frequency_hz, sel.damping_ratio, sel.pole, fit.shapes,
-                           real_shapes(fit.shapes), mpc(fit.shapes), mpd(fit.shapes), sel.flags,
-                           data.outputs, data.references, band, int(diagram.poles.orders[-1]),
+    return IdentifiedModes(sel.frequency_hz, sel.damping_ratio, sel.pole, shapes,
+                           real_shapes(shapes), mpc(shapes), mpd(shapes), sel.flags,
+                           outputs, data.references, band, int(diagram.poles.orders[-1]),
                            diagram, sel, fit, corr, err, tuple(notes), sel.message)
 
 
@@ -226,32 +276,31 @@ def _subset(sel: Selection, keep, note: str) -> Selection:
                    spread=sel.spread[k], flags=tuple(sel.flags[i] for i in k), message=msg)
 
 
-def _cross_check(sets, band, max_order, orders, weighting, damping_range, tol):
-    """Identify each acquisition alone and compare them pairwise.
+def _cross_check(sets, sel, band, residuals):
+    """Refine the identified poles on each acquisition alone (NLS from the joint poles) and compare.
 
-    Modes of two acquisitions are paired one to one (nearest first) when they are within 2.5
-    half-power bandwidths ``2 zeta f`` (and 25 %) of each other: the same mode seen twice.  A pair
-    further apart than one bandwidth is described in the returned notes.
+    A mode whose poles from two acquisitions differ by more than its half-power bandwidth
+    ``2 zeta f`` is described in the returned notes.
     """
     own = []
     for d in sets:
-        s = select_auto(_diagram(d, band, max_order, orders, weighting, damping_range, tol))
-        own.append((s.frequency_hz, s.damping_ratio))
+        try:
+            r = refine(d, sel.pole, band, residuals=residuals)
+            own.append((r.frequency_hz, r.damping_ratio))
+        except InputError:
+            own.append(None)
     names = [d.meta.get("source", f"acquisition {k + 1}") for k, d in enumerate(sets)]
     notes = []
     for a in range(len(sets)):
         for b in range(a + 1, len(sets)):
-            (fa, za), (fb, zb) = own[a], own[b]
-            if fa.size == 0 or fb.size == 0:
+            if own[a] is None or own[b] is None:
                 continue
-            fm = 0.5 * (fa[:, None] + fb[None, :])
-            bw = (za[:, None] + zb[None, :]) * fm  # mean half-power bandwidth of the pair
-            gap = np.abs(fa[:, None] - fb[None, :])
-            ok = (gap <= 2.5 * bw) & (gap <= 0.25 * fm)
-            cost = np.where(ok, gap / bw, 1e9)
-            for i, j in zip(*linear_sum_assignment(cost)):
-                if ok[i, j] and gap[i, j] > bw[i, j]:
-                    notes.append(f"mode near {fm[i, j]:.4g} Hz: {names[a]} {fa[i]:.4g} Hz and {names[b]} "
-                                 f"{fb[j]:.4g} Hz differ by {gap[i, j]:.3g} Hz, more than its half-power "
-                                 f"bandwidth {bw[i, j]:.3g} Hz")
+            (fa, za), (fb, zb) = own[a], own[b]
+            fm = 0.5 * (fa + fb)
+            bw = (za + zb) * fm  # mean half-power bandwidth
+            gap = np.abs(fa - fb)
+            for k in np.flatnonzero(gap > bw):
+                notes.append(f"mode near {fm[k]:.4g} Hz: {names[a]} {fa[k]:.4g} Hz and {names[b]} "
+                             f"{fb[k]:.4g} Hz differ by {gap[k]:.3g} Hz, more than its half-power "
+                             f"bandwidth {bw[k]:.3g} Hz")
     return notes

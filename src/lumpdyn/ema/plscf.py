@@ -245,6 +245,21 @@ def _solve_denominator(mp_mat, m, p):
     return np.concatenate([low, np.eye(m)]).reshape(p + 1, m, m)
 
 
+def highest_order(n_lines: int, n_outputs: int, n_references: int = 1, zero_line: bool = False) -> int:
+    """Highest model order the lines determine.
+
+    Each line holds two real equations per FRF.  The numerator of an output needs the real
+    Toeplitz matrix ``R_o`` of order ``p + 1`` to be regular: its rank is at most two per line
+    (one for a line at 0 Hz or at the top of the band, where ``z`` is real), so ``p + 1 <= 2 n_f - 2``
+    keeps a margin.  The denominator's ``m^2 p`` coefficients need what the numerators leave:
+    ``n_out (2 n_f - p - 1) >= m^2 p``.  Orders up to this are fitted; above it the problem is
+    underdetermined.
+    """
+    by_lines = 2 * n_lines - 3 - int(zero_line)
+    by_data = (n_outputs * (2 * n_lines - 1)) // (n_outputs + n_references**2)
+    return max(1, min(by_lines, by_data))
+
+
 def plscf(frf: FRFData, band_hz=None, max_order: int = 64, *, orders=None, weighting="output",
           damping_range=(0.0, 0.25), roots="aberth", blas_threads: int | None = 1) -> PoleTable:
     """Poles of every model order by pLSCF (PolyMAX class) on one band.
@@ -256,7 +271,9 @@ def plscf(frf: FRFData, band_hz=None, max_order: int = 64, *, orders=None, weigh
     band_hz : (float, float), optional
         Band [Hz]; the whole axis by default.
     max_order : int
-        Highest model order (number of poles for one reference).
+        Highest model order (number of poles for one reference).  Orders above
+        :func:`highest_order` of the band are left out (``info["order_capped"]`` is then
+        ``(asked, used)``).
     orders : sequence of int, optional
         Model orders to evaluate; ``range(2, max_order + 1, 2)`` with one reference,
         ``range(1, max_order + 1)`` with several.
@@ -286,9 +303,14 @@ def plscf(frf: FRFData, band_hz=None, max_order: int = 64, *, orders=None, weigh
     orders = np.unique(np.asarray(list(orders), dtype=int))
     if orders.size == 0 or orders[0] < 1:
         raise InputError("model orders must be positive integers")
+    cap = highest_order(idx.size, h.shape[0], m, f[0] == 0)
+    capped = None
+    if orders[-1] > cap:
+        capped = (int(orders[-1]), cap)
+        orders = orders[orders <= cap]
+        if orders.size == 0 or orders[-1] < cap:
+            orders = np.r_[orders, cap]
     p_max = int(orders[-1])
-    if p_max + 1 > idx.size:
-        raise InputError(f"model order {p_max} needs more than the {idx.size} lines in the band")
     if roots not in ("aberth", "eig"):
         raise InputError(f"unknown root finder {roots!r}; expected 'aberth' or 'eig'")
     w = _weights(frf, idx, weighting)
@@ -305,7 +327,8 @@ def plscf(frf: FRFData, band_hz=None, max_order: int = 64, *, orders=None, weigh
         damping_ratio=-pole.real / wn, vector=np.concatenate(keep_v, axis=0),
         band_hz=(float(f[0]), float(f[-1])), n_references=m, sampling_time_s=dt,
         info={"weighting": weighting if isinstance(weighting, str) else "explicit",
-              "root_fallbacks": fallbacks, "n_lines": int(idx.size)},
+              "root_fallbacks": fallbacks, "n_lines": int(idx.size),
+              "order_capped": capped},
     )
 
 

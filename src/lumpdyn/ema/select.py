@@ -234,3 +234,62 @@ def flag_rig(selection: Selection, rig_frequencies_hz, tolerance: float = 0.03) 
         near = rig.size and np.any(np.abs(f - rig) <= tolerance * rig)
         flags.append(tuple(old) + (("rig",) if near and "rig" not in old else ()))
     return replace(selection, flags=tuple(flags))
+
+
+def _consistent(diagram: StabilizationDiagram, reach: float) -> np.ndarray:
+    """Poles that moved less than ``reach`` times their own half-power half-bandwidth ``|Re lambda|``
+    (floored at one line spacing) from the nearest pole of the previous order."""
+    pt = diagram.poles
+    prev = diagram.previous
+    has = prev >= 0
+    p = np.where(has, prev, 0)
+    lam = pt.pole
+    df = 2 * np.pi * (pt.band_hz[1] - pt.band_hz[0]) / max(pt.info.get("n_lines", 2) - 1, 1)
+    width = np.maximum(np.abs(lam.real), df)
+    return has & (np.abs(lam - lam[p]) <= reach * width)
+
+
+def candidates(diagram: StabilizationDiagram, *, reach: float = 0.5, min_orders=None) -> Selection:
+    """Candidate physical poles: clusters of poles that stay put across orders, measured in each
+    pole's own half-power bandwidth instead of fixed relative tolerances.
+
+    A heavily damped pole scatters from order to order by a fixed fraction of its bandwidth, not of
+    its frequency, and its damping by the same fraction: fixed tolerances (1 % frequency, 5 %
+    damping) reject a 6.7 % mode and, under noise, a 1 % mode.  Here a pole is consistent when it
+    lies within ``reach`` half-bandwidths ``|Re lambda|`` of the previous order's nearest pole;
+    consistent poles are split into clusters where neighbours in frequency are more than a quarter
+    of a half-bandwidth apart or their dampings differ by more than 40 %, and clusters holding two
+    poles of one order are split (close modes).  A cluster counts from ``min_orders`` orders on
+    (10 % of the evaluated orders and at least 5 by default: a weak mode is often stable only over
+    part of the order range).  Candidates are meant to be confirmed against the FRFs
+    (:func:`lumpdyn.ema.nls.confirm`): this step alone over-selects by design.
+
+    Returns
+    -------
+    Selection
+        Candidates by decreasing support (not by frequency).
+    """
+    pt = diagram.poles
+    n_orders = pt.orders.size
+    need = max(5, int(np.ceil(0.1 * n_orders))) if min_orders is None else int(min_orders)
+    need = min(need, n_orders)
+    cand = np.flatnonzero(_consistent(diagram, reach))
+    groups = []
+    if cand.size:
+        f, z = pt.frequency_hz, pt.damping_ratio
+        srt = cand[np.argsort(f[cand], kind="stable")]
+        rel = np.maximum(np.minimum(z[srt][1:], z[srt][:-1]), 0.5 / max(pt.info.get("n_lines", 2), 2))
+        cut = np.flatnonzero(np.diff(np.log(f[srt])) > 0.25 * rel) + 1
+        for grp in np.split(srt, cut):
+            if np.unique(pt.order[grp]).size < need:
+                continue
+            for sub in _split_gaps(z, grp, np.log(1.4)):
+                if np.unique(pt.order[sub]).size >= need:
+                    groups.extend(g for g in _split_multiplicity(diagram, sub) if g.size >= need)
+    sel = _summarise(diagram, groups, "" if groups else
+                     f"no physical pole found in {pt.band_hz[0]:g}-{pt.band_hz[1]:g} Hz: no pole stays "
+                     f"within half its bandwidth over {need} of the {n_orders} model orders")
+    srt = np.argsort(-sel.support, kind="stable")
+    return replace(sel, pole=sel.pole[srt], frequency_hz=sel.frequency_hz[srt],
+                   damping_ratio=sel.damping_ratio[srt], index=sel.index[srt], support=sel.support[srt],
+                   spread=sel.spread[srt], flags=tuple(sel.flags[i] for i in srt))

@@ -1,0 +1,326 @@
+"""Which candidate poles the FRFs need, and which modes they still hold: noise-weighted tests.
+
+Both tests compare the misfit of the modal model (LSFD with the poles fixed, :mod:`lumpdyn.ema.lsfd`)
+with the noise level of each FRF, estimated from the misfit per degree of freedom, and charge
+each pole the Bayesian information criterion of its parameters.  :func:`confirm` leaves out the
+candidates the data do not need (computational poles, a mode found twice); :func:`recall` looks at
+what the model leaves in the FRFs, and proposes a pole where the misfit rises above the noise
+(a weak mode the diagram did not hold, the weaker mode of a close pair seen as one pole).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import nnls
+from threadpoolctl import threadpool_limits
+
+from lumpdyn.ema.data import FRFData
+from lumpdyn.ema.lsfd import _basis, lsfd
+from lumpdyn.ema.nls import _lines, refine
+from lumpdyn.ema.select import Selection, candidates
+from lumpdyn.ema.stabilization import StabilizationDiagram
+from lumpdyn.errors import InputError
+from lumpdyn.fe.modes import mac
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Noise of a set of FRFs: a variance per FRF and line, a floor plus a part proportional to
+    the response (a shaker test's channel floor, and errors proportional to the signal near the
+    peaks), see :func:`noise_model`.
+
+    Attributes
+    ----------
+    variance : ndarray (n_f, n_frf)
+        Variance of the complex noise of every FRF on every line of the band [FRF unit^2].
+    level : ndarray (n_frf,)
+        RMS noise standard deviation of each FRF over the band [FRF unit].
+    line_weight : ndarray (n_f,)
+        Weight of each line for the fits the FRFs share (the inverse RMS relative standard
+        deviation over the FRFs; mean square 1) [-].
+    """
+
+    variance: np.ndarray
+    level: np.ndarray
+    line_weight: np.ndarray
+
+
+def noise_model(misfit, model, n_col) -> Noise:
+    """Noise of every FRF from the misfit of a fit: ``|e_ck|^2 ~ alpha_c + beta_c |H_ck|^2``.
+
+    For each FRF the squared misfit of its lines is fitted by non-negative least squares as a
+    floor ``alpha_c`` plus ``beta_c`` times the squared model response; the sum is scaled so its
+    total matches the misfit per degree of freedom.
+
+    Parameters
+    ----------
+    misfit, model : ndarray (2 n_f, n_frf)
+        Misfit and model (real parts stacked over imaginary parts) of the fit.
+    n_col : int
+        Number of real unknowns of the fit per FRF.
+    """
+    n_f = misfit.shape[0] // 2
+    e2 = misfit[:n_f] ** 2 + misfit[n_f:] ** 2
+    h2 = model[:n_f] ** 2 + model[n_f:] ** 2
+    var = np.empty_like(e2)
+    ones = np.ones(n_f)
+    for c in range(e2.shape[1]):  # a 2-parameter fit per FRF
+        scale = max(float(np.mean(h2[:, c])), 1e-300)
+        coef = nnls(np.column_stack([ones, h2[:, c] / scale]), e2[:, c])[0]
+        var[:, c] = coef[0] + coef[1] * h2[:, c] / scale
+    floor = 1e-3 * np.max(var, axis=0, keepdims=True) + 1e-300
+    var = np.maximum(var, floor)
+    var *= (np.sum(e2, axis=0) / (2 * n_f - n_col)) / np.mean(var, axis=0)  # per degree of freedom
+    level = np.sqrt(np.mean(var, axis=0))
+    rel = np.mean(var / level**2, axis=1)
+    return Noise(var, level, 1.0 / np.sqrt(rel / np.mean(rel)))
+
+
+def _gains(f, rhs, lam, kind, residuals, wt):
+    """Per pole, what leaving it out (and refitting the others) adds to the noise-normalised
+    squared misfit, summed over the FRFs (n_poles,); and the normalised misfit (2 n_f, n_frf).
+
+    Each FRF is fitted with its own row weights ``wt[:, c]`` (2 n_f, n_frf), the inverse noise
+    standard deviation of each real component (maximum likelihood for Gaussian noise): one
+    batched QR of the weighted bases."""
+    b = _basis(f, lam, kind, residuals)
+    a = np.concatenate([b.real, b.imag])
+    scale = np.linalg.norm(a, axis=0)
+    a = a / np.where(scale > 0, scale, 1.0)
+    aw = wt.T[:, :, None] * a[None, :, :]  # (n_frf, 2 n_f, n_col)
+    yw = (rhs * wt).T[:, :, None]
+    q, r = np.linalg.qr(aw)
+    qy = np.matmul(q.transpose(0, 2, 1), yw)  # (n_frf, n_col, 1)
+    rinv = np.linalg.inv(r)
+    x = np.matmul(rinv, qy)[:, :, 0]  # (n_frf, n_col)
+    c = np.matmul(rinv, rinv.transpose(0, 2, 1))
+    n = lam.size
+    k = np.stack([np.arange(n), np.arange(n, 2 * n)], axis=1)  # the two columns of each pole
+    blocks = np.linalg.inv(c[:, k[:, :, None], k[:, None, :]])  # (n_frf, n, 2, 2)
+    xk = x[:, k]  # (n_frf, n, 2)
+    need = np.einsum("cna,cnab,cnb->n", xk, blocks, xk)
+    misfit = (yw - np.matmul(q, qy))[:, :, 0].T
+    return need, misfit
+
+
+def _row_weights(noise: Noise | None, shape):
+    if noise is None:
+        return np.ones(shape)
+    return np.tile(1.0 / np.sqrt(noise.variance / 2), (2, 1))  # per real component
+
+
+def confirm(frf: FRFData, poles, band_hz=None, *, residuals: bool = True, penalty: float | None = None,
+            noise: Noise | None = None):
+    """Keep the candidate poles the FRFs need: backward elimination on the noise-weighted misfit.
+
+    The noise (:class:`Noise`) is estimated from the fit with every candidate
+    (:func:`noise_model`) unless given.  A pole is needed when leaving it out raises the
+    noise-weighted squared misfit summed over the FRFs by more than ``penalty``, by default the
+    Bayesian information criterion of its parameters (:func:`bic_penalty`: two residue components
+    per FRF, the pole itself).  Poles are left out, least needed first, until every remaining one is
+    needed; poles left out in one pass are at least two half-power bandwidths apart (a neighbour
+    can take over the work of a pole that is left out, so neighbours are never dropped together).
+
+    Returns
+    -------
+    keep : ndarray of bool (n_poles,)
+    noise : Noise
+    """
+    lam = np.atleast_1d(np.asarray(poles, dtype=complex))
+    lam = np.where(lam.imag < 0, lam.conj(), lam)
+    f, rhs = _lines(frf, band_hz)
+    n_frf = rhs.shape[1]
+    keep = np.ones(lam.size, dtype=bool)
+    n_col = 2 * lam.size + 2 * residuals
+    if n_col >= rhs.shape[0]:
+        raise InputError(f"{lam.size} candidate poles cannot be tested on {f.size} lines")
+    with threadpool_limits(1):
+        if noise is None:  # from the fit with every candidate, uniform weights then noise weights
+            noise = _noise_of(frf, lam, band_hz, residuals, _noise_of(frf, lam, band_hz, residuals))
+        if lam.size == 0:
+            return keep, noise
+        wt = _row_weights(noise, rhs.shape)
+        pen = bic_penalty(f.size, n_frf) if penalty is None else float(penalty)
+        while keep.any():
+            live = np.flatnonzero(keep)
+            need, _ = _gains(f, rhs, lam[live], frf.kind, residuals, wt)
+            weak = np.flatnonzero(need < pen)
+            if weak.size == 0:
+                break
+            drop = []
+            for i in weak[np.argsort(need[weak])]:
+                li = lam[live[i]]
+                if all(abs(li - lam[live[j]]) > 2 * max(abs(li.real), abs(lam[live[j]].real)) for j in drop):
+                    drop.append(i)
+            keep[live[drop]] = False
+    return keep, noise
+
+
+def bic_penalty(n_lines: int, n_frf: int) -> float:
+    """Information criterion charged for one pole: ``(2 n_frf + 2) ln(2 n_f n_frf)`` [-]."""
+    return (2 * n_frf + 2) * np.log(2 * n_lines * n_frf)
+
+
+def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool = True,
+           widths=(3, 9, 27), penalty: float | None = None):
+    """Where the fitted poles leave more than noise in the FRFs: a starting pole there, or None.
+
+    The noise-weighted misfit of every line, summed over the FRFs, is compared with its
+    expectation in sliding windows of ``widths`` lines; the window with the largest excess over
+    the expectation, if the excess exceeds ``penalty`` (:func:`bic_penalty` by default), gives a
+    pole at the window's line of largest misfit with a damping ratio of its half-width.
+
+    Returns
+    -------
+    complex or None
+        Starting pole [rad/s].
+    """
+    lam = np.atleast_1d(np.asarray(poles, dtype=complex))
+    f, rhs = _lines(frf, band_hz)
+    n_f, n_frf = f.size, rhs.shape[1]
+    wt = _row_weights(noise, rhs.shape)
+    with threadpool_limits(1):
+        misfit = _gains(f, rhs, lam, frf.kind, residuals, wt)[1] if lam.size else rhs * wt
+    e = np.sum(misfit[:n_f] ** 2 + misfit[n_f:] ** 2, axis=1)  # per line, in noise units
+    dof = 1 - (2 * lam.size + 2 * residuals) / (2 * n_f)
+    excess = e - 2 * n_frf * dof
+    pen = bic_penalty(n_f, n_frf) if penalty is None else float(penalty)
+    best, where = pen, None
+    c = np.r_[0.0, np.cumsum(excess)]
+    for w in widths:
+        if w >= n_f:
+            continue
+        s = c[w:] - c[:-w]  # window sums, window starting at line k
+        k = int(np.argmax(s))
+        if s[k] > best:
+            best = s[k]
+            line = k + int(np.argmax(e[k : k + w]))
+            where = (f[line], max(0.5 * w * (f[1] - f[0]) / f[line], 1e-4))
+    if where is None:
+        return None
+    wn = 2 * np.pi * where[0]
+    return complex(-where[1] * wn, wn * np.sqrt(1 - where[1] ** 2))
+
+
+def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: bool = True,
+                     damping_range=(0.0, 0.25), duplicate_mac: float = 0.9,
+                     max_rounds: int = 12) -> Selection:
+    """Physical poles: diagram candidates confirmed against the FRFs, refined by NLS, recalled.
+
+    1. :func:`lumpdyn.ema.select.candidates` (clusters of poles that stay within their own
+       bandwidth over part of the orders; over-selects);
+    2. :func:`confirm` against the FRFs, with the noise levels of the fit with every candidate;
+    3. rounds of :func:`lumpdyn.ema.nls.refine` (all kept poles together), :func:`confirm` again
+       (a pole the refined others make unnecessary goes), then :func:`recall` (a pole where the
+       model leaves more than noise), until nothing changes.  A pole refined out of the band or
+       out of ``damping_range`` (lower bound excluded) [-] is not a physical pole and goes, and so
+       does the weaker of two poles within two half-power bandwidths of each other whose residue
+       vectors are alike (MAC >= ``duplicate_mac``): one mode whose peak is not quite one pole's
+       (noise proportional to the response, leakage, a slightly time-varying structure), not two
+       modes; close modes differ in shape.
+
+    Returns
+    -------
+    Selection
+        Poles sorted by frequency; ``index`` is the diagram pole a mode came from (-1 for a
+        recalled one), ``support`` its cluster's share of the orders (0 when recalled), ``spread``
+        the relative frequency move of the refinement.  Empty, with a message, when no
+        candidate is confirmed.
+    """
+    band = diagram.poles.band_hz
+    cand = candidates(diagram)
+    if len(cand) == 0:
+        return cand
+    n_lines = diagram.poles.info.get("n_lines", 0)
+    if 2 * len(cand) + 4 >= 2 * n_lines:  # too many to test at once: the best supported ones
+        cand = _first(cand, max(1, n_lines // 2 - 2))
+    keep, noise = confirm(frf, cand.pole, band, residuals=residuals)
+    lam, origin = cand.pole[keep], np.flatnonzero(keep)
+
+    def settle(lam, origin):
+        for _ in range(max_rounds):
+            if lam.size == 0:
+                break
+            lam = refine(frf, lam, band, noise=noise.level, line_weight=noise.line_weight,
+                         residuals=residuals, damping_max=damping_range[1]).poles
+            fn, zeta = np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)
+            inside = ((fn >= band[0]) & (fn <= band[1]) & (zeta > damping_range[0])
+                      & (zeta < 0.999 * damping_range[1]))
+            keep = _scatter(inside, confirm(frf, lam[inside], band, residuals=residuals, noise=noise)[0])
+            keep &= ~_duplicates(frf, lam, band, residuals, keep, duplicate_mac)
+            lam, origin = lam[keep], origin[keep]
+            if keep.all():
+                break
+        return lam, origin
+
+    lam, origin = settle(lam, origin)
+    if lam.size:  # the noise again, from the settled model (the candidates' fit overfits the peaks)
+        noise = _noise_of(frf, lam, band, residuals, noise)
+        lam, origin = settle(lam, origin)
+    for k in range(max_rounds):  # recall, one pole at a time, while each recalled pole stays
+        new = recall(frf, lam, noise, band, residuals=residuals)
+        if new is None:
+            break
+        trial = settle(np.r_[lam, new], np.r_[origin, -2 - k])
+        if -2 - k not in trial[1]:
+            break
+        lam, origin = trial
+    if lam.size == 0:
+        return replace(cand, pole=lam, frequency_hz=np.zeros(0), damping_ratio=np.zeros(0),
+                       index=np.zeros(0, int), support=np.zeros(0), spread=np.zeros(0), flags=(),
+                       message=f"no physical pole found in {band[0]:g}-{band[1]:g} Hz: no candidate "
+                               "pole explains more than the noise of the FRFs")
+    srt = np.argsort(np.abs(lam))
+    lam, origin = lam[srt], origin[srt]
+    origin = np.where(origin >= 0, origin, -1)
+    known = origin >= 0
+    fn = np.abs(lam) / (2 * np.pi)
+    start = np.where(known, cand.frequency_hz[np.where(known, origin, 0)], fn)
+    return Selection(lam, fn, -lam.real / np.abs(lam),
+                     np.where(known, cand.index[np.where(known, origin, 0)], -1),
+                     np.where(known, cand.support[np.where(known, origin, 0)], 0.0),
+                     np.abs(fn - start) / fn, tuple(() for _ in lam), "")
+
+
+def _first(sel: Selection, n: int) -> Selection:
+    return replace(sel, pole=sel.pole[:n], frequency_hz=sel.frequency_hz[:n],
+                   damping_ratio=sel.damping_ratio[:n], index=sel.index[:n], support=sel.support[:n],
+                   spread=sel.spread[:n], flags=sel.flags[:n])
+
+
+def _scatter(mask, values):
+    out = np.zeros(mask.size, dtype=bool)
+    out[np.flatnonzero(mask)] = values
+    return out
+
+
+def _duplicates(frf, lam, band, residuals, keep, threshold):
+    """Poles (mask) that repeat a stronger neighbour: within two half-power bandwidths of it, with
+    residue vectors of MAC >= ``threshold``."""
+    live = np.flatnonzero(keep)
+    out = np.zeros(lam.size, dtype=bool)
+    if live.size < 2:
+        return out
+    res = lsfd(frf, lam[live], band, residuals=residuals).residues  # (n_out, n_ref, n)
+    vec = res.reshape(-1, live.size)
+    strength = np.sum(np.abs(vec) ** 2, axis=0) / np.maximum(np.abs(lam[live].real), 1e-300)
+    m = mac(vec)
+    near = np.abs(lam[live][:, None] - lam[live][None, :]) <= 2 * np.maximum(
+        np.abs(lam[live].real)[:, None], np.abs(lam[live].real)[None, :])
+    for i in np.argsort(strength):
+        others = near[i] & (m[i] >= threshold) & ~out[live]
+        others[i] = False
+        if np.any(others & (strength >= strength[i])):
+            out[live[i]] = True
+    return out
+
+
+def _noise_of(frf, lam, band, residuals, noise=None):
+    """Noise from the fit of the poles ``lam``, weighted with ``noise`` where given (else uniform)."""
+    f, rhs = _lines(frf, band)
+    wt = _row_weights(noise, rhs.shape)
+    with threadpool_limits(1):
+        misfit = _gains(f, rhs, lam, frf.kind, residuals, wt)[1] / wt if lam.size else rhs
+    return noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals)

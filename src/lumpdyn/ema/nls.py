@@ -1,0 +1,236 @@
+"""Nonlinear least-squares refinement of poles and residues against measured FRFs.
+
+For given poles the FRFs are linear in the residues and residuals (:mod:`lumpdyn.ema.lsfd`), so
+only the poles are iterated (variable projection): the residual is the LSFD misfit of every FRF,
+each FRF weighted by the inverse of its noise level, and the parameters are ``ln f_n`` and
+``ln zeta`` of every pole (damping stays positive, frequency and damping are on comparable
+scales).  The noise level of each FRF is its RMS misfit after a first fit, unless given.
+
+Started near the true poles this is the maximum-likelihood estimate for Gaussian noise of
+constant level per channel: it sets the noise limit of the accuracy benchmark and is the last
+step of :func:`lumpdyn.ema.identify.identify`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from lumpdyn.ema.data import FRFData
+from lumpdyn.ema.lsfd import _POWER, _basis
+from lumpdyn.ema.plscf import band_slice
+from lumpdyn.errors import InputError
+
+
+@dataclass(frozen=True)
+class NLSResult:
+    """Refined poles.
+
+    Attributes
+    ----------
+    poles : complex ndarray (n_modes,)
+        Poles [rad/s], upper half plane.
+    frequency_hz, damping_ratio : ndarray (n_modes,)
+        Natural frequency [Hz] and damping ratio [-].
+    noise : ndarray (n_out * n_ref,)
+        Noise level of each FRF used as its weight (RMS misfit per line) [FRF unit].
+    cost_ratio : float
+        Weighted misfit after / before the refinement [-].
+    success : bool
+        Whether the optimiser converged.
+    """
+
+    poles: np.ndarray
+    frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    noise: np.ndarray
+    cost_ratio: float
+    success: bool
+
+
+def _lines(frf, band_hz):
+    idx = band_slice(frf, band_hz)
+    idx = idx[frf.frequency_hz[idx] > 0]
+    h = frf.frf[:, :, idx].reshape(-1, idx.size).T  # (n_f, n_frf)
+    return frf.frequency_hz[idx], np.concatenate([h.real, h.imag])
+
+
+def _poles(fn, zeta):
+    wn = 2 * np.pi * fn
+    return -zeta * wn + 1j * wn * np.sqrt(np.clip(1 - zeta**2, 1e-12, None))
+
+
+def _project(f, rhs, lam, kind, residuals, rw=None):
+    """LSFD of ``rhs`` (2 n_f, n_frf) on the poles ``lam``: (misfit, q, coefficients).
+
+    ``rw`` (2 n_f,): weights of the rows, already applied to ``rhs``."""
+    b = _basis(f, lam, kind, residuals)
+    a = np.concatenate([b.real, b.imag])
+    if rw is not None:
+        a = a * rw[:, None]
+    scale = np.linalg.norm(a, axis=0)
+    scale = np.where(scale > 0, scale, 1.0)
+    q, r = np.linalg.qr(a / scale)
+    qy = q.T @ rhs
+    coef = np.linalg.solve(r, qy) / scale[:, None] if np.all(np.abs(np.diag(r)) > 1e-14) else \
+        np.linalg.lstsq(a, rhs, rcond=None)[0]
+    return rhs - q @ qy, q, coef
+
+
+def _misfit(f, rhs, fn, zeta, kind, residuals, rw=None):
+    """LSFD misfit (2 n_f, n_frf) of the poles with natural frequencies ``fn`` and dampings ``zeta``."""
+    return _project(f, rhs, _poles(fn, zeta), kind, residuals, rw)[0]
+
+
+def _jacobian(f, rhs, fn, zeta, kind, residuals, w, rw=None):
+    """Variable-projection Jacobian (Kaufman's form) of the weighted misfit wrt ``ln f_n, ln zeta``."""
+    lam = _poles(fn, zeta)
+    _, q, coef = _project(f, rhs, lam, kind, residuals, rw)
+    n = lam.size
+    res = coef[:n] + 1j * coef[n : 2 * n]  # (n, n_frf): residue of every pole in every FRF
+    jw = 2j * np.pi * f[:, None]
+    kap = jw ** _POWER[kind]
+    a2 = kap / (jw - lam[None, :]) ** 2  # (n_f, n)
+    b2 = kap / (jw - lam.conj()[None, :]) ** 2
+    wn = 2 * np.pi * fn
+    dl = np.stack([lam, -zeta * wn * (1 + 1j * zeta / np.sqrt(1 - zeta**2))])  # dlambda/dln f, /dln zeta
+    # d(model)/d(parameter t of pole r) for every FRF c: R_rc a2_r dl_tr + conj(R_rc) b2_r conj(dl_tr)
+    ra = a2[:, None, :] * res.T[None, :, :]  # (n_f, n_frf, n)
+    rb = b2[:, None, :] * res.conj().T[None, :, :]
+    dm = np.empty((2 * f.size, res.shape[1], 2 * n))
+    for t in range(2):
+        v = ra * dl[t][None, None, :] + rb * dl[t].conj()[None, None, :]
+        dm[: f.size, :, t * n : (t + 1) * n] = v.real
+        dm[f.size :, :, t * n : (t + 1) * n] = v.imag
+    flat = dm.reshape(2 * f.size, -1)
+    if rw is not None:
+        flat = flat * rw[:, None]
+    flat = flat - q @ (q.T @ flat)
+    return -(flat.reshape(dm.shape) * w[None, :, None]).reshape(-1, 2 * n)
+
+
+def noise_levels(frf: FRFData, poles, band_hz=None, *, residuals: bool = True) -> np.ndarray:
+    """RMS LSFD misfit per line of every FRF (n_out * n_ref,) for the given poles [FRF unit]."""
+    f, rhs = _lines(frf, band_hz)
+    lam = np.asarray(poles, dtype=complex)
+    r = _misfit(f, rhs, np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam), frf.kind, residuals)
+    dof = max(f.size - (2 * lam.size + 2 * residuals), 1)
+    return np.sqrt(np.sum(r**2, axis=0) / (2 * dof)) + 1e-300
+
+
+def refine(frf: FRFData, poles, band_hz=None, *, noise=None, residuals: bool = True,
+           max_shift: float = 3.0, max_nfev: int = 200, blas_threads: int | None = 1,
+           line_weight=None, damping_max: float = 0.99) -> NLSResult:
+    """Poles refined by nonlinear least squares against the FRFs (variable projection).
+
+    Parameters
+    ----------
+    frf : FRFData
+        Measured FRFs.
+    poles : complex array (n_modes,)
+        Starting poles [rad/s] (upper half plane).
+    band_hz : (float, float), optional
+        Lines fitted [Hz]; the whole axis by default.
+    noise : array (n_out * n_ref,), optional
+        Noise level of each FRF (outputs major); estimated from the misfit at the start when None.
+    residuals : bool
+        Lower and upper residuals in the model.
+    max_shift : float
+        Bound on the move of each pole, in half-power bandwidths ``2 zeta f_n`` of the start
+        (frequency), and as a factor on the damping (``zeta / (1 + max_shift)`` to
+        ``zeta (1 + max_shift)``) [-].
+    max_nfev : int
+        Largest number of misfit evaluations.
+    damping_max : float
+        Upper bound of the damping ratios [-].
+    line_weight : array (n_f,), optional
+        Weight of each line of the band (the inverse of the noise's standard deviation profile
+        along frequency, :func:`lumpdyn.ema.confirm.noise_model`); uniform when None.
+    blas_threads : int or None
+        BLAS threads (threadpoolctl): the matrices are tall and thin, where several threads
+        cost tens of times more than they give; None leaves the setting alone.
+
+    Returns
+    -------
+    NLSResult
+    """
+    limit = threadpool_limits(blas_threads) if blas_threads else contextlib.nullcontext()
+    with limit:
+        return _refine(frf, poles, band_hz, noise, residuals, max_shift, max_nfev, line_weight, damping_max)
+
+
+def _refine(frf, poles, band_hz, noise, residuals, max_shift, max_nfev, line_weight, damping_max):
+    lam = np.atleast_1d(np.asarray(poles, dtype=complex))
+    if lam.size == 0:
+        raise InputError("NLS refinement needs at least one pole")
+    lam = np.where(lam.imag < 0, lam.conj(), lam)
+    f, rhs = _lines(frf, band_hz)
+    fn0, z0 = np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)
+    if np.any(z0 <= 0):
+        raise InputError("NLS refinement needs stable poles (positive damping)")
+    sigma = noise_levels(frf, lam, band_hz, residuals=residuals) if noise is None else np.asarray(noise, float)
+    if sigma.shape != (rhs.shape[1],):
+        raise InputError(f"noise must have {rhs.shape[1]} values (one per FRF), got {sigma.shape}")
+    w = 1.0 / sigma
+    n = lam.size
+    rw = None
+    if line_weight is not None:
+        rw = np.tile(np.asarray(line_weight, float), 2)
+        if rw.size != rhs.shape[0]:
+            raise InputError(f"line_weight must have {f.size} values (one per line of the band)")
+        rhs = rhs * rw[:, None]
+
+    def fun(x):
+        return (_misfit(f, rhs, np.exp(x[:n]), np.exp(x[n:]), frf.kind, residuals, rw) * w).ravel()
+
+    def jac(x):
+        return _jacobian(f, rhs, np.exp(x[:n]), np.exp(x[n:]), frf.kind, residuals, w, rw)
+
+    x0 = np.r_[np.log(fn0), np.log(z0)]
+    df = np.log1p(np.maximum(max_shift * 2 * z0, 2 * float(np.median(np.diff(f))) / fn0))
+    lo = np.r_[x0[:n] - df, x0[n:] - np.log1p(max_shift)]
+    hi = np.r_[x0[:n] + df, np.minimum(x0[n:] + np.log1p(max_shift), np.log(min(damping_max, 0.99)))]
+    x0 = np.clip(x0, lo, hi)
+    x, c0, c, ok = _levenberg_marquardt(fun, jac, x0, lo, hi, max_nfev)
+    fn, z = np.exp(x[:n]), np.exp(x[n:])
+    out = _poles(fn, z)
+    return NLSResult(out, fn, z, sigma, float(c / max(c0, 1e-300)), ok)
+
+
+def _levenberg_marquardt(fun, jac, x, lo, hi, max_nfev, tol=1e-10):
+    """Bounded Levenberg-Marquardt on the normal equations (few parameters, many residuals).
+
+    Returns ``(x, cost at start, cost at end, converged)``."""
+    r = fun(x)
+    cost0 = cost = float(r @ r)
+    mu, nfev = 1e-4, 1
+    while nfev < max_nfev:
+        j = jac(x)
+        hess, grad = j.T @ j, j.T @ r
+        d = np.maximum(np.diag(hess), 1e-300)
+        while nfev < max_nfev:
+            try:
+                step = np.linalg.solve(hess + mu * np.diag(d), -grad)
+            except np.linalg.LinAlgError:
+                step = np.zeros_like(x)
+            xn = np.clip(x + step, lo, hi)
+            rn = fun(xn)
+            nfev += 1
+            cn = float(rn @ rn)
+            if cn <= cost:
+                break
+            mu *= 8.0
+            if mu > 1e10:
+                return x, cost0, cost, True
+        else:
+            return x, cost0, cost, False
+        gain = cost - cn
+        moved = np.max(np.abs(xn - x))
+        x, r, cost, mu = xn, rn, cn, max(mu / 4.0, 1e-8)
+        if gain <= max(tol * cost, 1e-3) or moved < 1e-9:  # cost in units of the noise variance
+            return x, cost0, cost, True
+    return x, cost0, cost, False
+
