@@ -219,7 +219,9 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
        does the weaker of two poles within two half-power bandwidths of each other whose residue
        vectors are alike (MAC >= ``duplicate_mac``): one mode whose peak is not quite one pole's
        (noise proportional to the response, leakage, a slightly time-varying structure), not two
-       modes; close modes differ in shape.
+       modes; close modes differ in shape.  Likewise a pole at least twice as damped as a sharper
+       one within its own half-power band (a skirt under the sharp peak, as measured peaks that
+       are not quite one pole's show at high orders): the sharper peak is the mode.
 
     Returns
     -------
@@ -297,20 +299,25 @@ def _scatter(mask, values):
 
 
 def _duplicates(frf, lam, band, residuals, keep, threshold):
-    """Poles (mask) that repeat a stronger neighbour: within two half-power bandwidths of it, with
-    residue vectors of MAC >= ``threshold``."""
+    """Poles (mask) that repeat a higher-peaked neighbour within two half-power bandwidths: residue
+    vectors of MAC >= ``threshold``, or a skirt (at least twice as damped, within its own
+    half-power band of it)."""
     live = np.flatnonzero(keep)
     out = np.zeros(lam.size, dtype=bool)
     if live.size < 2:
         return out
     res = lsfd(frf, lam[live], band, residuals=residuals).residues  # (n_out, n_ref, n)
     vec = res.reshape(-1, live.size)
-    strength = np.sum(np.abs(vec) ** 2, axis=0) / np.maximum(np.abs(lam[live].real), 1e-300)
-    m = mac(vec)
-    near = np.abs(lam[live][:, None] - lam[live][None, :]) <= 2 * np.maximum(
-        np.abs(lam[live].real)[:, None], np.abs(lam[live].real)[None, :])
+    sig = np.abs(lam[live].real)
+    strength = np.sqrt(np.sum(np.abs(vec) ** 2, axis=0)) / np.maximum(sig, 1e-300)  # peak height
+    wide = np.maximum(sig[:, None], sig[None, :])
+    gap = np.abs(lam[live][:, None] - lam[live][None, :])
+    near = gap <= 2 * wide
+    fgap = np.abs(lam[live].imag[:, None] - lam[live].imag[None, :])
+    skirt = (fgap <= wide) & (wide >= 2 * np.minimum(sig[:, None], sig[None, :]))
+    same = (mac(vec) >= threshold) | skirt
     for i in np.argsort(strength):
-        others = near[i] & (m[i] >= threshold) & ~out[live]
+        others = near[i] & same[i] & ~out[live]
         others[i] = False
         if np.any(others & (strength >= strength[i])):
             out[live[i]] = True
