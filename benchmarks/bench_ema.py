@@ -9,7 +9,14 @@ given).  sdypy-EMA: ``Model.get_poles()`` + ``select_closest_poles(true frequenc
 automatic selection; it is handed the true frequencies, which only helps it).  Accuracy is
 compared with the known modes.  Both run under the same BLAS thread limit (threadpoolctl).
 
-    python benchmarks/bench_ema.py [--order 300] [--repeat 5] [--threads 1]
+Whole processes (``--whole``, on by default): the same set written to a UFF 58 file, then each
+side run as a fresh Python process from start to its result: ``python -m lumpdyn.cli.main ema
+identify FILE --order 300 --json`` (the whole lumpdyn process: imports, reading, diagram,
+selection, NLS refinement, shapes, JSON) against a script that imports sdypy-EMA, reads the
+file with pyuff, runs ``get_poles`` (``pol_order_high=150``) and ``select_closest_poles`` and
+prints JSON; both with ``OPENBLAS_NUM_THREADS=1``.
+
+    python benchmarks/bench_ema.py [--order 300] [--repeat 5] [--threads 1] [--whole-repeat 3]
 """
 
 from __future__ import annotations
@@ -18,8 +25,13 @@ import argparse
 import contextlib
 import io
 import os
+import json
 import platform
 import statistics
+import subprocess
+import sys
+import tempfile
+import time
 import warnings
 
 import numpy as np
@@ -67,6 +79,7 @@ def main():
     ap.add_argument("--repeat-sdypy", type=int, default=3, help="runs of sdypy-EMA (median)")
     ap.add_argument("--threads", type=int, default=1, help="BLAS threads for both")
     ap.add_argument("--noise", type=float, default=0.01)
+    ap.add_argument("--whole-repeat", type=int, default=3, help="runs of each whole process (0: none)")
     args = ap.parse_args()
     data, truth = car_like("full", noise=args.noise, seed=0)
     band = (float(data.frequency_hz[0]), float(data.frequency_hz[-1]))
@@ -121,6 +134,60 @@ def main():
     print(f"worst damping error:   lumpdyn {100 * ze1.max():.2f} %, sdypy-EMA {100 * ze2.max():.4g} % "
           f"(f_window=4: {100 * ze3.max():.4g} %)")
     print(f"extra poles selected: lumpdyn {len(sel) - truth.frequency_hz.size}")
+    if args.whole_repeat > 0:
+        whole(data, truth, args)
+
+
+SDYPY_SCRIPT = """
+import json, sys, warnings, contextlib, io
+import numpy as np, pyuff
+from sdypy import EMA
+sets = [d for d in pyuff.UFF(sys.argv[1]).read_sets() if d.get("type") == 58]
+f = np.asarray(sets[0]["x"], float)
+h = np.array([np.asarray(d["data"]) for d in sets])
+m = EMA.Model(h, f, lower=float(f[0]), upper=float(f[-1]), pol_order_high=int(sys.argv[2]), frf_form="accelerance")
+with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):
+    warnings.simplefilter("ignore")
+    m.get_poles(show_progress=False)
+    m.select_closest_poles(json.loads(sys.argv[3]))
+print(json.dumps({"frequency_hz": [float(v) for v in m.nat_freq], "damping_ratio": [float(v) for v in m.nat_xi]}))
+"""
+
+
+def whole(data, truth, args):
+    """Both whole processes on the same UFF file, medians of ``--whole-repeat`` runs each."""
+    from lumpdyn.ema.uff import write_uff58
+
+    env = dict(os.environ, OPENBLAS_NUM_THREADS=str(args.threads), OMP_NUM_THREADS=str(args.threads),
+               MKL_NUM_THREADS=str(args.threads))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "full.uff")
+        write_uff58(path, data)
+        ours = [sys.executable, "-m", "lumpdyn.cli.main", "ema", "identify", path, "--order", str(args.order), "--json"]
+        theirs = [sys.executable, "-c", SDYPY_SCRIPT, path, str(args.order // 2), json.dumps(list(truth.frequency_hz))]
+
+        def run(cmd):
+            t0 = time.perf_counter()
+            out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
+            return time.perf_counter() - t0, json.loads(out)
+
+        t_ours, t_theirs = [], []
+        for _ in range(args.whole_repeat):  # interleaved, so both see the same load
+            dt, res_ours = run(ours)
+            t_ours.append(dt)
+            dt, res_theirs = run(theirs)
+            t_theirs.append(dt)
+    f_ours = [m["frequency_hz"] for m in res_ours["modes"]]
+    z_ours = [m["damping_ratio"] for m in res_ours["modes"]]
+    fe, ze = errors(f_ours, z_ours, truth)
+    fe2, ze2 = errors(res_theirs["frequency_hz"], res_theirs["damping_ratio"], truth)
+    print(f"\nwhole processes, start to JSON, same UFF file, order {args.order} (load {os.getloadavg()[0]:.2f}):")
+    print(f"  lumpdyn ema identify : median {statistics.median(t_ours):.3f} s, fastest {min(t_ours):.3f} s "
+          f"({len(f_ours)} modes, worst f error {100 * fe.max():.4f} %, damping {100 * ze.max():.2f} %)")
+    print(f"  sdypy-EMA script     : median {statistics.median(t_theirs):.3f} s, fastest {min(t_theirs):.3f} s "
+          f"(worst f error {100 * fe2.max():.4g} %, damping {100 * ze2.max():.4g} %)")
+    print(f"  ratio sdypy-EMA / lumpdyn: medians {statistics.median(t_theirs) / statistics.median(t_ours):.1f}x, "
+          f"fastest {min(t_theirs) / min(t_ours):.1f}x")
 
 
 if __name__ == "__main__":

@@ -18,11 +18,14 @@ def register(sub) -> None:
     es.required = True
     i = es.add_parser("identify", help="modes from FRF files by pLSCF (PolyMAX class) and LSFD",
                       description="Identify modes from one or several FRF files (same reference; "
-                                  "several files are summed, as two acquisitions in Test.Lab's basket).")
+                                  "several files are summed, as two acquisitions in Test.Lab's basket: a "
+                                  "point measured in several of them is used from all in the fit and "
+                                  "reported once, as the noise-weighted mean of its copies).")
     i.add_argument("files", nargs="+", metavar="FILE", help="FRF files: .uff/.unv (UFF 58), .csv, .npz, .txt")
     i.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"), help="band [Hz] (default: all lines)")
     i.add_argument("--order", type=int, default=150,
-                   help="highest model order, poles for one reference as in Test.Lab (default 150)")
+                   help="highest model order, poles for one reference as in Test.Lab (default 150); "
+                        "above what the band's lines determine it is capped, with a warning")
     i.add_argument("--select", default="auto", metavar="auto|F1,F2,...",
                    help="automatic selection, or approximate frequencies [Hz] (default auto)")
     i.add_argument("--damping-max", type=float, default=25.0, metavar="PCT",
@@ -100,6 +103,9 @@ def run_identify(args) -> int:
         return 0
     print(f"band {result.band_hz[0]:g}-{result.band_hz[1]:g} Hz, model order up to {result.max_order}, "
           f"{len(result)} modes")
+    if result.shared_points:
+        print(f"points in several acquisitions ({', '.join(result.shared_points)}): used from all in the fit, "
+              "shape = inverse-variance weighted mean of their copies")
     print(f"{'mode':>4} {'f [Hz]':>10} {'zeta [%]':>9} {'MPC':>6} {'MPD [deg]':>9}  flags")
     for k in range(len(result)):
         print(f"{k + 1:>4} {result.frequency_hz[k]:>10.4f} {100 * result.damping_ratio[k]:>9.3f} "
@@ -115,8 +121,8 @@ def _write_outputs(args, result, frf) -> None:
 
     if args.synthesis and result.lsfd is None:
         raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
-    if args.uff55:
-        write_uff55(args.uff55, result.frequency_hz, result.damping_ratio, result.shapes, frf.outputs,
+    if args.uff55:  # one shape value per point (shared points of several acquisitions merged)
+        write_uff55(args.uff55, result.frequency_hz, result.damping_ratio, result.shapes, result.outputs,
                     complex_modes=args.complex)
     if args.synthesis:
         lo, hi = result.band_hz
@@ -128,6 +134,7 @@ def _write_outputs(args, result, frf) -> None:
 
 
 def _summed(sets):
+    """The acquisitions stacked, every copy of a shared point kept (as the fit used them)."""
     from lumpdyn.ema.data import combine_frf
 
-    return sets[0] if len(sets) == 1 else combine_frf(sets)
+    return sets[0] if len(sets) == 1 else combine_frf(sets, duplicates="keep")

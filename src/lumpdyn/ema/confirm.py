@@ -17,8 +17,8 @@ from scipy.optimize import nnls
 from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.lsfd import _basis, lsfd
-from lumpdyn.ema.nls import _lines, refine
+from lumpdyn.ema.lsfd import _basis
+from lumpdyn.ema.nls import _lines, _project, refine
 from lumpdyn.ema.select import Selection, candidates
 from lumpdyn.ema.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
@@ -51,8 +51,10 @@ def noise_model(misfit, model, n_col) -> Noise:
     """Noise of every FRF from the misfit of a fit: ``|e_ck|^2 ~ alpha_c + beta_c |H_ck|^2``.
 
     For each FRF the squared misfit of its lines is fitted by non-negative least squares as a
-    floor ``alpha_c`` plus ``beta_c`` times the squared model response; the sum is scaled so its
-    total matches the misfit per degree of freedom.
+    floor ``alpha_c`` plus ``beta_c`` times the squared model response, reweighted by the inverse
+    of the fitted variance (a squared Gaussian misfit scatters in proportion to its mean; without
+    the weights a few large lines near the peaks decide ``beta``); the sum is scaled so its total
+    matches the misfit per degree of freedom.
 
     Parameters
     ----------
@@ -66,13 +68,16 @@ def noise_model(misfit, model, n_col) -> Noise:
     h2 = model[:n_f] ** 2 + model[n_f:] ** 2
     var = np.empty_like(e2)
     ones = np.ones(n_f)
-    for c in range(e2.shape[1]):  # a 2-parameter fit per FRF
-        scale = max(float(np.mean(h2[:, c])), 1e-300)
-        coef = nnls(np.column_stack([ones, h2[:, c] / scale]), e2[:, c])[0]
-        var[:, c] = coef[0] + coef[1] * h2[:, c] / scale
+    for c in range(e2.shape[1]):  # a 2-parameter fit per FRF, iteratively reweighted
+        g = h2[:, c] / max(float(np.mean(h2[:, c])), 1e-300)
+        v = np.full(n_f, max(float(np.mean(e2[:, c])), 1e-300))
+        for _ in range(4):  # |e|^2 scatters like its mean: weights 1 / v (a gamma GLM's IRLS)
+            coef = nnls(np.column_stack([ones, g]) / v[:, None], e2[:, c] / v)[0]
+            v = np.maximum(coef[0] + coef[1] * g, 1e-6 * np.max(coef[0] + coef[1] * g) + 1e-300)
+        var[:, c] = v
     floor = 1e-3 * np.max(var, axis=0, keepdims=True) + 1e-300
     var = np.maximum(var, floor)
-    var *= (np.sum(e2, axis=0) / (2 * n_f - n_col)) / np.mean(var, axis=0)  # per degree of freedom
+    var *= (np.sum(e2, axis=0) / (n_f - n_col / 2)) / np.mean(var, axis=0)  # per degree of freedom
     level = np.sqrt(np.mean(var, axis=0))
     rel = np.mean(var / level**2, axis=1)
     return Noise(var, level, 1.0 / np.sqrt(rel / np.mean(rel)))
@@ -89,6 +94,18 @@ def _gains(f, rhs, lam, kind, residuals, wt):
     a = np.concatenate([b.real, b.imag])
     scale = np.linalg.norm(a, axis=0)
     a = a / np.where(scale > 0, scale, 1.0)
+    n = lam.size
+    k = np.stack([np.arange(n), np.arange(n, 2 * n)], axis=1)  # the two columns of each pole
+    ratio = wt / wt[:, :1]
+    if np.allclose(ratio, ratio[:1], rtol=1e-9):  # one weight profile for all FRFs: one QR
+        u, sc = wt[:, 0], ratio[0]
+        q, r = np.linalg.qr(a * u[:, None])
+        qy = q.T @ (rhs * u[:, None])
+        rinv = np.linalg.inv(r)
+        x = rinv @ qy  # (n_col, n_frf)
+        blocks = np.linalg.inv((rinv @ rinv.T)[k[:, :, None], k[:, None, :]])  # (n, 2, 2)
+        need = np.einsum("nac,nab,nbc->n", x[k] * sc, blocks, x[k] * sc)
+        return need, (rhs * u[:, None] - q @ qy) * sc
     aw = wt.T[:, :, None] * a[None, :, :]  # (n_frf, 2 n_f, n_col)
     yw = (rhs * wt).T[:, :, None]
     q, r = np.linalg.qr(aw)
@@ -96,8 +113,6 @@ def _gains(f, rhs, lam, kind, residuals, wt):
     rinv = np.linalg.inv(r)
     x = np.matmul(rinv, qy)[:, :, 0]  # (n_frf, n_col)
     c = np.matmul(rinv, rinv.transpose(0, 2, 1))
-    n = lam.size
-    k = np.stack([np.arange(n), np.arange(n, 2 * n)], axis=1)  # the two columns of each pole
     blocks = np.linalg.inv(c[:, k[:, :, None], k[:, None, :]])  # (n_frf, n, 2, 2)
     xk = x[:, k]  # (n_frf, n, 2)
     need = np.einsum("cna,cnab,cnb->n", xk, blocks, xk)
@@ -105,10 +120,31 @@ def _gains(f, rhs, lam, kind, residuals, wt):
     return need, misfit
 
 
-def _row_weights(noise: Noise | None, shape):
+def _row_weights(noise: Noise | None, shape, shared: bool = False):
+    """Inverse noise standard deviation of every real row (2 n_f, n_frf); ``shared``: the profile
+    along the lines common to all FRFs (:attr:`Noise.line_weight`), one level per FRF."""
     if noise is None:
         return np.ones(shape)
+    if shared:
+        return np.tile(noise.line_weight, 2)[:, None] * (np.sqrt(2) / noise.level)[None, :]
     return np.tile(1.0 / np.sqrt(noise.variance / 2), (2, 1))  # per real component
+
+
+def _eliminate(f, rhs, lam, kind, residuals, wt, pen, keep):
+    """Backward elimination (in place on ``keep``) of the poles whose need is below ``pen``."""
+    while keep.any():
+        live = np.flatnonzero(keep)
+        need, _ = _gains(f, rhs, lam[live], kind, residuals, wt)
+        weak = np.flatnonzero(need < pen)
+        if weak.size == 0:
+            break
+        drop = []
+        for i in weak[np.argsort(need[weak])]:
+            li = lam[live[i]]
+            if all(abs(li - lam[live[j]]) > 2 * max(abs(li.real), abs(lam[live[j]].real)) for j in drop):
+                drop.append(i)
+        keep[live[drop]] = False
+    return keep
 
 
 def confirm(frf: FRFData, poles, band_hz=None, *, residuals: bool = True, penalty: float | None = None,
@@ -137,24 +173,14 @@ def confirm(frf: FRFData, poles, band_hz=None, *, residuals: bool = True, penalt
     if n_col >= rhs.shape[0]:
         raise InputError(f"{lam.size} candidate poles cannot be tested on {f.size} lines")
     with threadpool_limits(1):
-        if noise is None:  # from the fit with every candidate, uniform weights then noise weights
-            noise = _noise_of(frf, lam, band_hz, residuals, _noise_of(frf, lam, band_hz, residuals))
+        if noise is None:  # from the fit with every candidate
+            noise = _noise_of(frf, lam, band_hz, residuals)
         if lam.size == 0:
             return keep, noise
-        wt = _row_weights(noise, rhs.shape)
         pen = bic_penalty(f.size, n_frf) if penalty is None else float(penalty)
-        while keep.any():
-            live = np.flatnonzero(keep)
-            need, _ = _gains(f, rhs, lam[live], frf.kind, residuals, wt)
-            weak = np.flatnonzero(need < pen)
-            if weak.size == 0:
-                break
-            drop = []
-            for i in weak[np.argsort(need[weak])]:
-                li = lam[live[i]]
-                if all(abs(li - lam[live[j]]) > 2 * max(abs(li.real), abs(lam[live[j]].real)) for j in drop):
-                    drop.append(i)
-            keep[live[drop]] = False
+        if lam.size > 12:  # screening: one shared weight profile (one QR), a quarter of the charge
+            _eliminate(f, rhs, lam, frf.kind, residuals, _row_weights(noise, rhs.shape, True), pen / 4, keep)
+        _eliminate(f, rhs, lam, frf.kind, residuals, _row_weights(noise, rhs.shape), pen, keep)
     return keep, noise
 
 
@@ -169,7 +195,8 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
 
     The noise-weighted misfit of every line, summed over the FRFs, is compared with its
     expectation in sliding windows of ``widths`` lines; the window with the largest excess over
-    the expectation, if the excess exceeds ``penalty`` (:func:`bic_penalty` by default), gives a
+    the expectation, if the excess exceeds ``penalty`` (:func:`bic_penalty` by default) plus four
+    standard deviations of the sum over a window of noise alone (many windows are looked at), gives a
     pole at the window's line of largest misfit with a damping ratio of its half-width.
 
     Returns
@@ -193,6 +220,7 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
         if w >= n_f:
             continue
         s = c[w:] - c[:-w]  # window sums, window starting at line k
+        s = s - 4 * np.sqrt(4 * n_frf * w)  # less 4 standard deviations of a window of noise alone
         k = int(np.argmax(s))
         if s[k] > best:
             best = s[k]
@@ -220,8 +248,9 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
        vectors are alike (MAC >= ``duplicate_mac``): one mode whose peak is not quite one pole's
        (noise proportional to the response, leakage, a slightly time-varying structure), not two
        modes; close modes differ in shape.  Likewise a pole at least twice as damped as a sharper
-       one within its own half-power band (a skirt under the sharp peak, as measured peaks that
-       are not quite one pole's show at high orders): the sharper peak is the mode.
+       one and centred on it, within three of the sharp one's half-power half-bandwidths (a skirt
+       under the sharp peak, as measured peaks that are not quite one pole's show at high orders):
+       the sharper peak is the mode.
 
     Returns
     -------
@@ -246,7 +275,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
             if lam.size == 0:
                 break
             lam = refine(frf, lam, band, noise=noise.level, line_weight=noise.line_weight,
-                         residuals=residuals, damping_max=damping_range[1]).poles
+                         residuals=residuals, damping_max=damping_range[1], max_nfev=12).poles
             fn, zeta = np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)
             inside = ((fn >= band[0]) & (fn <= band[1]) & (zeta > damping_range[0])
                       & (zeta < 0.999 * damping_range[1]))
@@ -300,21 +329,23 @@ def _scatter(mask, values):
 
 def _duplicates(frf, lam, band, residuals, keep, threshold):
     """Poles (mask) that repeat a higher-peaked neighbour within two half-power bandwidths: residue
-    vectors of MAC >= ``threshold``, or a skirt (at least twice as damped, within its own
-    half-power band of it)."""
+    vectors of MAC >= ``threshold``, or a skirt (at least twice as damped, within three of the sharp
+    pole's half-power half-bandwidths of it)."""
     live = np.flatnonzero(keep)
     out = np.zeros(lam.size, dtype=bool)
     if live.size < 2:
         return out
-    res = lsfd(frf, lam[live], band, residuals=residuals).residues  # (n_out, n_ref, n)
-    vec = res.reshape(-1, live.size)
+    f, rhs = _lines(frf, band)
+    coef = _project(f, rhs, lam[live], frf.kind, residuals)[2]
+    vec = (coef[: live.size] + 1j * coef[live.size : 2 * live.size]).T  # residues (n_frf, n)
     sig = np.abs(lam[live].real)
     strength = np.sqrt(np.sum(np.abs(vec) ** 2, axis=0)) / np.maximum(sig, 1e-300)  # peak height
     wide = np.maximum(sig[:, None], sig[None, :])
     gap = np.abs(lam[live][:, None] - lam[live][None, :])
     near = gap <= 2 * wide
     fgap = np.abs(lam[live].imag[:, None] - lam[live].imag[None, :])
-    skirt = (fgap <= wide) & (wide >= 2 * np.minimum(sig[:, None], sig[None, :]))
+    sharp = np.minimum(sig[:, None], sig[None, :])
+    skirt = (fgap <= 3 * sharp) & (wide >= 2 * sharp)
     same = (mac(vec) >= threshold) | skirt
     for i in np.argsort(strength):
         others = near[i] & same[i] & ~out[live]

@@ -8,10 +8,12 @@ poles for a mode differ by more than that mode's half-power bandwidth ``2 zeta f
 
 from __future__ import annotations
 
+import contextlib
 import warnings
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.lsfd import (
@@ -76,6 +78,9 @@ class IdentifiedModes:
         E.g. acquisitions that disagree.
     message : str
         Why modes are missing, if they are (empty otherwise).
+    shared_points : tuple of str
+        Outputs measured in several acquisitions: each is used from all of them in the fit and its
+        shape value is the inverse-variance weighted mean of its copies (:mod:`lumpdyn.ema.shared`).
     """
 
     frequency_hz: np.ndarray
@@ -97,6 +102,7 @@ class IdentifiedModes:
     synthesis_error: np.ndarray | None = None
     warnings: tuple = ()
     message: str = ""
+    shared_points: tuple = ()
 
     def __len__(self) -> int:
         return self.frequency_hz.size
@@ -119,7 +125,10 @@ class IdentifiedModes:
                 "shape": {o: [float(v.real), float(v.imag)] for o, v in zip(self.outputs, self.shapes[:, k])},
             })
         return {"modes": modes, "band_hz": [float(b) for b in self.band_hz], "max_order": int(self.max_order),
-                "references": list(self.references), "warnings": list(self.warnings)}
+                "references": list(self.references), "warnings": list(self.warnings),
+                **({"shared_points": list(self.shared_points),
+                    "shared_points_combined_as": "inverse-variance weighted mean of the acquisitions' residues"}
+                   if self.shared_points else {})}
 
 
 def _diagram(frf, band_hz, max_order, orders, weighting, damping_range, tolerances):
@@ -171,7 +180,7 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
              weighting="output", damping_range=(0.0, 0.25), tolerances=None, min_support: float = 0.3,
              select_tolerance: float = 0.05, rig_frequencies_hz=(), rig_tolerance: float = 0.03,
              residuals: bool = True, min_significance: float = 1.0,
-             method: str = "confirmed") -> IdentifiedModes:
+             method: str = "confirmed", blas_threads: int | None = 1) -> IdentifiedModes:
     """Identify modes from FRFs in one call.
 
     Parameters
@@ -212,12 +221,24 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         nonlinear least squares, missing modes recalled (:func:`lumpdyn.ema.confirm.select_confirmed`);
         ``clusters``: the diagram's clusters of stable poles alone (:func:`lumpdyn.ema.select.select_auto`,
         :func:`lumpdyn.ema.select.select_near`), as the first version did.
+    blas_threads : int or None
+        BLAS threads for the whole identification (threadpoolctl): its matrices are small or tall
+        and thin, where several threads cost more than they give; None leaves the setting alone.
 
     Returns
     -------
     IdentifiedModes
         With no modes and a ``message`` when nothing was found.
     """
+    limit = threadpool_limits(blas_threads) if blas_threads else contextlib.nullcontext()
+    with limit:
+        return _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances,
+                         min_support, select_tolerance, rig_frequencies_hz, rig_tolerance, residuals,
+                         min_significance, method)
+
+
+def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances, min_support,
+              select_tolerance, rig_frequencies_hz, rig_tolerance, residuals, min_significance, method):
     sets = [frf] if isinstance(frf, FRFData) else list(frf)
     if not sets or not all(isinstance(s, FRFData) for s in sets):
         raise InputError("identify needs an FRFData or a non-empty list of them")
@@ -262,7 +283,8 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
     return IdentifiedModes(sel.frequency_hz, sel.damping_ratio, sel.pole, shapes,
                            real_shapes(shapes), mpc(shapes), mpd(shapes), sel.flags,
                            outputs, data.references, band, int(diagram.poles.orders[-1]),
-                           diagram, sel, fit, corr, err, tuple(notes), sel.message)
+                           diagram, sel, fit, corr, err, tuple(notes), sel.message,
+                           stacked.shared if stacked is not None else ())
 
 
 def _subset(sel: Selection, keep, note: str) -> Selection:

@@ -211,6 +211,13 @@ def _levenberg_marquardt(fun, jac, x, lo, hi, max_nfev, tol=1e-10):
         j = jac(x)
         hess, grad = j.T @ j, j.T @ r
         d = np.maximum(np.diag(hess), 1e-300)
+        try:  # converged when the Gauss-Newton step is below 1 % of every parameter's standard error
+            gn = np.linalg.solve(hess, -grad)
+            se = np.sqrt(np.maximum(np.diag(np.linalg.inv(hess)), 0) * cost / max(r.size - x.size, 1))
+            if np.all(np.abs(gn) <= 0.01 * se) and np.all(lo <= x + gn) and np.all(x + gn <= hi):
+                return x + gn, cost0, float(np.sum(fun(x + gn) ** 2)), True
+        except np.linalg.LinAlgError:
+            pass
         while nfev < max_nfev:
             try:
                 step = np.linalg.solve(hess + mu * np.diag(d), -grad)

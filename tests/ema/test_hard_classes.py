@@ -1,0 +1,56 @@
+"""Issue 10: identification on FRF sets as hard as the thesis's, one fixed seed per class, against
+the truth and against the noise limit (an NLS fit of the same FRFs from the true poles)."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from lumpdyn.ema.data import combine_frf
+from lumpdyn.ema.hard_sets import CLASSES, hard_case
+from lumpdyn.ema.identify import identify
+from lumpdyn.ema.lsfd import lsfd
+from lumpdyn.ema.nls import refine
+from lumpdyn.fe.modes import mac
+
+
+def _limit(case, data):
+    lim = refine(data, case.truth.poles, case.band_hz, noise=np.concatenate(case.noise_std))
+    res = lsfd(data, lim.poles, case.band_hz).residues[:, 0, :]
+    shapes = np.array([np.mean([res[k] for k, o in enumerate(data.outputs) if o == p], axis=0)
+                       for p in case.points])
+    return lim, np.diag(mac(shapes, case.truth.shapes))
+
+
+@pytest.mark.parametrize("name", CLASSES)
+def test_every_mode_within_target_or_twice_the_noise_limit(name):
+    case = hard_case(name, seed=7)
+    acq = case.acquisitions
+    data = acq[0] if len(acq) == 1 else combine_frf(acq, duplicates="keep")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = identify(acq[0] if len(acq) == 1 else list(acq), case.band_hz, case.order)
+    t = case.truth
+    assert len(res) == t.frequency_hz.size, (res.frequency_hz, res.message)  # none missed, none extra
+    lim, lim_mac = _limit(case, data)
+    fe = np.abs(res.frequency_hz - t.frequency_hz) / t.frequency_hz
+    fe_lim = np.abs(lim.frequency_hz - t.frequency_hz) / t.frequency_hz
+    assert np.all((fe <= 3e-3) | (fe <= 2 * fe_lim)), fe
+    dz = np.abs(res.damping_ratio - t.damping_ratio)
+    dz_lim = np.abs(lim.damping_ratio - t.damping_ratio)
+    tol = np.where(t.damping_ratio < 0.02, 2e-3, 0.1 * t.damping_ratio)
+    assert np.all((dz <= tol) | (dz <= 2 * dz_lim)), (100 * res.damping_ratio, 100 * t.damping_ratio)
+    rows = [res.outputs.index(p) for p in case.points]  # the whole shape, 12 points when roving
+    m = np.diag(mac(res.shapes[rows], t.shapes))
+    assert np.all((m >= 0.98) | (1 - m <= 2 * (1 - lim_mac))), (m, lim_mac)
+    # the refinement reaches the noise limit itself, not only the targets
+    assert np.all(fe <= np.maximum(2 * fe_lim, 2e-4))
+
+
+def test_fixed_tolerance_clusters_lose_the_weak_damped_modes():
+    """The mechanism the issue reports: Test.Lab-like fixed tolerances keep only the 28.3 Hz mode."""
+    case = hard_case("weak", seed=7)
+    old = identify(case.acquisitions[0], case.band_hz, 300, method="clusters")
+    new = identify(case.acquisitions[0], case.band_hz, 300)
+    assert len(old) < 3 <= len(new)
+    assert not np.any(np.abs(old.frequency_hz - 13.05) < 0.5)
