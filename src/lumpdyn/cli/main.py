@@ -3,7 +3,13 @@
 Each sub-command lives in its own module of this package and exposes
 ``register(subparsers)``, which adds its parser and sets ``func`` to a callable
 ``func(args) -> int``.  Errors of the :class:`lumpdyn.errors.LumpdynError`
-family become one line on stderr and exit code 2.
+family become one line on stderr and exit code 2; Ctrl-C becomes one line and
+exit code 130.
+
+Command modules import numpy, scipy and matplotlib inside their ``run`` functions only,
+and declare ``COMMAND_HELP = {"command": "one-line help", ...}``: a module whose commands
+are not the one asked for is then not registered at all (a stub lists its commands), so
+``lumpdyn --help`` stays fast (``tests/test_cli_main.py`` checks the import list).
 """
 
 from __future__ import annotations
@@ -13,29 +19,86 @@ import importlib
 import sys
 import warnings
 
+from lumpdyn import __version__
 from lumpdyn.errors import LumpdynError
 
 # Modules of lumpdyn.cli that register sub-commands, in help order.
-COMMANDS = ("solve", "springs", "vehicle", "ema")
+COMMANDS = (
+    "solve",
+    "springs",
+    "vehicle",
+    "ema",
+    "frf",
+    "study",
+    "sweep",
+    "plan",
+    "update",
+    "report",
+)
+
+#: exit code of an interrupted run (128 + SIGINT), as shells report it
+EXIT_INTERRUPTED = 130
 
 
 class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose usage errors follow the one-line, exit-2 rule."""
+    """ArgumentParser whose usage errors follow the one-line, exit-2 rule, with one prefix."""
 
     def error(self, message: str):  # noqa: D401 - argparse API
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        where = self.prog[len("lumpdyn"):].strip()
+        self.exit(2, f"lumpdyn: error: {where + ': ' if where else ''}{message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The parser; only the sub-command named in ``argv`` is registered in full (see COMMAND_HELP)."""
     parser = _Parser(
         prog="lumpdyn",
         description="Lumped-parameter FE models and modal analysis of scaled vehicles.",
+        epilog="Conventions: --json prints one JSON object; --out FILE|DIR writes the main product; "
+        "--png FILE|DIR writes figures; --uff FILE writes universal files. See README.md.",
     )
+    parser.add_argument("--version", action="version", version=f"lumpdyn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
+    wanted = _command_word(sys.argv[1:] if argv is None else argv)
     for name in COMMANDS:
+        helps = _command_help(name)
+        if helps is not None and wanted not in helps:
+            # not the command asked for: a stub for the command list, nothing imported
+            for command, text in helps.items():
+                sub.add_parser(command, help=text, add_help=False)
+            continue
         importlib.import_module(f"lumpdyn.cli.{name}").register(sub)
     return parser
+
+
+def _command_help(name: str) -> dict | None:
+    """A command module's ``COMMAND_HELP`` literal, read from its source without importing it."""
+    import ast
+    import importlib.util
+
+    spec = importlib.util.find_spec(f"lumpdyn.cli.{name}")
+    if spec is None or not spec.origin:
+        return None
+    try:
+        with open(spec.origin, encoding="utf-8") as f:
+            tree = ast.parse(f.read())
+    except (OSError, SyntaxError):
+        return None
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "COMMAND_HELP" for t in node.targets):
+            try:
+                return dict(ast.literal_eval(node.value))
+            except ValueError:
+                return None
+    return None
+
+
+def _command_word(argv) -> str | None:
+    """The sub-command named on the command line (the first word that is not an option)."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word
+    return None
 
 
 def _one_line_warning(message, category, filename, lineno, file=None, line=None):
@@ -44,17 +107,22 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    with warnings.catch_warnings():
-        warnings.showwarning = _one_line_warning
-        try:
-            return int(args.func(args) or 0)
-        except LumpdynError as exc:
-            print(f"lumpdyn: error: {exc}", file=sys.stderr)
-            return 2
-        except BrokenPipeError:  # e.g. `lumpdyn ... | head`
-            return 0
+    try:
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_warning
+            parser = build_parser(argv)
+            args = parser.parse_args(argv)
+            try:
+                return int(args.func(args) or 0)
+            except LumpdynError as exc:
+                print(f"lumpdyn: error: {exc}", file=sys.stderr)
+                return 2
+            except BrokenPipeError:  # e.g. `lumpdyn ... | head`
+                return 0
+    except KeyboardInterrupt:
+        # every file is written atomically (temp file + rename), so nothing is left half-written
+        print("lumpdyn: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -12,6 +12,13 @@ from pathlib import Path
 from lumpdyn.cli.common import print_json, write_atomic
 from lumpdyn.errors import InputError, LumpdynError
 
+#: one-line help of each command this module registers (main lists them without importing more)
+COMMAND_HELP = {
+    "modal": "real modal analysis of the Losi 5ive-T model, with mode names",
+    "halfcar": "the 4-DOF check model of thesis section 5.3.1",
+    "scale": "mass properties and scale laws against full-size vehicles (chapter 1)",
+}
+
 ARB = ("none", "front", "rear", "both")
 STRUT = ("axial", "decomposed")
 
@@ -25,7 +32,7 @@ def register(subparsers) -> None:
     tyres = _tyre_list(data)
     p = subparsers.add_parser(
         "modal",
-        help="real modal analysis of the Losi 5ive-T model, with mode names",
+        help=COMMAND_HELP["modal"],
         description="Real modal analysis of the Losi 5ive-T model (thesis chapters 3-4). With no options: "
         "the nominal Chassis case, no anti-roll bar, Blue springs, the nominal tyre.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -36,15 +43,25 @@ def register(subparsers) -> None:
     p.add_argument("--modes", type=int, default=None, metavar="N",
                    help="number of modes (default: sprung, hop and bar modes, 7 to 9)")  # fmt: skip
     p.add_argument("--plot", default=None, metavar="DIR", help="write a PNG of every mode shape to DIR")
+    from lumpdyn.cli.update import add_parameter_options
+
+    add_parameter_options(p)
+    p.add_argument("--sensors", default=None, metavar="test1|test3|CSV",
+                   help="add each mode's shape at these sensor points (Tables 5.2.2, 5.3.3.1, or a points CSV), "
+                   "in the form `ema identify --json` writes")  # fmt: skip
+    p.add_argument("--damped", action="store_true",
+                   help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
+                   "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
+    add_damping_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_modal)
 
-    h = subparsers.add_parser("halfcar", help="the 4-DOF check model of thesis section 5.3.1",
+    h = subparsers.add_parser("halfcar", help=COMMAND_HELP["halfcar"],
                               description="The 4-DOF half-car model of section 5.3.1 (eq. 5.3.1.1-5.3.1.4).")  # fmt: skip
     h.add_argument("--json", action="store_true", help="print one JSON object")
     h.set_defaults(func=run_halfcar)
 
-    s = subparsers.add_parser("scale", help="mass properties and scale laws against full-size vehicles (chapter 1)",
+    s = subparsers.add_parser("scale", help=COMMAND_HELP["scale"],
                               description="The 1:5 car scaled up (Froude similarity) beside Table 1.2.1 and "
                               "the estimates of eq. 1.2.1-1.2.4.")  # fmt: skip
     lo, hi = FACTOR_RANGE
@@ -95,6 +112,31 @@ def add_model_options(p, data=None) -> None:
                         "(static sag under gravity)")  # fmt: skip
     p.add_argument("--strut", default="decomposed", type=str.lower, metavar="{" + ",".join(STRUT) + "}",
                    help="strut stiffness along the strut, or decomposed as eq. 3.2.7-3.2.9 (default)")  # fmt: skip
+
+
+def add_damping_option(p) -> None:
+    """``--damping NAME=VALUE`` (repeatable): override the data file's ASSUMED damping [N s/m]."""
+    from lumpdyn.vehicles.damped import DAMPING_PARAMETERS
+
+    p.add_argument("--damping", action="append", default=[], metavar="NAME=VALUE",
+                   help="override an ASSUMED damping coefficient [N s/m], repeatable; NAME is one of "
+                   + ", ".join(DAMPING_PARAMETERS))  # fmt: skip
+
+
+def damping_from_args(args) -> dict:
+    """The ``--damping NAME=VALUE`` overrides as ``{name: value}`` (checked)."""
+    from lumpdyn.vehicles.damped import check_damping
+
+    out = {}
+    for item in getattr(args, "damping", None) or []:
+        name, sep, value = str(item).partition("=")
+        if not sep:
+            raise InputError(f"--damping {item!r}: expected NAME=VALUE, e.g. strut_front_n_s_per_m=100")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise InputError(f"--damping {item!r}: {value!r} is not a number of N s/m") from None
+    return check_damping(out)
 
 
 # ---------------------------------------------------------------------------------- modal
@@ -174,15 +216,25 @@ def _write_plots(vm, directory: str) -> list[str]:
 
 
 def run_modal(args) -> int:
+    from lumpdyn.cli.update import built_from_args
     from lumpdyn.vehicles.analysis import analyse
-    from lumpdyn.vehicles.losi5ive import build
 
-    built = build(config_from_args(args))
+    built = built_from_args(args)
+    damping = damping_from_args(args)
+    if damping and not args.damped:
+        raise InputError("--damping changes the damped analysis only; add --damped")
+    if args.damped:
+        return _run_damped(args, built, damping)
     vm = analyse(built, args.modes)
     plots = _write_plots(vm, args.plot) if args.plot else []
     cfg = built.config
+    rows = vm.rows()
+    if args.sensors:
+        from lumpdyn.updating.modes import layout, model_modes
+
+        rows = model_modes(vm, layout(built, args.sensors))["modes"]
     if args.json:
-        print_json({"config": cfg.to_dict(), "counts": built.model.summary(), "modes": vm.rows()})
+        print_json({"config": cfg.to_dict(), "counts": built.model.summary(), "modes": rows})
         return 0
     bars = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
             "both": "both anti-roll bars"}[cfg.arb]  # fmt: skip
@@ -211,6 +263,36 @@ def run_modal(args) -> int:
         print(line)
     for p in plots:
         print(f"wrote {p}")
+    return 0
+
+
+def _run_damped(args, built, damping) -> int:
+    """``lumpdyn modal --damped``: complex modes named after the real modes they pair with."""
+    from lumpdyn.vehicles.damped import analyse_damped, damping_values, with_damping
+
+    built = with_damping(built, damping)
+    dm = analyse_damped(built, args.modes)
+    plots = _write_plots(dm.real, args.plot) if args.plot else []
+    values = damping_values(built)
+    if args.json:
+        print_json({"config": built.config.to_dict(), "counts": built.model.summary(),
+                    "damping_n_s_per_m": values, "modes": dm.rows(), "unpaired_real_modes": list(dm.missing)})  # fmt: skip
+        return 0
+    cfg = built.config
+    print(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, arb {cfg.arb}; springs front {cfg.front}, "
+          f"rear {cfg.rear}; tyre {cfg.tyre}; strut {cfg.strut}; dh = {cfg.dh_m * 1e3:.2f} mm")  # fmt: skip
+    given = "given" if damping else "ASSUMED, data file"
+    print(f"damping ({given}): strut front {values['strut_front_n_s_per_m']:.4g} N s/m, rear "
+          f"{values['strut_rear_n_s_per_m']:.4g} N s/m, tyre {values['tyre_n_s_per_m']:.4g} N s/m")  # fmt: skip
+    print(f"{'mode':>4}  {'f [Hz]':>8}  {'f_d [Hz]':>8}  {'zeta [%]':>8}  {'label':<24}  {'MAC':>5}")
+    for k, row in enumerate(dm.rows()):
+        print(f"{k + 1:>4}  {row['frequency_hz']:8.3f}  {row['damped_frequency_hz']:8.3f}  "
+              f"{100 * row['damping_ratio']:8.2f}  {row['label']:<24}  {row['mac']:5.3f}")  # fmt: skip
+    print("f = |lambda| / 2 pi, f_d = Im(lambda) / 2 pi; labels from the real modes, paired by mass-weighted MAC")
+    if dm.missing:
+        print(f"no oscillating complex mode pairs with: {', '.join(dm.missing)} (overdamped?)")
+    for p in plots:
+        print(f"wrote {p} (real mode shape)")
     return 0
 
 

@@ -10,11 +10,16 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from lumpdyn.errors import InputError, SolverError
+from lumpdyn.fe.complex_modal import complex_eigen, zero_modes
+from lumpdyn.fe.equilibrium import check_equilibrium
 from lumpdyn.fe.model import DOF_NAMES, Model
 from lumpdyn.fe.results import ComplexModalResult, ModalResult, StaticResult
 from lumpdyn.fe.system import DENSE_LIMIT, NULL_TOL, System, build_system, condense, scaled_eigh
 
 TWO_PI = 2.0 * np.pi
+#: factorisation pivot relative to its diagonal entry below which the stiffness is checked for a
+#: null space (singular matrices give about 1e-16; stiff vehicle models 1e-9, coils 1e-5)
+PIVOT_TOL = 1e-12
 
 
 def _system(model_or_system, lumped=False) -> System:
@@ -61,13 +66,35 @@ def null_space(K: np.ndarray, rtol: float = NULL_TOL) -> np.ndarray:
     return Vd[:, ~ok]
 
 
-def _solve_semidefinite(system: System, K: np.ndarray, fq: np.ndarray) -> np.ndarray:
+def _sparse_solve(K, fq: np.ndarray):
+    """Sparse LDL-like solve of a symmetric stiffness: ``(q or None, pivots sound)``.
+
+    SuperLU with a symmetric fill-reducing ordering and no row pivoting factors an SPD matrix
+    as ``L D L^T``; a pivot below :data:`PIVOT_TOL` of its diagonal entry means the matrix is
+    singular up to round-off (a factorisation can succeed on such a matrix, and its answer is
+    garbage), a negative one that it is not positive definite.
+    """
+    Kc = sp.csc_matrix(K)
+    try:
+        lu = spla.splu(Kc, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    except RuntimeError:  # exactly singular
+        return None, False
+    d = np.abs(Kc.diagonal())[np.argsort(lu.perm_c)]  # diagonal of the permuted matrix
+    u = lu.U.diagonal()
+    sound = bool(np.array_equal(lu.perm_r, lu.perm_c) and np.all(u > PIVOT_TOL * np.where(d > 0, d, 1.0)))
+    q = lu.solve(np.asarray(fq, dtype=float))
+    if not np.all(np.isfinite(q)):
+        return None, False
+    return q, sound
+
+
+def _solve_semidefinite(system: System, K: np.ndarray, fq: np.ndarray, z: np.ndarray | None = None) -> np.ndarray:
     """Solve a singular PSD system whose load does not excite its zero-stiffness directions.
 
     Unloaded mechanisms (a massless link free to spin about its own axis) are
     pinned at zero; a loaded mechanism is an error naming its DOFs.
     """
-    z = null_space(K)
+    z = null_space(K) if z is None else z
     if z.shape[1] == 0:
         raise SolverError("stiffness matrix is not positive definite (negative stiffness?)")
     zn = z / np.linalg.norm(z, axis=0)
@@ -108,22 +135,22 @@ def solve_static(model, loads=None, lumped: bool = False) -> StaticResult:
     n = system.n_q
     if n == 0:
         q = np.zeros(0)
-    elif n <= DENSE_LIMIT:
-        K = system.K.toarray()
-        try:
-            c = sla.cho_factor(K)
-            q = sla.cho_solve(c, fq)
-        except np.linalg.LinAlgError:
-            q = _solve_semidefinite(system, K, fq)
     else:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error", spla.MatrixRankWarning)
-            try:
-                q = spla.spsolve(system.K.tocsc(), fq)
-            except (spla.MatrixRankWarning, RuntimeError):
-                raise SolverError("the structure is a mechanism (singular stiffness matrix)") from None
-        if not np.all(np.isfinite(q)):
-            raise SolverError("the structure is a mechanism (singular stiffness matrix)")
+        q, sound = _sparse_solve(system.K, fq)
+        if not sound:
+            # pivots tiny against the diagonal (or none): a near-null space, decided on the
+            # Jacobi-scaled matrix as find_mechanisms decides it
+            if n > DENSE_LIMIT:
+                raise SolverError("the structure is a mechanism (singular stiffness matrix)")
+            K = system.K.toarray()
+            z = null_space(K)
+            if z.shape[1]:
+                q = _solve_semidefinite(system, K, fq, z)
+            elif q is None:
+                try:
+                    q = sla.solve(K, fq, assume_a="sym")
+                except (np.linalg.LinAlgError, ValueError):
+                    raise SolverError("the stiffness matrix is singular") from None
     u = T @ q
     r = system.assembly.K @ u - F
     con = system.constraints
@@ -133,8 +160,14 @@ def solve_static(model, loads=None, lumped: bool = False) -> StaticResult:
     fixed_dofs = con.indep_dofs[con.fixed_cols]
     reactions[fixed_dofs] = r_indep[con.fixed_cols]
     fixed[fixed_dofs] = True
+    eq = check_equilibrium(system, u, F, reactions)
+    if not eq.ok:
+        raise SolverError(
+            f"the static solution does not balance the loads (residual {eq.residual:.1e}, resultant "
+            f"{eq.resultant_error:.1e} relative): the stiffness matrix is singular or too ill-conditioned"
+        )
     shape = (m.n_nodes, 6)
-    return StaticResult(m.node_ids, u.reshape(shape), reactions.reshape(shape), fixed.reshape(shape))
+    return StaticResult(m.node_ids, u.reshape(shape), reactions.reshape(shape), fixed.reshape(shape), eq)
 
 
 def _n_modes(n_modes, available: int) -> int:
@@ -180,10 +213,12 @@ def solve_modal(model, n_modes: int | None = None, lumped: bool = False) -> Moda
     w2 = np.einsum("ik,ik->k", X, cond.K @ X) / np.einsum("ik,ik->k", X, cond.M @ X)
     order = np.argsort(w2)
     w2, X = w2[order], X[:, order]
+    zero = zero_modes(cond.K, cond.M, X, w2)
+    w2 = np.where(zero, 0.0, w2)
     q = cond.R @ X
     shapes = system.node_shapes(q)
     f = np.sign(w2) * np.sqrt(np.abs(w2)) / TWO_PI
-    return ModalResult(m.node_ids, f, w2, shapes)
+    return ModalResult(m.node_ids, f, w2, shapes, n_zero=int(zero.sum()))
 
 
 SHIFT = 1.0  #: [rad^2/s^2] shift of the inverse eigenproblem (makes K + SHIFT M definite with rigid modes)
@@ -262,8 +297,10 @@ def _modal_sparse(system: System, n_modes) -> ModalResult:
     q[a] = xa
     if X is not None:
         q[s] = -(X @ xa)
+    zero = zero_modes(Kaa, Maa, xa, w2)
+    w2 = np.where(zero, 0.0, w2)
     f = np.sign(w2) * np.sqrt(np.abs(w2)) / TWO_PI
-    return ModalResult(system.model.node_ids, f, w2, system.node_shapes(q))
+    return ModalResult(system.model.node_ids, f, w2, system.node_shapes(q), n_zero=int(zero.sum()))
 
 
 def solve_complex(model, n_modes: int | None = None, lumped: bool = False) -> ComplexModalResult:
@@ -284,20 +321,7 @@ def solve_complex(model, n_modes: int | None = None, lumped: bool = False) -> Co
     if system.M.nnz == 0:
         raise SolverError("the model has no mass (Mss empty and every beam massless)")
     cond = condense(system, keep_damped=True)
-    na = cond.K.shape[0]
-    Z, I = np.zeros((na, na)), np.eye(na)
-    A = np.block([[Z, I], [-cond.K, -cond.C]])
-    B = np.block([[I, Z], [Z, cond.M]])
-    lam, V = sla.eig(A, B)
-    finite = np.isfinite(lam)
-    scale = np.sqrt(max(np.abs(np.diag(cond.K)).max(initial=1.0), 1.0) / max(np.abs(np.diag(cond.M)).max(), 1e-300))
-    finite &= np.abs(lam) < 1e8 * scale
-    osc = finite & (lam.imag > 1e-9 * np.maximum(np.abs(lam), 1e-300))
-    lam, X = lam[osc], V[:na, osc]
-    order = np.argsort(np.abs(lam))
-    lam, X = lam[order], X[:, order]
-    k = _n_modes(n_modes, lam.size) if lam.size else 0
-    lam, X = lam[:k], X[:, :k]
+    lam, X, n_zero = complex_eigen(cond.K, cond.M, cond.C, None if n_modes is None else _n_modes(n_modes, cond.K.shape[0]))
     q = cond.R @ X
     u = system.expand(q)
     if u.size:
@@ -310,6 +334,7 @@ def solve_complex(model, n_modes: int | None = None, lumped: bool = False) -> Co
         eigenvalues=lam,
         frequencies_hz=wn / TWO_PI,
         damped_frequencies_hz=lam.imag / TWO_PI,
-        damping_ratios=-lam.real / np.where(wn > 0, wn, 1.0),
+        damping_ratios=-lam.real / np.where(wn > 0, wn, 1.0) + 0.0,  # no -0
         shapes=shapes,
+        n_zero=n_zero,
     )
