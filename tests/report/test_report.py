@@ -173,6 +173,9 @@ def test_bad_inputs_get_one_line_and_no_file(tmp_path, capsys):
     (empty / "x.parquet").write_bytes(b"not parquet at all")
     _one_line_exit_2(capsys, ["report", "--sweep", empty, "--out", out], out, "x.parquet", "Parquet")
     _one_line_exit_2(capsys, ["report", "--study", empty, "--out", out], out, "--study", "springs.csv")
+    pts = tmp_path / "points.csv"
+    pts.write_text("point,x_m,y_m,z_m\n1,0,0,0\n")
+    _one_line_exit_2(capsys, ["report", "--points", pts, "--out", out], out, "--points", "--ema")
     missing = tmp_path / "no" / "such" / "r.html"
     _one_line_exit_2(capsys, ["report", "--out", missing], missing, "--out", "does not exist")
     assert not (tmp_path / "no").exists()

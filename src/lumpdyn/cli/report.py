@@ -34,6 +34,8 @@ def register(subparsers) -> None:
                    help="with FRF files: highest model order (default 150)")  # fmt: skip
     p.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"),
                    help="with FRF files: band [Hz] (default: all lines)")  # fmt: skip
+    p.add_argument("--points", default=None, metavar="CSV",
+                   help="with --ema: sensor points (default: thesis Tables 5.2.2 and 5.3.3.1)")  # fmt: skip
     p.add_argument("--sweep", default=None, metavar="DIR", help="a sweep folder: Parquet chunks, sobol.json")
     p.add_argument("--study", default=None, metavar="DIR", help="a study folder: springs.csv, dh.csv, tyres.csv")
     p.add_argument("--out", required=True, metavar="REPORT.html", help="the HTML file to write (its folder must exist)")
@@ -51,6 +53,10 @@ def run(args) -> int:
     outs = Outputs()
     for path in args.ema:
         input_file(path, "--ema")
+    if args.points:
+        input_file(args.points, "--points", (".csv",))
+        if not args.ema:
+            raise InputError("--points places a test's sensors; give --ema as well")
     check_folders(sweep=args.sweep, study=args.study)
     out = outs.file(args.out, "--out", (".html", ".htm"))
     if not out.parent.is_dir():
@@ -65,7 +71,7 @@ def run(args) -> int:
 
         built = with_damping(built, damping)
     report = build_report(built, args.modes, ema=args.ema, ema_options={"max_order": args.order, "band_hz": args.band},
-                          sweep=args.sweep, study=args.study, png=png is not None)  # fmt: skip
+                          ema_points=args.points, sweep=args.sweep, study=args.study, png=png is not None)  # fmt: skip
     for name, data in report.pngs.items():
         outs.add(Path(png) / name, data, "--png")
     outs.add(out, report.html, "--out")

@@ -57,8 +57,8 @@ def _png_bytes(fig) -> bytes:
     return buf.getvalue()
 
 
-def build_report(built, n_modes=None, *, ema=(), ema_options=None, sweep=None, study=None, png: bool = False,
-                 quiet: bool = False) -> Report:
+def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=None, sweep=None, study=None,
+                 png: bool = False, quiet: bool = False) -> Report:
     """Compute every section of the report.
 
     Parameters
@@ -71,6 +71,8 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, sweep=None, s
         An identification JSON (``lumpdyn ema identify --json``) or FRF files to identify.
     ema_options : dict, optional
         Keyword arguments of :func:`lumpdyn.ema.identify.identify` for FRF files.
+    ema_points : path-like, optional
+        Sensor points CSV (:func:`lumpdyn.ema.geometry.read_points_csv`); default the thesis's.
     sweep, study : path-like, optional
         A sweep folder (Parquet chunks, optional ``sobol.json``); a study folder (``springs.csv``,
         ``dh.csv``, ``tyres.csv``).
@@ -107,7 +109,12 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, sweep=None, s
 
             test = ema_sections.load(ema, ema_options)
             bar.update()
-            sections.extend(ema_sections.sections(test, vm, pngs if png else None))
+            geo = None
+            if ema_points is not None:
+                from lumpdyn.ema.geometry import read_points_csv
+
+                geo = read_points_csv(ema_points)
+            sections.extend(ema_sections.sections(test, vm, pngs if png else None, geo))
             bar.update()
         if png:
             from lumpdyn.vehicles.plot import mode_figure, mode_file_name

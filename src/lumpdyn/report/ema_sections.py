@@ -154,8 +154,12 @@ def png_shape(xyz, edges, u, title) -> bytes:
     return _png(fig)
 
 
-def sections(test, vm, pngs=None) -> list:
-    """The test's sections against the model ``vm`` (PNG bytes added to ``pngs`` when given)."""
+def sections(test, vm, pngs=None, geometry=None) -> list:
+    """The test's sections against the model ``vm`` (PNG bytes added to ``pngs`` when given).
+
+    ``geometry`` (:class:`lumpdyn.ema.geometry.Geometry`) places the test's points; the thesis's
+    points (Tables 5.2.2 and 5.3.3.1) by default.
+    """
     s = Section("Test: identified modes", "test")
     srcs = ", ".join(test.sources)
     rows = [(k + 1, f, 100 * z if np.isfinite(z) else None, test.extra["mpc"][k], test.extra["mpd_deg"][k],
@@ -179,7 +183,7 @@ def sections(test, vm, pngs=None) -> list:
     else:
         s.note("The stabilization diagram and the FRF synthesis need the FRF files: give them to --ema instead "
                "of the identification JSON.")  # fmt: skip
-    ids, xyz, rows_, dirs, groups = sensor_layout(test)
+    ids, xyz, rows_, dirs, groups = sensor_layout(test, geometry)
     u = point_shapes(test, rows_, dirs, len(ids))
     peak = np.abs(u).reshape(-1, u.shape[2]).max(axis=0)
     u = u / np.where(peak > 0, peak, 1.0)
@@ -191,20 +195,20 @@ def sections(test, vm, pngs=None) -> list:
               "name": "sensor points"}  # fmt: skip
     s.figure(viewer(xyz, [{"name": "test geometry", "color": "tab:blue", "width": 1.4, "dash": False, "rows": edges}],
                     modes, amp, masses=masses, height=460),
-             "Identified shapes on the test geometry (thesis Tables 5.2.2 and 5.3.3.1, test coordinates; complex "
-             "shapes animated with their phase)")  # fmt: skip
+             "Identified shapes on the test geometry (" + ("thesis Tables 5.2.2 and 5.3.3.1" if geometry is None
+             else "the --points file") + ", test coordinates; complex shapes animated with their phase)")  # fmt: skip
     if pngs is not None:
         for k, (title, _, uk) in enumerate(modes):
             pngs[f"ema_shape_{k + 1:02d}.png"] = png_shape(xyz, edges, uk, f"identified mode {title}")
-    out.append(_correlation(test, vm, pngs))
+    out.append(_correlation(test, vm, pngs, geometry))
     return out
 
 
-def _correlation(test, vm, pngs) -> Section:
+def _correlation(test, vm, pngs, geometry=None) -> Section:
     from lumpdyn.ema.correlate import correlate
 
     s = Section("Test against the model", "correlation")
-    phi_num = model_at_sensors(vm, test)
+    phi_num = model_at_sensors(vm, test, geometry)
     c = correlate(test.frequency_hz, test.shapes, vm.frequencies_hz, phi_num)
     exp_labels = [f"{k + 1}: {f:.3g} Hz" for k, f in enumerate(test.frequency_hz)]
     num_labels = [f"{lab} {f:.3g} Hz" for lab, f in zip(vm.labels, vm.frequencies_hz)]
