@@ -146,6 +146,29 @@ def test_test_modes_pair_with_the_model_they_came_from(ema_files, nominal_vm):
     np.testing.assert_allclose(uff.damping_ratio, TEST_DAMPING, rtol=0.02)
 
 
+def test_table_5_3_4_2_from_the_shipped_test4_modes(tmp_path):
+    """Test 4's modes (no shapes, labels) against the chassis with both bars, beside the thesis's
+    numerical column: lumpdyn's model is within 1.2 % of it (README: every bar-table mode is)."""
+    from lumpdyn._files import package_data
+    from lumpdyn.report.ema_data import load
+    from lumpdyn.report.ema_sections import sections
+    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.vehicles.losi5ive import build
+
+    test = load([package_data("test4_modes.json")])
+    assert test.shapes is None and test.labels == ("bounce+pitch", "pitch", "roll")
+    vm = analyse(build(arb="both"))
+    secs = sections(test, vm)
+    assert [s.anchor for s in secs] == ["test", "correlation"]
+    html = "".join(item for kind, item in secs[1].blocks if kind == "html")
+    thesis = test.reference["numerical_frequency_hz"]
+    for lab, f0 in zip(test.labels, thesis):
+        f = vm.frequencies_hz[vm.labels.index(lab)]
+        assert abs(f - f0) / f0 < 0.012
+        assert f">{f:.4g}<" in html and f">{f0:.4g}<" in html
+    assert not any(kind == "figure" for kind, _ in secs[1].blocks)  # no shapes: no MAC matrix
+
+
 def _one_line_exit_2(capsys, argv, out, *words):
     from lumpdyn.cli.main import main
 

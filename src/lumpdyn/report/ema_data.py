@@ -23,7 +23,8 @@ class TestModes:
     frequency_hz, damping_ratio : (n,) [Hz], [-]
     outputs : tuple of str
         DOF labels of the shape rows (``"3+Z"``).
-    shapes : complex (p, n)
+    shapes : complex (p, n) or None
+        None for a table of modes without shapes (paired with the model by label).
     extra : dict
         Per-mode lists from the result (``mpc``, ``mpd_deg``, ``flags``) where known.
     result : IdentifiedModes or None
@@ -31,6 +32,10 @@ class TestModes:
     frf : FRFData or None
         The (summed) FRFs it was run on.
     notes : tuple of str
+    labels : tuple of str or None
+        Mode labels given by the file (lumpdyn names: ``roll``, ...).
+    reference : dict or None
+        A JSON file's ``reference`` block, e.g. the thesis's numerical column.
     """
 
     sources: tuple
@@ -42,6 +47,8 @@ class TestModes:
     result: object = None
     frf: object = None
     notes: tuple = ()
+    labels: tuple = None
+    reference: dict = None
 
 
 def _num(v) -> bool:
@@ -49,37 +56,31 @@ def _num(v) -> bool:
 
 
 def read_result_json(path) -> TestModes:
-    """Modes from ``lumpdyn ema identify --json`` output (or the shared mode JSON of a model).
+    """Modes of a mode JSON file (:func:`lumpdyn.updating.modes.read_modes`: ``lumpdyn ema identify
+    --json``, ``lumpdyn modal --sensors --json``, or a table of labelled modes without shapes such
+    as the shipped ``test4_modes.json``), with what else each mode says (``damping_ratio``,
+    ``mpc``, ``mpd_deg``, ``flags``, ``description``) and the file's ``reference`` block."""
+    from lumpdyn.updating.modes import read_modes
 
-    ``{"modes": [{"frequency_hz", "damping_ratio"?, "shape": {POINT: [re, im]}, "mpc"?, "mpd_deg"?,
-    "flags"?}]}``; every mode must have the same points.
-    """
-    p = Path(path)
     try:
-        raw = json.loads(p.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise DataFileError(f"--ema {p}: not readable JSON ({exc})") from None
-    modes = raw.get("modes") if isinstance(raw, dict) else None
-    if not isinstance(modes, list) or not modes:
-        raise DataFileError(f"--ema {p}: no \"modes\" list with at least one mode")
-    labels, f, z, cols, extra = None, [], [], [], {"mpc": [], "mpd_deg": [], "flags": []}
-    for i, m in enumerate(modes):
-        shape = m.get("shape") if isinstance(m, dict) else None
-        if not isinstance(shape, dict) or not shape or not _num(m.get("frequency_hz")) or m["frequency_hz"] <= 0:
-            raise DataFileError(f"--ema {p}: mode {i + 1} needs a positive frequency_hz and a shape {{POINT: [re, im]}}")
-        labels = labels or list(shape)
-        if list(shape) != labels:
-            raise DataFileError(f"--ema {p}: mode {i + 1} has other points than mode 1")
-        vals = [shape[k] for k in labels]
-        if not all(isinstance(v, list) and len(v) == 2 and all(_num(x) for x in v) for v in vals):
-            raise DataFileError(f"--ema {p}: mode {i + 1}: every shape value must be [re, im] finite numbers")
-        cols.append([complex(*v) for v in vals])
-        f.append(float(m["frequency_hz"]))
-        z.append(float(m["damping_ratio"]) if _num(m.get("damping_ratio")) else np.nan)
+        m = read_modes(path)
+    except DataFileError as exc:
+        raise DataFileError(f"--ema {exc}") from None
+    raw = json.loads(Path(path).read_text(encoding="utf-8"))
+    modes = raw["modes"]
+    extra = {"mpc": [], "mpd_deg": [], "flags": [], "description": []}
+    z = []
+    for mode in modes:
+        z.append(float(mode["damping_ratio"]) if _num(mode.get("damping_ratio")) else np.nan)
         for k in ("mpc", "mpd_deg"):
-            extra[k].append(float(m[k]) if _num(m.get(k)) else np.nan)
-        extra["flags"].append(",".join(map(str, m.get("flags", []) or [])))
-    return TestModes((str(p),), np.array(f), np.array(z), tuple(labels), np.array(cols).T, extra)
+            extra[k].append(float(mode[k]) if _num(mode.get(k)) else np.nan)
+        extra["flags"].append(",".join(map(str, mode.get("flags", []) or [])))
+        extra["description"].append(str(mode.get("description", "")))
+    labels = m.labels if any(lab is not None for lab in m.labels) else None
+    ref = raw.get("reference") if isinstance(raw.get("reference"), dict) else {}
+    notes = (m.source,) if m.source else ()
+    return TestModes((str(path),), m.frequency_hz, np.array(z), tuple(m.points), m.shapes, extra, labels=labels,
+                     reference=ref, notes=notes)  # fmt: skip
 
 
 def identify_files(paths, options=None) -> TestModes:
@@ -96,7 +97,8 @@ def identify_files(paths, options=None) -> TestModes:
     if len(res) == 0:
         raise InputError(f"--ema: {res.message or 'no physical pole found'}")
     frf = sets[0] if len(sets) == 1 else combine_frf(sets)
-    extra = {"mpc": list(res.mpc), "mpd_deg": list(res.mpd_deg), "flags": [",".join(fl) for fl in res.flags]}
+    extra = {"mpc": list(res.mpc), "mpd_deg": list(res.mpd_deg), "flags": [",".join(fl) for fl in res.flags],
+             "description": [""] * len(res)}  # fmt: skip
     notes = tuple(res.warnings) + ((res.message,) if res.message else ())
     return TestModes(tuple(map(str, paths)), res.frequency_hz, res.damping_ratio, tuple(res.outputs), res.shapes,
                      extra, res, frf, notes)  # fmt: skip
@@ -159,33 +161,29 @@ def wireframe(xyz, groups) -> np.ndarray:
 
 
 def model_at_sensors(vm, test: TestModes, geo=None) -> np.ndarray:
-    """The model's shapes (p, k) at the test's DOFs: test points carried rigidly by the wheel
-    centres (wheel sensors) or the chassis, after moving the test geometry onto the model
-    (:func:`lumpdyn.vehicles.sensors.shift_to_model`), as ``lumpdyn ema correlate`` does.
+    """The model's shapes (p, k) at the test's DOFs, placed as ``lumpdyn modal --sensors`` places
+    them (:func:`lumpdyn.updating.modes.place`: the test geometry moved onto the model by its
+    wheel points, each sensor carried rigidly by its wheel centre or the chassis), along each
+    DOF's own direction.
 
     Raises
     ------
     InputError
-        A rotational DOF, or no four wheel points to place the geometry.
+        A rotational DOF, or a point the geometry does not have.
     """
-    from lumpdyn.ema.correlate import rigid_interpolate
     from lumpdyn.ema.geometry import parse_dof, thesis_points
-    from lumpdyn.vehicles.sensors import carrier_nodes, shift_to_model
+    from lumpdyn.updating.modes import SensorLayout, place
 
     geo = geo or thesis_points()
     if any(abs(parse_dof(lab)[1]) > 3 for lab in test.outputs):
         raise InputError("--ema: rotational DOFs cannot be correlated with the model")
-    group_of = dict(zip(geo.point_ids, geo.meta.get("group", ["chassis"] * geo.n_points)))
-    wheels = [p for p, g in group_of.items() if g == "wheel"]
-    built = vm.built
-    shift = shift_to_model(built, np.array([geo.position(p) for p in wheels]))
-    xyz = np.array([geo.position(lab) for lab in test.outputs]) + shift
-    groups = [group_of[geo.point_ids[geo.index(parse_dof(lab)[0])]] for lab in test.outputs]
-    carriers = carrier_nodes(built, xyz, groups)
-    model = vm.system.model
-    rows = np.array([model.node_index(n) for n in carriers])
-    return rigid_interpolate(model.geo[:, 1:4], vm.modes.shapes, xyz, geo.directions(test.outputs),
-                             sensor_nodes=rows)  # fmt: skip
+    try:
+        points = [geo.point_ids[geo.index(parse_dof(lab)[0])] for lab in test.outputs]
+        dirs = geo.directions(test.outputs)
+    except (InputError, KeyError) as exc:
+        raise InputError(f"--ema: a shape point is not in the test geometry ({exc})") from None
+    lay = place(vm.built, geo, points)
+    return SensorLayout(tuple(test.outputs), lay.xyz, dirs, lay.carriers).response(vm.system.model, vm.modes.shapes)
 
 
 __all__ = ["TestModes", "identify_files", "load", "model_at_sensors", "point_shapes", "read_result_json",

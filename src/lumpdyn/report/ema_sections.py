@@ -162,9 +162,12 @@ def sections(test, vm, pngs=None, geometry=None) -> list:
     """
     s = Section("Test: identified modes", "test")
     srcs = ", ".join(test.sources)
-    rows = [(k + 1, f, 100 * z if np.isfinite(z) else None, test.extra["mpc"][k], test.extra["mpd_deg"][k],
-             test.extra["flags"][k]) for k, (f, z) in enumerate(zip(test.frequency_hz, test.damping_ratio))]  # fmt: skip
-    s.table(("mode", "f [Hz]", "damping ratio [%]", "MPC", "MPD [deg]", "flags"), rows, f"Identified modes ({srcs})")
+    labels = test.labels or ("",) * len(test.frequency_hz)
+    rows = [(k + 1, f, 100 * z if np.isfinite(z) else None, labels[k] or "", test.extra["description"][k],
+             test.extra["mpc"][k], test.extra["mpd_deg"][k], test.extra["flags"][k])
+            for k, (f, z) in enumerate(zip(test.frequency_hz, test.damping_ratio))]  # fmt: skip
+    s.table(("mode", "f [Hz]", "damping ratio [%]", "label", "description", "MPC", "MPD [deg]", "flags"), rows,
+            f"Identified modes ({srcs})")  # fmt: skip
     for n in test.notes:
         s.note(n)
     out = [s]
@@ -183,6 +186,11 @@ def sections(test, vm, pngs=None, geometry=None) -> list:
     else:
         s.note("The stabilization diagram and the FRF synthesis need the FRF files: give them to --ema instead "
                "of the identification JSON.")  # fmt: skip
+    if test.shapes is None:
+        s.note("The file gives no mode shapes: no shapes to draw and no MAC; the modes are paired with the model "
+               "by their labels.")  # fmt: skip
+        out.append(_correlation(test, vm, pngs, geometry))
+        return out
     ids, xyz, rows_, dirs, groups = sensor_layout(test, geometry)
     u = point_shapes(test, rows_, dirs, len(ids))
     peak = np.abs(u).reshape(-1, u.shape[2]).max(axis=0)
@@ -204,24 +212,49 @@ def sections(test, vm, pngs=None, geometry=None) -> list:
     return out
 
 
+def _pairs_by_label(test, vm):
+    """``(exp index, num index, MAC None)`` for each test mode whose label a model mode has."""
+    where = {lab: j for j, lab in reversed(list(enumerate(vm.labels)))}
+    return [(i, where[lab], None) for i, lab in enumerate(test.labels or ()) if lab in where]
+
+
 def _correlation(test, vm, pngs, geometry=None) -> Section:
     from lumpdyn.ema.correlate import correlate
 
     s = Section("Test against the model", "correlation")
-    phi_num = model_at_sensors(vm, test, geometry)
-    c = correlate(test.frequency_hz, test.shapes, vm.frequencies_hz, phi_num)
     exp_labels = [f"{k + 1}: {f:.3g} Hz" for k, f in enumerate(test.frequency_hz)]
     num_labels = [f"{lab} {f:.3g} Hz" for lab, f in zip(vm.labels, vm.frequencies_hz)]
-    rows = [(p.experimental + 1, p.frequency_exp_hz,
-             100 * test.damping_ratio[p.experimental] if np.isfinite(test.damping_ratio[p.experimental]) else None,
-             vm.labels[p.numerical], p.frequency_num_hz, f"{p.frequency_error_pct:+.1f}", p.mac) for p in c.pairs]  # fmt: skip
-    s.table(("mode", "f exp [Hz]", "damping exp [%]", "model mode", "f num [Hz]", "num - exp [%]", "MAC"), rows,
-            "Experimental against numerical (as thesis Table 5.3.4.2, with the pairing by MAC)")  # fmt: skip
-    if c.unpaired_experimental:
-        s.note("Identified modes with no model mode of MAC >= 0.3: "
-               + ", ".join(exp_labels[i] for i in c.unpaired_experimental))  # fmt: skip
-    s.figure(mac_figure(c.mac, exp_labels, num_labels), "MAC of the identified shapes against the model's shapes "
-             "at the same sensors (model carried rigidly to each sensor)")  # fmt: skip
-    if pngs is not None:
-        pngs["ema_mac.png"] = png_mac(c.mac, exp_labels, num_labels)
+    c = None
+    if test.shapes is not None:
+        c = correlate(test.frequency_hz, test.shapes, vm.frequencies_hz, model_at_sensors(vm, test, geometry))
+        pairs = [(p.experimental, p.numerical, p.mac) for p in c.pairs]
+        how = "pairs by MAC"
+    else:
+        pairs = _pairs_by_label(test, vm)
+        how = "pairs by label"
+    ref = test.reference or {}
+    thesis = ref.get("numerical_frequency_hz")
+    thesis = thesis if isinstance(thesis, list) and len(thesis) == len(test.frequency_hz) else None
+    head = ["mode", "f exp [Hz]", "damping exp [%]", "model mode", "f num [Hz]", "num - exp [%]", "MAC"]
+    if thesis:
+        head += [f"{ref.get('table', 'thesis')} num [Hz]", "lumpdyn - thesis num [%]"]
+    rows = []
+    for i, j, m in pairs:
+        fe, fn, z = test.frequency_hz[i], vm.frequencies_hz[j], test.damping_ratio[i]
+        row = [i + 1, fe, 100 * z if np.isfinite(z) else None, vm.labels[j], fn, f"{100 * (fn - fe) / fe:+.1f}", m]
+        if thesis:
+            row += [thesis[i], f"{100 * (fn - thesis[i]) / thesis[i]:+.2f}"]
+        rows.append(row)
+    s.table(head, rows, f"Experimental against numerical (as thesis Table 5.3.4.2; {how})")
+    if ref.get("model"):
+        s.note(f"The thesis's numerical column is for: {ref['model']}; this report's model: {vm.built.config.key}.")
+    unpaired = sorted(set(range(len(test.frequency_hz))) - {i for i, _, _ in pairs})
+    if unpaired:
+        s.note("Test modes with no model partner" + (" of MAC >= 0.3" if c is not None else " of the same label")
+               + ": " + ", ".join(exp_labels[i] for i in unpaired))  # fmt: skip
+    if c is not None:
+        s.figure(mac_figure(c.mac, exp_labels, num_labels), "MAC of the identified shapes against the model's "
+                 "shapes at the same sensors (model carried rigidly to each sensor)")  # fmt: skip
+        if pngs is not None:
+            pngs["ema_mac.png"] = png_mac(c.mac, exp_labels, num_labels)
     return s
