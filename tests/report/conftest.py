@@ -3,7 +3,6 @@ and ``lumpdyn ema identify``, computed from the model (nothing typed in but the 
 
 from __future__ import annotations
 
-import csv
 import json
 import subprocess
 import sys

@@ -8,7 +8,6 @@ import re
 
 import numpy as np
 import pytest
-from .conftest import lumpdyn
 
 from lumpdyn.report.study_data import read_sobol, read_study, read_sweep
 from lumpdyn.report.study_sections import curves

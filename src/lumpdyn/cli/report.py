@@ -8,6 +8,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+#: one-line help, read without importing this module (``lumpdyn --help`` stays light)
+COMMAND_HELP = {"report": "one self-contained HTML report (model, modes, test, sweep, study)"}
+
 
 def register(subparsers) -> None:
     """Add the ``report`` sub-command."""
@@ -16,7 +19,7 @@ def register(subparsers) -> None:
 
     p = subparsers.add_parser(
         "report",
-        help="one self-contained HTML report (model, modes, test, sweep, study)",
+        help=COMMAND_HELP["report"],
         description="One self-contained HTML file (plotly inlined, opens without network): the configuration "
         "and model summary, the modal table beside the thesis's, animated 3D mode shapes, and, where given, "
         "a study's or sweep's frequency curves and Sobol indices and a test's stabilization diagram, FRF "
@@ -36,8 +39,10 @@ def register(subparsers) -> None:
                    help="with FRF files: band [Hz] (default: all lines)")  # fmt: skip
     p.add_argument("--points", default=None, metavar="CSV",
                    help="with --ema: sensor points (default: thesis Tables 5.2.2 and 5.3.3.1)")  # fmt: skip
-    p.add_argument("--sweep", default=None, metavar="DIR", help="a sweep folder: Parquet chunks, sobol.json")
-    p.add_argument("--study", default=None, metavar="DIR", help="a study folder: springs.csv, dh.csv, tyres.csv")
+    p.add_argument("--sweep", default=None, metavar="DIR",
+                   help="a sweep folder: Parquet chunks, sobol.json (default: none)")  # fmt: skip
+    p.add_argument("--study", default=None, metavar="DIR",
+                   help="a study folder: springs.csv, dh.csv, tyres.csv (default: none)")  # fmt: skip
     p.add_argument("--out", required=True, metavar="REPORT.html", help="the HTML file to write (its folder must exist)")
     p.add_argument("--png", default=None, metavar="DIR", help="also write every figure as PNG to DIR (default: none)")
     p.set_defaults(func=run)

@@ -117,7 +117,8 @@ def _assumptions(built) -> list:
         "Joint DOF sets are derived so that each corner is the thesis's kinematic chain (data file [joints]).",
         f"Ring-nut height change dh = {1e3 * cfg.dh_m:.2f} mm"
         + (" (ride height nominal: barycentre at its Blue-spring height)." if cfg.ride_height == "nominal" else "."),
-        f"Strut stiffness {'decomposed into x, y, z components (eq. 3.2.7-3.2.9)' if cfg.strut == 'decomposed' else 'along the strut axis'}.",  # noqa: E501
+        "Strut stiffness " + ("decomposed into x, y, z components (eq. 3.2.7-3.2.9)." if cfg.strut == "decomposed"
+                              else "along the strut axis."),
     ]
     if cfg.arb != "none":
         out.append("Anti-roll bars: hooks tie x and z only (Table 3.4.4 as printed) and Table 3.4.2's front/rear "
@@ -204,9 +205,11 @@ def modal_section(vm, damped=None) -> Section:
         s.note("f [Hz] and the labels are the real (undamped) modes, as the thesis's tables; the complex modes of "
                "the damped model (ASSUMED damping, see the values above; |lambda|/2pi, Im(lambda)/2pi and the "
                "damping ratio) are paired with them by mass-weighted MAC. The shapes drawn are the complex ones."
-               + (f" No complex partner (overdamped?): {', '.join(damped['missing'])}." if damped["missing"] else ""))  # fmt: skip
-    s.figure(mode_viewer(vm, damped), "Mode shapes: pick a mode, press play; the grey wireframe is the undeformed "
-             "model, points are the masses (size grows with mass). Equal axis scales; drag to turn, scroll to zoom.")  # fmt: skip
+               + (f" No complex partner (overdamped?): {', '.join(damped['missing'])}."
+                  if damped["missing"] else ""))  # fmt: skip
+    s.figure(mode_viewer(vm, damped), "Mode shapes: pick a mode, press play; the grey wireframe is the "
+             "undeformed model, points are the masses (size grows with mass). Equal axis scales; drag to turn, "
+             "scroll to zoom.")  # fmt: skip
     return s
 
 

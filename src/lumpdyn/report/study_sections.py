@@ -76,7 +76,8 @@ def curves(table, pname) -> dict:
         rows = np.flatnonzero(ok)
         shown = rows if rows.size <= MAX_POINTS else np.sort(rng.choice(rows, MAX_POINTS, replace=False))
         panel.append({"x": x[shown], "y": f[shown], "name": f"{lab} ({shown.size} of {rows.size} points)",
-                      "mode": lab, "group": "", "color": color, "dash": "solid", "points": True, "text": None})  # fmt: skip
+                      "mode": lab, "group": "", "color": color, "dash": "solid", "points": True,
+                      "text": None})  # fmt: skip
         edges = np.unique(np.quantile(x[rows], np.linspace(0, 1, 13))) if rows.size else np.zeros(0)
         if edges.size > 2:
             b = np.clip(np.searchsorted(edges, x[rows], side="right") - 1, 0, edges.size - 2)
