@@ -12,6 +12,9 @@ from pathlib import Path
 COMMAND_HELP = {"report": "one self-contained HTML report (model, modes, test, sweep, study)"}
 
 
+#: the help line ``lumpdyn --help`` shows without importing this module
+COMMAND_HELP = {"report": "one self-contained HTML report (model, modes, test, sweep, study)"}
+
 def register(subparsers) -> None:
     """Add the ``report`` sub-command."""
     from lumpdyn.cli.common import positive_int
