@@ -12,7 +12,10 @@ def cli(capsys):
     """``cli(*argv) -> (code, stdout, stderr)``; ``cli.json(*argv)`` parses stdout (exit 0 asserted)."""
 
     def run(*argv):
-        code = main([str(a) for a in argv])
+        try:
+            code = main([str(a) for a in argv])
+        except SystemExit as exc:  # argparse's usage errors
+            code = exc.code
         out, err = capsys.readouterr()
         return code, out, err
 

@@ -68,8 +68,11 @@ def test_config_file_round_trip(cli, tmp_path):
     (("--set", "rig_mass_kg=1"), "--rig-point"),
     (("--sensors", "nowhere.csv"), "--sensors"),
     (("--config", "nowhere.toml"), "nowhere.toml"),
+    (("--config", "BADKEY"), "unknown [model] key"),
 ])  # fmt: skip
-def test_bad_input_is_one_line_exit_2(cli, argv, words):
-    code, out, err = cli("modal", *argv)
+def test_bad_input_is_one_line_exit_2(cli, argv, words, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[model]\ncolour = "red"\n')
+    code, out, err = cli("modal", *[str(bad) if a == "BADKEY" else a for a in argv])
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and words in err

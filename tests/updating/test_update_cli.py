@@ -81,6 +81,9 @@ def test_bad_input_one_line_exit_2(cli, measured, tmp_path):
         ((two, "--parameters", ",".join(TRUE)), "--regularisation"),
         ((path, "--parameters", "rig_mass_kg"), "--rig-point"),
         ((tmp_path / "none.json", "--parameters", "tyre_n_per_m"), "no such file"),
+        ((path, "--parameters", "tyre_n_per_m", "--out", path), "not a directory"),
+        ((path, "--parameters", "tyre_n_per_m", "--min-mac", "2"), "--min-mac"),
+        ((path, "--parameters", "tyre_n_per_m", "--regularisation", "-1"), "--regularisation"),
     ]
     for argv, words in cases:
         code, out, err = cli("update", *argv)

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import print_json
-from lumpdyn.errors import InputError
+from lumpdyn.cli.common import input_file, positive_int, print_json
 
 
 def register(subparsers) -> None:
@@ -28,7 +27,7 @@ def register(subparsers) -> None:
                    "modes only when named)")
     p.add_argument("--candidates", default=None, metavar="POINTS.csv",
                    help="candidate shaker points (columns point,x_m,y_m,z_m[,group], test frame of Table 5.2.2)")
-    p.add_argument("--sensors", type=int, default=None, metavar="N",
+    p.add_argument("--sensors", type=positive_int, default=None, metavar="N",
                    help="accelerometers to place among the thesis's sensor points 1-8, 11-14 (default: 8, the "
                    "thesis's channels, or the number of target modes if larger)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -56,7 +55,7 @@ def run(args) -> int:
     model = vm.system.model
     thesis = thesis_points()
     if args.candidates:
-        geo = read_points_csv(args.candidates)
+        geo = read_points_csv(input_file(args.candidates, "--candidates"))
         cands = place(built, geo, list(geo.point_ids), frame=thesis)
         names = list(geo.point_ids)
     else:
@@ -69,8 +68,6 @@ def run(args) -> int:
     phi_c = cands.response(model, shapes)
     phi_ref = np.vstack([phi_c, chassis.response(model, shapes)])
     n_sensors = max(8, len(labels)) if args.sensors is None else args.sensors
-    if n_sensors < 1:
-        raise InputError(f"--sensors must be at least 1, got {n_sensors}")
     res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
                vm.frequencies_hz[idx], n_sensors)  # fmt: skip
     if args.json:

@@ -10,7 +10,16 @@ from __future__ import annotations
 import argparse
 import math
 
-from lumpdyn.cli.common import atomic_write_text, dumps, print_json
+from lumpdyn.cli.common import (
+    Outputs,
+    dumps,
+    fraction,
+    input_file,
+    non_negative_float,
+    positive_float,
+    positive_int,
+    print_json,
+)
 from lumpdyn.errors import DataFileError, InputError
 
 CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
@@ -76,7 +85,7 @@ def model_setup(args):
 
     values, rig_point = {}, getattr(args, "rig_point", None)
     if getattr(args, "config", None):
-        conf = read_config(args.config)
+        conf = read_config(input_file(args.config, "--config", (".toml",)))
         try:
             cfg = VehicleConfig(**conf["model"])
         except TypeError as exc:
@@ -151,12 +160,14 @@ def register(subparsers) -> None:
                    help="bounds [SI] of a parameter (default start/100..100 start; positions start +- 0.1 m)")
     p.add_argument("--sensors", default=None, metavar="test1|test3|CSV",
                    help="sensor geometry of the measured shapes' points (default: the thesis points)")
-    p.add_argument("--modes", type=int, default=None, metavar="N", help="model modes to pair with (default 7-9)")
-    p.add_argument("--min-mac", type=float, default=0.6, help="smallest MAC of a pair (default 0.6)")
-    p.add_argument("--mac-weight", type=float, default=0.0, help="weight of 1-MAC residuals (default 0: frequencies only)")
-    p.add_argument("--regularisation", type=float, default=0.0, metavar="ALPHA",
+    p.add_argument("--modes", type=positive_int, default=None, metavar="N",
+                   help="model modes to pair with (default 7-9)")
+    p.add_argument("--min-mac", type=fraction, default=0.6, help="smallest MAC of a pair (default 0.6)")
+    p.add_argument("--mac-weight", type=non_negative_float, default=0.0,
+                   help="weight of 1-MAC residuals (default 0: frequencies only)")
+    p.add_argument("--regularisation", type=non_negative_float, default=0.0, metavar="ALPHA",
                    help="Tikhonov weight on the relative change of the parameters (default 0)")
-    p.add_argument("--frequency-std", type=float, default=1.0, metavar="PCT",
+    p.add_argument("--frequency-std", type=positive_float, default=1.0, metavar="PCT",
                    help="frequency uncertainty [%%] where MEASURED gives no frequency_std_hz (default 1)")
     p.add_argument("--out", default=None, metavar="DIR", help="write updated.toml (for --config) and update.json")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -178,28 +189,21 @@ def _parse_bounds(items) -> dict:
 
 
 def run(args) -> int:
-    from pathlib import Path
-
     from lumpdyn.updating.fit import inertia_checks, update
     from lumpdyn.updating.modes import read_modes
     from lumpdyn.updating.sensitivity import Evaluator, with_values
     from lumpdyn.vehicles.analysis import analyse, default_mode_count
 
-    if not 0.0 <= args.min_mac <= 1.0:
-        raise InputError(f"--min-mac must be in [0, 1], got {args.min_mac}")
-    for opt, v in (("--mac-weight", args.mac_weight), ("--regularisation", args.regularisation)):
-        if not (math.isfinite(v) and v >= 0):
-            raise InputError(f"{opt} must be a finite number >= 0, got {v}")
+    outs = Outputs()
+    out_dir = outs.directory(args.out, "--out") if args.out else None
     names = [n.strip() for n in args.parameters.split(",") if n.strip()]
     bounds = _parse_bounds(args.bounds)
-    measured = read_modes(args.measured)
+    measured = read_modes(input_file(args.measured, "MEASURED"))
     base, rig_point, rig, values = model_setup(args)
     base = with_values(base, values)
     n_modes = args.modes or default_mode_count(base)
     ev = Evaluator(base, n_modes, rig_point, rig)
     sensors = _sensors(base, measured, args.sensors)
-    if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
-        raise InputError(f"--out {args.out}: not a directory")
     from lumpdyn._progress import progress
 
     with progress(None, "updating", quiet=args.json, unit="solve") as bar:
@@ -211,16 +215,16 @@ def run(args) -> int:
     warnings = inertia_checks(model_values)
     out = {"measured": str(args.measured), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),
            "warnings": warnings}  # fmt: skip
-    if args.out:
-        d = Path(args.out)
-        d.mkdir(parents=True, exist_ok=True)
+    if out_dir is not None:
         fitted = {p.name: p.fitted for p in res.parameters if p.fitted != p.initial}
         loose = [p.name for p in res.parameters if not p.determined and p.name in fitted]
         note = f"\nfitted but undetermined by the data (kept so the model is the one fitted): {', '.join(loose)}"
-        atomic_write_text(d / "updated.toml", config_text(base, {**values, **rig, **fitted}, rig_point,
-                          f"lumpdyn update {args.measured}: updated {', '.join(res.values) or 'nothing'}"
-                          f"{note if loose else ''}\nread back with: lumpdyn modal --config {d / 'updated.toml'}"))  # fmt: skip
-        atomic_write_text(d / "update.json", dumps(out) + "\n")
+        toml = out_dir / "updated.toml"
+        outs.add(toml, config_text(base, {**values, **rig, **fitted}, rig_point,
+                 f"lumpdyn update {args.measured}: updated {', '.join(res.values) or 'nothing'}"
+                 f"{note if loose else ''}\nread back with: lumpdyn modal --config {toml}"))  # fmt: skip
+        outs.add(out_dir / "update.json", dumps(out) + "\n")
+        outs.commit()
     if args.json:
         print_json(out)
         return 0
@@ -237,7 +241,7 @@ def _sensors(base, measured, sensors):
 
     if measured.shapes is None:
         return layout(base, sensors or "test3")
-    geo = thesis_points() if sensors in (None, "test1", "test3") else read_points_csv(sensors)
+    geo = thesis_points() if sensors in (None, "test1", "test3") else read_points_csv(input_file(sensors, "--sensors"))
     from lumpdyn.ema.geometry import parse_dof
 
     bad = [lab for lab in measured.points if abs(parse_dof(lab)[1]) != 3]
