@@ -35,3 +35,10 @@ def test_inertia_checks():
     (w,) = inertia_checks({"chassis_ixx_kg_m2": 0.1, "chassis_iyy_kg_m2": 0.4, "chassis_izz_kg_m2": 0.75})
     assert "chassis_izz_kg_m2 must be <= 0.5" in w
     assert inertia_checks({"chassis_ixx_kg_m2": 0.1}) == []
+
+
+def test_pitch_inertia_alone_fits_bounce_and_pitch(cli):
+    obj = cli.json("update", package_data("test4_modes.json"), "--arb", "both", "--parameters", "chassis_iyy_kg_m2",
+                   "--bounds", "chassis_iyy_kg_m2=0.36:1.45")  # fmt: skip
+    err = [abs(p["frequency_error_pct"]) for p in obj["pairs_after"]]
+    assert err[0] < 0.1 and err[1] < 0.1 and err[2] > 2.0  # one number, two modes; roll untouched

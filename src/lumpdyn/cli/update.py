@@ -229,6 +229,12 @@ def run(args) -> int:
         print_json(out)
         return 0
     _print(res, args)
+    ref = measured.reference or {}
+    if isinstance(ref.get("numerical_frequency_hz"), list):
+        before = ", ".join(f"{p.frequency_model_hz:.3f}" for p in res.pairs_before)
+        print(f"reference: {ref.get('table', 'thesis')} numerical column ({ref.get('model', '')}): "
+              f"{', '.join(f'{float(f):.3f}' for f in ref['numerical_frequency_hz'])} Hz; this model before "
+              f"updating: {before} Hz")  # fmt: skip
     for w in warnings:
         print(f"warning: {w}")
     return 0

@@ -223,6 +223,8 @@ def run_modal(args) -> int:
     damping = damping_from_args(args)
     if damping and not args.damped:
         raise InputError("--damping changes the damped analysis only; add --damped")
+    if args.damped and args.sensors:
+        raise InputError("--sensors gives real-mode shapes; it cannot be combined with --damped yet")
     if args.damped:
         return _run_damped(args, built, damping)
     vm = analyse(built, args.modes)

@@ -167,6 +167,7 @@ class MeasuredModes:
     shapes: np.ndarray | None
     frequency_std_hz: np.ndarray | None
     source: str = ""
+    reference: dict | None = None  #: the file's labelled thesis reference, if any (printed, never used)
 
 
 def read_modes(path) -> MeasuredModes:
@@ -217,7 +218,9 @@ def read_modes(path) -> MeasuredModes:
         raise DataFileError(f"{p}: some modes have shapes and others not")
     std = np.array(stds, float) if all(s is not None for s in stds) else None
     shapes = np.array(cols).T if all(have) else None
-    return MeasuredModes(np.array(freqs), tuple(labels), points or (), shapes, std, str(data.get("source", "")))
+    ref = data.get("reference")
+    return MeasuredModes(np.array(freqs), tuple(labels), points or (), shapes, std, str(data.get("source", "")),
+                         ref if isinstance(ref, dict) else None)  # fmt: skip
 
 
 def _is_number(x) -> bool:
