@@ -31,7 +31,10 @@ def test_modal_json_carries_the_thesis_reference():
 
 
 def test_modal_table_stays_aligned_with_five_digit_frequencies():
-    out = lumpdyn("modal", "--modes", "12")
+    # the bar modes of body + both bars pass 10 kHz from mode 41 on (the chassis model has 7 modes only)
+    out = lumpdyn("modal", "--body", "--arb", "both", "--modes", "45")
+    assert any(len(line.split()) > 1 and float(line.split()[1]) > 9999 for line in out.splitlines()
+               if line.strip()[:1].isdigit())
     rows = [line for line in out.splitlines() if line.strip()[:1].isdigit()]
     head = next(line for line in out.splitlines() if line.startswith("mode "))
     end = head.index("f [Hz]") + len("f [Hz]")
