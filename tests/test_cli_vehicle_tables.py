@@ -30,8 +30,18 @@ def test_modal_json_carries_the_thesis_reference():
     assert sum(m.get("named_differently_on_purpose", False) for m in doc["modes"]) == 2
 
 
-def test_modal_table_stays_aligned_with_five_digit_frequencies():
-    out = lumpdyn("modal", "--modes", "12")
+def test_format_table_sizes_columns_to_content():
+    from lumpdyn.cli.common import format_table
+
+    text = format_table(["mode", "f [Hz]", "label"], [[1, 1.582, "bounce"], [12, 12078.225, "other"]],
+                        ["d", ".3f", ""])
+    lines = text.splitlines()
+    ends = {line.index(v) + len(v) for line, v in zip(lines, ("f [Hz]", "1.582", "12078.225"))}
+    assert len(ends) == 1  # one right edge for the whole column, however wide its widest cell
+
+
+def test_modal_table_stays_aligned():
+    out = lumpdyn("modal", "--body", "--arb", "both")
     rows = [line for line in out.splitlines() if line.strip()[:1].isdigit()]
     head = next(line for line in out.splitlines() if line.startswith("mode "))
     end = head.index("f [Hz]") + len("f [Hz]")

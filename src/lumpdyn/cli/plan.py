@@ -8,12 +8,17 @@ from lumpdyn.cli.common import print_json
 from lumpdyn.errors import InputError
 
 
+#: one-line help of each command this module registers (lumpdyn --help reads it without importing)
+COMMAND_HELP = {
+    "plan": "pre-test planning: rank shaker points, choose accelerometer positions",
+}
+
 def register(subparsers) -> None:
     from lumpdyn.cli.update import add_parameter_options
     from lumpdyn.cli.vehicle import add_model_options
 
     p = subparsers.add_parser(
-        "plan", help="pre-test planning: rank shaker points, choose accelerometer positions",
+        "plan", help=COMMAND_HELP["plan"],
         description="Rank candidate shaker points by their normalised driving-point residues for every target "
         "mode (a point near a node line of a mode is flagged with that mode) and choose N accelerometer "
         "positions by effective independence. Without --candidates: the thesis's load-cell points 9 and 10 "

@@ -9,6 +9,11 @@ import argparse
 from pathlib import Path
 
 
+#: one-line help of each command this module registers (lumpdyn --help reads it without importing)
+COMMAND_HELP = {
+    "report": "one self-contained HTML report (model, modes, test, sweep, study)",
+}
+
 def register(subparsers) -> None:
     """Add the ``report`` sub-command."""
     from lumpdyn.cli.common import positive_int
@@ -16,7 +21,7 @@ def register(subparsers) -> None:
 
     p = subparsers.add_parser(
         "report",
-        help="one self-contained HTML report (model, modes, test, sweep, study)",
+        help=COMMAND_HELP["report"],
         description="One self-contained HTML file (plotly inlined, opens without network): the configuration "
         "and model summary, the modal table beside the thesis's, animated 3D mode shapes, and, where given, "
         "a study's or sweep's frequency curves and Sobol indices and a test's stabilization diagram, FRF "

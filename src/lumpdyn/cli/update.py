@@ -13,6 +13,11 @@ import math
 from lumpdyn.cli.common import atomic_write_text, dumps, print_json
 from lumpdyn.errors import DataFileError, InputError
 
+#: one-line help of each command this module registers (lumpdyn --help reads it without importing)
+COMMAND_HELP = {
+    "update": "update model parameters against measured modes (bounded least squares)",
+}
+
 CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
 
 
@@ -136,7 +141,7 @@ def register(subparsers) -> None:
     from lumpdyn.cli.vehicle import add_model_options
 
     p = subparsers.add_parser(
-        "update", help="update model parameters against measured modes (bounded least squares)",
+        "update", help=COMMAND_HELP["update"],
         description="Pair measured and model modes by MAC and fit the chosen model parameters to the measured "
         "frequencies (scipy least_squares, trust-region reflective, analytic eigenvalue sensitivities). "
         "Parameters the data cannot determine are named, not returned as numbers. See docs/updating.md.",
