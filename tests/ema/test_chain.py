@@ -58,7 +58,7 @@ def test_identified_body_modes_pair_with_the_model(tmp_path, capsys):
     ident = json.loads(capsys.readouterr().out)
     result = tmp_path / "modes.json"
     result.write_text(json.dumps(ident))
-    assert main(["ema", "correlate", str(result), "--json", "--mac-plot", str(tmp_path / "mac.png")]) == 0
+    assert main(["ema", "correlate", str(result), "--json", "--png", str(tmp_path / "mac.png")]) == 0
     corr = json.loads(capsys.readouterr().out)
 
     model = analyse(built)

@@ -28,7 +28,7 @@ def run(capsys, *argv):
 def test_json_modes_and_png(body, tmp_path, capsys):
     path, data, truth = body
     png = tmp_path / "stab.png"
-    code, out, err = run(capsys, path, "--order", 60, "--json", "--stabilization", png)
+    code, out, err = run(capsys, path, "--order", 60, "--json", "--png", png)
     assert code == 0, err
     obj = json.loads(out)
     modes = obj["modes"]
@@ -44,7 +44,8 @@ def test_table_select_and_rig(body, capsys):
     code, out, err = run(capsys, path, "--order", 60, "--select", "1.6,3.7", "--rig", "3.8")
     assert code == 0, err
     lines = out.strip().splitlines()
-    assert "2 modes" in lines[0] and len(lines) == 4 and lines[-1].rstrip().endswith("rig")
+    assert "2 modes" in lines[0] and len(lines) == 5 and lines[3].rstrip().endswith("rig")
+    assert "within 5 %" in lines[-1]  # how near counts as near
 
 
 def test_two_files_are_summed(tmp_path, capsys):
@@ -84,7 +85,7 @@ def test_bad_input_exits_2_and_writes_nothing(body, tmp_path, capsys):
         ((path, "--damping-max", 150), "--damping-max"),
     ]
     for argv, text in cases:
-        code, out, err = run(capsys, *argv, "--stabilization", png, "--json")
+        code, out, err = run(capsys, *argv, "--png", png, "--json")
         assert code == 2, (argv, err)
         assert text in err and len(err.strip().splitlines()) == 1 and out == ""
         assert not png.exists()

@@ -12,7 +12,7 @@ def test_modes_and_synthesis_round_trip(tmp_path, capsys):
     src = tmp_path / "body.uff"
     write_uff58(src, data)
     m55, syn = tmp_path / "modes.uff", tmp_path / "syn.uff"
-    assert main(["ema", "identify", str(src), "--order", "80", "--uff55", str(m55), "--synthesis", str(syn),
+    assert main(["ema", "identify", str(src), "--order", "80", "--uff", str(m55), "--synthesis", str(syn),
                  "--complex"]) == 0
     modes = read_uff_modes(m55)
     np.testing.assert_allclose(np.sort(modes.frequency_hz), np.sort(truth.frequency_hz), rtol=3e-3)
@@ -30,7 +30,7 @@ def test_unwritable_output_leaves_nothing(tmp_path, capsys):
     write_uff58(src, data)
     (tmp_path / "afile").write_text("x")
     bad = tmp_path / "afile" / "modes.uff"
-    assert main(["ema", "identify", str(src), "--order", "40", "--uff55", str(bad)]) == 2
+    assert main(["ema", "identify", str(src), "--order", "40", "--uff", str(bad)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile", "body.uff"]

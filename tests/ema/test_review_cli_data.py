@@ -52,7 +52,7 @@ def good_bytes(tmp_path_factory):
 def identify(capsys, tmp_path, *files, extra=()):
     png = tmp_path / "stab.png"
     code = main(["ema", "identify", *map(str, files), "--band", "2", "45", "--order", "20",
-                 "--stabilization", str(png), "--json", *extra])
+                 "--png", str(png), "--json", *extra])
     out, err = capsys.readouterr()
     return code, out, err, png
 
@@ -132,7 +132,7 @@ def test_bad_options_fail_cleanly(good_bytes, tmp_path, capsys, extra, words):
     (tmp_path / "in.uff").write_bytes(good_bytes)
     png = tmp_path / "stab.png"
     code = main(["ema", "identify", str(tmp_path / "in.uff"), "--band", "2", "45", "--order", "20",
-                 "--stabilization", str(png), "--json", *extra])
+                 "--png", str(png), "--json", *extra])
     out, err = capsys.readouterr()
     assert_clean_failure(code, out, err, tmp_path, {"in.uff"})
     assert words in err
@@ -143,13 +143,13 @@ def test_unwritable_stabilization_path_is_one_line(good_bytes, tmp_path, capsys)
     (tmp_path / "in.uff").write_bytes(good_bytes)
     (tmp_path / "taken").mkdir()
     code = main(["ema", "identify", str(tmp_path / "in.uff"), "--band", "2", "45", "--order", "20",
-                 "--stabilization", str(tmp_path / "taken")])
+                 "--png", str(tmp_path / "taken")])
     out, err = capsys.readouterr()
     assert code == 2 and err.strip().count("\n") == 0 and out == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in.uff", "taken"]
     assert list((tmp_path / "taken").iterdir()) == []
     code = main(["ema", "identify", str(tmp_path / "in.uff"), "--band", "2", "45", "--order", "20",
-                 "--stabilization", str(tmp_path / "in.uff" / "s.png")])  # parent is a file
+                 "--png", str(tmp_path / "in.uff" / "s.png")])  # parent is a file
     out, err = capsys.readouterr()
     assert code == 2 and err.strip().count("\n") == 0 and out == ""
 
@@ -224,5 +224,5 @@ def test_correlate_refuses_rotational_dofs(tmp_path, capsys):
 def test_correlate_unwritable_mac_plot_is_one_line(tmp_path, capsys):
     p = correlate_json(tmp_path, lambda k: {s: [float((-1) ** (i * k)), 0.0] for i, s in enumerate(SENSORS)})
     (tmp_path / "taken").mkdir()
-    code, out, err = run_correlate(capsys, p, "--mac-plot", str(tmp_path / "taken"))
+    code, out, err = run_correlate(capsys, p, "--png", str(tmp_path / "taken"))
     assert code == 2 and err.strip().count("\n") == 0

@@ -5,7 +5,8 @@ from __future__ import annotations
 import sys
 import warnings
 
-from lumpdyn.cli.common import print_json
+from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float,
+                                positive_float, print_json, requires)
 from lumpdyn.ema.data import FRF_KINDS
 from lumpdyn.errors import InputError
 
@@ -34,14 +35,26 @@ def register(sub) -> None:
                    help="highest damping ratio of a physical pole [%%] (default 25); raise it for very "
                         "damped modes such as a 40 %% pitch mode")
     i.add_argument("--rig", default="", metavar="F1,F2,...",
-                   help="known test-rig frequencies [Hz]: modes near them are flagged 'rig'")
-    i.add_argument("--kind", choices=FRF_KINDS, help="FRF kind where the file does not say it (.txt)")
-    i.add_argument("--stabilization", metavar="PNG", help="write the stabilization diagram (PNG)")
+                   help="known test-rig frequencies [Hz]: modes within --rig-tolerance of them are flagged "
+                   "'rig' (default none)")
+    i.add_argument("--rig-tolerance", type=positive_float, default=RIG_TOLERANCE_PCT, metavar="PCT",
+                   help=f"how near counts as near for --rig [%%] (default {RIG_TOLERANCE_PCT:g})")
+    i.add_argument("--min-mpc", type=fraction, default=MIN_MPC, metavar="MPC",
+                   help=f"modes with a lower modal phase collinearity are flagged 'low-MPC' (default {MIN_MPC:g})")
+    i.add_argument("--kind", choices=FRF_KINDS, help="FRF kind where the file does not say it (.txt; default none)")
+    i.add_argument("--df", type=positive_float, default=None, metavar="HZ",
+                   help=".txt FRFs: line spacing [Hz] (default 1, with a warning)")
+    i.add_argument("--f0", type=non_negative_float, default=None, metavar="HZ",
+                   help=".txt FRFs: frequency of the first line [Hz] (default 0, with a warning)")
+    i.add_argument("--png", metavar="FILE.png", help="write the stabilization diagram (default none)")
+    add_alias(i, "--stabilization", "--png")
     i.add_argument("--background", choices=("sum", "mif"), default="sum",
                    help="curve under the diagram: sum of FRFs or mode indicator function")
-    i.add_argument("--uff55", metavar="UFF", help="write the identified modes as UFF 55 (normal modes)")
-    i.add_argument("--complex", action="store_true", help="with --uff55: complex modes instead of normal modes")
-    i.add_argument("--synthesis", metavar="UFF", help="write the synthesized FRFs (modal model) as UFF 58")
+    i.add_argument("--uff", metavar="FILE.uff", help="write the identified modes as UFF 55 (default none)")
+    add_alias(i, "--uff55", "--uff")
+    i.add_argument("--complex", action="store_true", help="with --uff: complex modes instead of normal modes")
+    i.add_argument("--synthesis", metavar="FILE.uff", help="write the synthesized FRFs (modal model) as UFF 58 "
+                   "(default none)")
     i.add_argument("--json", action="store_true", help="print one JSON object")
     i.set_defaults(func=run_identify)
 
@@ -63,11 +76,25 @@ def _frequencies(text: str, option: str) -> list[float]:
     return out
 
 
-def _read(paths, kind):
-    """FRF sets of the given files, with the package's readers."""
+RIG_TOLERANCE_PCT = 5.0  #: default of --rig-tolerance [%]: 51.5 Hz is near a 50 Hz rig mode
+MIN_MPC = 0.5  #: default of --min-mpc
+UFF_SUFFIXES = (".uff", ".unv")
+
+
+def _read(paths, kind, df=None, f0=None):
+    """FRF sets of the given files, with the package's readers (paths checked first)."""
     from lumpdyn.ema.io import read_frf
 
-    return [read_frf(p, kind=kind) for p in paths]
+    paths = [input_file(p, "FILE") for p in paths]
+    text = [p for p in paths if p.suffix.lower() == ".txt"]
+    if text and (df is None or f0 is None):
+        warnings.warn(f"{text[0].name}: a .txt FRF has no frequency axis; assumed "
+                      f"{'first line 0 Hz' if f0 is None else ''}{', ' if f0 is None and df is None else ''}"
+                      f"{'1 Hz spacing' if df is None else ''} (give --f0 and --df)", UserWarning, stacklevel=1)
+    if (df is not None or f0 is not None) and not text:
+        raise InputError("--df and --f0 apply to .txt FRF files only")
+    options = {"df_hz": 1.0 if df is None else df, "f0_hz": 0.0 if f0 is None else f0}
+    return [read_frf(p, kind=kind, **(options if p.suffix.lower() == ".txt" else {})) for p in paths]
 
 
 def run_identify(args) -> int:
@@ -84,52 +111,83 @@ def run_identify(args) -> int:
     if not 0 < args.damping_max < 100:
         raise InputError(f"--damping-max: {args.damping_max:g} % is not a damping ratio between 0 and 100 %")
     rig = _frequencies(args.rig, "--rig")
-    sets = _read(args.files, args.kind)
+    requires(args, "--complex", "--uff")
+    outs = Outputs()
+    png = outs.file(args.png, "--png", (".png",)) if args.png else None
+    uff = outs.file(args.uff, "--uff", UFF_SUFFIXES) if args.uff else None
+    synthesis = outs.file(args.synthesis, "--synthesis", UFF_SUFFIXES) if args.synthesis else None
+    sets = _read(args.files, args.kind, args.df, args.f0)
     with warnings.catch_warnings():  # printed below, as one line each
         warnings.simplefilter("ignore", AcquisitionWarning)
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
-                          damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig)
+                          damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
+                          rig_tolerance=args.rig_tolerance / 100.0)
     if len(result) == 0:
         raise InputError(result.message or "no physical pole found")
-    if args.stabilization:  # written whole (atomically), and only once the identification worked
-        plot_stabilization(result.diagram, _summed(sets), args.stabilization, background=args.background,
-                           selected_hz=result.frequency_hz)
-    if args.uff55 or args.synthesis:
-        _write_outputs(args, result, _summed(sets))
+    if png:  # every output made first, then all written together (each atomically)
+        outs.add(png, figure_png(plot_stabilization(result.diagram, _summed(sets), None, background=args.background,
+                                                    selected_hz=result.frequency_hz)))
+    if uff or synthesis:
+        _make_outputs(outs, uff, synthesis, args.complex, result, _summed(sets))
+    outs.commit()
+    flags = [tuple(result.flags[k]) + (("low-MPC",) if result.mpc[k] < args.min_mpc else ()) for k in range(len(result))]
     for w in result.warnings:
         print(f"lumpdyn: warning: {w}", file=sys.stderr)
     if result.message:
         print(f"lumpdyn: note: {result.message}", file=sys.stderr)
     if args.json:
-        print_json(result.to_dict())
+        doc = result.to_dict()
+        for mode, f in zip(doc.get("modes", []), flags):
+            mode["flags"] = list(f)
+        doc["rig_tolerance_pct"] = args.rig_tolerance
+        doc["min_mpc"] = args.min_mpc
+        print_json(doc)
         return 0
     print(f"band {result.band_hz[0]:g}-{result.band_hz[1]:g} Hz, model order up to {result.max_order}, "
           f"{len(result)} modes")
     print(f"{'mode':>4} {'f [Hz]':>10} {'zeta [%]':>9} {'MPC':>6} {'MPD [deg]':>9}  flags")
     for k in range(len(result)):
         print(f"{k + 1:>4} {result.frequency_hz[k]:>10.4f} {100 * result.damping_ratio[k]:>9.3f} "
-              f"{result.mpc[k]:>6.3f} {result.mpd_deg[k]:>9.2f}  {','.join(result.flags[k])}")
+              f"{result.mpc[k]:>6.3f} {result.mpd_deg[k]:>9.2f}  {','.join(flags[k])}")
+    if rig:
+        print(f"rig: modes within {args.rig_tolerance:g} % of {', '.join(f'{f:g}' for f in rig)} Hz are flagged 'rig'")
+    if any("low-MPC" in f for f in flags):
+        print(f"low-MPC: modal phase collinearity below {args.min_mpc:g} (a doubtful, complex-looking pole)")
     return 0
 
 
-def _write_outputs(args, result, frf) -> None:
-    """UFF 55 modes and UFF 58 synthesis, each written whole (atomically)."""
+def _made(write) -> bytes:
+    """Bytes a path-writing function produces, made in a temporary folder (nothing written in place)."""
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "out.uff"
+        write(path)
+        return path.read_bytes()
+
+
+def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
+    """UFF 55 modes and UFF 58 synthesis, made in memory and queued on ``outs``."""
     from lumpdyn.ema.data import FRFData
     from lumpdyn.ema.lsfd import synthesize
     from lumpdyn.ema.uff import write_uff55, write_uff58
 
-    if args.synthesis and result.lsfd is None:
+    if synthesis and result.lsfd is None:
         raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
-    if args.uff55:
-        write_uff55(args.uff55, result.frequency_hz, result.damping_ratio, result.shapes, frf.outputs,
-                    complex_modes=args.complex)
-    if args.synthesis:
+    if uff:
+        try:
+            outs.add(uff, _made(lambda p: write_uff55(p, result.frequency_hz, result.damping_ratio, result.shapes,
+                                                      frf.outputs, complex_modes=complex_modes)))
+        except InputError as exc:
+            raise InputError(f"--uff {uff}: {exc}") from None
+    if synthesis:
         lo, hi = result.band_hz
         keep = (frf.frequency_hz >= lo) & (frf.frequency_hz <= hi) & (frf.frequency_hz > 0)
         f = frf.frequency_hz[keep]
         H = synthesize(result.lsfd, f)
-        write_uff58(args.synthesis, FRFData(f, H, frf.outputs, frf.references, kind=result.lsfd.kind),
-                    coherence=False, id_line="lumpdyn synthesis")
+        data = FRFData(f, H, frf.outputs, frf.references, kind=result.lsfd.kind)
+        outs.add(synthesis, _made(lambda p: write_uff58(p, data, coherence=False, id_line="lumpdyn synthesis")))
 
 
 def _summed(sets):

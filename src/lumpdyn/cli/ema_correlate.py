@@ -7,8 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
-from lumpdyn.cli.common import print_json
+from lumpdyn.cli.common import Outputs, add_alias, figure_png, input_file, positive_float, print_json
 from lumpdyn.errors import DataFileError, InputError
+
+
+#: default of --max-frequency-error [%] (as lumpdyn.ema.correlate.MAX_FREQUENCY_ERROR_PCT, not imported: help stays fast)
+MAX_FREQUENCY_ERROR_PCT = 25.0
 
 
 def register(ema_sub) -> None:
@@ -27,7 +31,11 @@ def register(ema_sub) -> None:
     p.add_argument("--points", default=None, metavar="CSV",
                    help="sensor points (default: thesis Tables 5.2.2 and 5.3.3.1)")  # fmt: skip
     p.add_argument("--min-mac", type=float, default=0.3, help="smallest MAC reported as a pair (default 0.3)")
-    p.add_argument("--mac-plot", default=None, metavar="PNG", help="write the MAC matrix as a picture")
+    p.add_argument("--max-frequency-error", type=positive_float, default=MAX_FREQUENCY_ERROR_PCT, metavar="PCT",
+                   help="pairs whose frequencies differ by more are flagged as doubtful "
+                   f"[%%] (default {MAX_FREQUENCY_ERROR_PCT:g})")
+    p.add_argument("--png", default=None, metavar="FILE.png", help="write the MAC matrix as a picture (default none)")
+    add_alias(p, "--mac-plot", "--png")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -87,6 +95,11 @@ def run(args) -> int:
 
     if not 0.0 <= args.min_mac <= 1.0:
         raise InputError(f"--min-mac must be in [0, 1], got {args.min_mac}")
+    input_file(args.result, "RESULT.json")
+    if args.points:
+        input_file(args.points, "--points", (".csv",))
+    outs = Outputs()
+    png = outs.file(args.png, "--png", (".png",)) if args.png else None
     f_exp, labels, phi_exp = read_modes(args.result)
     geo = read_points_csv(args.points) if args.points else thesis_points()
     try:
@@ -109,10 +122,12 @@ def run(args) -> int:
     model = vm.system.model
     rows = np.array([model.node_index(n) for n in carriers])
     phi_num = rigid_interpolate(model.geo[:, 1:4], vm.modes.shapes, xyz_model, dirs, sensor_nodes=rows)
-    c = correlate(f_exp, phi_exp, vm.frequencies_hz, phi_num, min_mac=args.min_mac)
-    if args.mac_plot:
-        plot_mac(c, args.mac_plot, exp_labels=[f"{f:.3g} Hz" for f in f_exp],
-                 num_labels=[f"{lab} {f:.3g}" for lab, f in zip(vm.labels, vm.frequencies_hz)])  # fmt: skip
+    c = correlate(f_exp, phi_exp, vm.frequencies_hz, phi_num, min_mac=args.min_mac,
+                  max_frequency_error_pct=args.max_frequency_error)
+    if png:
+        outs.add(png, figure_png(plot_mac(c, exp_labels=[f"{f:.3g} Hz" for f in f_exp],
+                                          num_labels=[f"{lab} {f:.3g}" for lab, f in zip(vm.labels, vm.frequencies_hz)])))
+    outs.commit()
     out = c.to_dict()
     for pair in out["pairs"]:
         pair["label"] = vm.labels[pair["numerical_mode"] - 1]
@@ -125,7 +140,11 @@ def run(args) -> int:
     print(f"{'exp':>4} {'f_exp [Hz]':>11} {'num':>4} {'label':<24} {'f_num [Hz]':>11} {'error':>8} {'MAC':>6}")
     for p in out["pairs"]:
         print(f"{p['experimental_mode']:>4} {p['frequency_exp_hz']:11.4g} {p['numerical_mode']:>4} {p['label']:<24} "
-              f"{p['frequency_num_hz']:11.4g} {p['frequency_error_pct']:+7.1f}% {p['mac']:6.3f}")  # fmt: skip
+              f"{p['frequency_num_hz']:11.4g} {p['frequency_error_pct']:+7.1f}% {p['mac']:6.3f}"
+              + ("  frequency!" if p["frequency_mismatch"] else ""))  # fmt: skip
+    if any(p["frequency_mismatch"] for p in out["pairs"]):
+        print(f"frequency!: the frequencies of this pair differ by more than {args.max_frequency_error:g} % "
+              "(--max-frequency-error): paired by shape alone, check the configuration")
     if out["unpaired_experimental"]:
         print(f"unpaired identified modes (MAC < {args.min_mac}): {out['unpaired_experimental']}")
     return 0

@@ -66,6 +66,12 @@ class ModePair:
     frequency_exp_hz: float
     frequency_num_hz: float
     mac: float
+    max_frequency_error_pct: float = float("inf")  #: pairs whose frequencies differ more are flagged
+
+    @property
+    def frequency_mismatch(self) -> bool:
+        """True where the frequencies differ more than ``max_frequency_error_pct``: a MAC-only pair to doubt."""
+        return abs(self.frequency_error_pct) > self.max_frequency_error_pct
 
     @property
     def frequency_error_pct(self) -> float:
@@ -79,6 +85,7 @@ class Correlation:
     pairs: tuple  #: ModePair, by experimental mode
     unpaired_experimental: tuple
     unpaired_numerical: tuple
+    max_frequency_error_pct: float = float("inf")
 
     def to_dict(self) -> dict:
         return {
@@ -90,16 +97,23 @@ class Correlation:
                     "frequency_num_hz": p.frequency_num_hz,
                     "frequency_error_pct": p.frequency_error_pct,
                     "mac": p.mac,
+                    "frequency_mismatch": p.frequency_mismatch,
                 }
                 for p in self.pairs
             ],
+            "max_frequency_error_pct": self.max_frequency_error_pct,
             "mac_matrix": self.mac.tolist(),
             "unpaired_experimental": [i + 1 for i in self.unpaired_experimental],
             "unpaired_numerical": [i + 1 for i in self.unpaired_numerical],
         }
 
 
-def correlate(f_exp, phi_exp, f_num, phi_num, min_mac: float = 0.3) -> Correlation:
+#: frequency difference [%] beyond which a MAC pair is flagged (the thesis's pairs differ by < 15 %)
+MAX_FREQUENCY_ERROR_PCT = 25.0
+
+
+def correlate(f_exp, phi_exp, f_num, phi_num, min_mac: float = 0.3,
+              max_frequency_error_pct: float = MAX_FREQUENCY_ERROR_PCT) -> Correlation:
     """Pair experimental and numerical modes by MAC (optimal one-to-one assignment).
 
     Parameters
@@ -107,6 +121,7 @@ def correlate(f_exp, phi_exp, f_num, phi_num, min_mac: float = 0.3) -> Correlati
     f_exp : (n_e,) experimental frequencies [Hz];  phi_exp : (p, n_e) shapes at the sensors
     f_num : (n_n,) numerical frequencies [Hz];  phi_num : (p, n_n) model shapes at the same sensors
     min_mac : pairs below this MAC are not reported as pairs
+    max_frequency_error_pct : pairs whose frequencies differ by more [%] are flagged ``frequency_mismatch``
 
     Returns
     -------
@@ -122,10 +137,12 @@ def correlate(f_exp, phi_exp, f_num, phi_num, min_mac: float = 0.3) -> Correlati
         raise InputError("each shape column needs its frequency")
     if fe.size == 0 or fn.size == 0:
         raise InputError("nothing to correlate: no experimental or no numerical mode")
+    if not (np.isfinite(max_frequency_error_pct) and max_frequency_error_pct > 0):
+        raise InputError(f"max_frequency_error_pct must be a positive number of percent, got {max_frequency_error_pct}")
     M = mac(A, B)
     rows, cols = linear_sum_assignment(-M)
     pairs = [
-        ModePair(int(i), int(j), float(fe[i]), float(fn[j]), float(M[i, j]))
+        ModePair(int(i), int(j), float(fe[i]), float(fn[j]), float(M[i, j]), float(max_frequency_error_pct))
         for i, j in sorted(zip(rows, cols))
         if M[i, j] >= min_mac
     ]
@@ -136,20 +153,25 @@ def correlate(f_exp, phi_exp, f_num, phi_num, min_mac: float = 0.3) -> Correlati
         pairs=tuple(pairs),
         unpaired_experimental=tuple(i for i in range(fe.size) if i not in pe),
         unpaired_numerical=tuple(j for j in range(fn.size) if j not in pn),
+        max_frequency_error_pct=float(max_frequency_error_pct),
     )
 
 
-def plot_mac(correlation: Correlation, path, exp_labels=None, num_labels=None) -> None:
-    """MAC matrix as a PNG picture (written atomically)."""
-    import matplotlib
+def plot_mac(correlation: Correlation, path=None, exp_labels=None, num_labels=None, ax=None):
+    """The MAC matrix as a matplotlib Figure (drawn on ``ax`` if given; PNG written atomically to ``path``).
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from lumpdyn._files import write_atomic
-
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     M = correlation.mac
-    fig, ax = plt.subplots(figsize=(2.5 + 0.7 * M.shape[1], 2.6 + 0.5 * M.shape[0]))
+    if ax is None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(2.5 + 0.7 * M.shape[1], 2.6 + 0.5 * M.shape[0]))
+        ax = fig.add_subplot()
+    else:
+        fig = ax.figure
     im = ax.imshow(M, vmin=0, vmax=1, cmap="viridis")
     for i in range(M.shape[0]):
         for j in range(M.shape[1]):
@@ -160,5 +182,8 @@ def plot_mac(correlation: Correlation, path, exp_labels=None, num_labels=None) -
     ax.set_ylabel("experimental mode")
     fig.colorbar(im, ax=ax, label="MAC")
     fig.tight_layout()
-    write_atomic(path, lambda f: fig.savefig(f, format="png", dpi=110, bbox_inches="tight"))
-    plt.close(fig)
+    if path is not None:
+        from lumpdyn._files import write_atomic
+
+        write_atomic(path, lambda f: fig.savefig(f, format="png", dpi=110, bbox_inches="tight"))
+    return fig

@@ -1,0 +1,86 @@
+"""DESIGN.md's layer rules, checked on every module's imports (parsed with ast, nothing imported)."""
+
+import ast
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "lumpdyn"
+
+#: package -> lumpdyn packages it may import (DESIGN.md, "Layers, bottom to top")
+ALLOWED = {
+    "fe": set(),
+    "springs": {"fe"},
+    "vehicles": {"fe", "springs"},
+    "studies": {"vehicles", "fe", "springs"},
+    "ema": {"fe"},
+    "updating": {"studies", "ema", "vehicles", "fe", "springs"},
+    "report": {"fe", "springs", "vehicles", "studies", "ema", "updating"},
+    "cli": {"fe", "springs", "vehicles", "studies", "ema", "updating", "report"},
+}
+#: modules at the package root every layer may use (stdlib-only helpers)
+SHARED = {"errors", "_files", "_progress", "_frozen", "__init__", "__version__"}
+#: violations known when this test was written, each to be removed when fixed (the test below fails
+#: if one is fixed and still listed, so the list can only shrink)
+KNOWN = {"vehicles/rig.py": {"lumpdyn.ema.geometry"}}
+#: third-party imports only the listed layers may make
+NUMERICAL_ONLY = {"fe": {"numpy", "scipy"}}
+PLOTTING = {"matplotlib", "plotly"}
+
+
+def _imports(path: Path):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                yield a.name, node.lineno
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            yield node.module, node.lineno
+            if node.module == "lumpdyn":
+                for a in node.names:
+                    yield f"lumpdyn.{a.name}", node.lineno
+
+
+def _modules():
+    for pkg in ALLOWED:
+        for path in sorted((SRC / pkg).rglob("*.py")):
+            yield pkg, path
+
+
+def test_every_package_is_in_the_table():
+    packages = {p.name for p in SRC.iterdir() if p.is_dir() and (p / "__init__.py").exists()} - {"data"}
+    assert packages <= set(ALLOWED), f"packages without a layer rule: {packages - set(ALLOWED)}"
+
+
+@pytest.mark.parametrize("pkg, path", list(_modules()), ids=lambda v: str(v)[len(str(SRC)) + 1:] if isinstance(v, Path) else v)
+def test_imports_only_go_down(pkg, path):
+    bad = []
+    rel = str(path.relative_to(SRC))
+    known = KNOWN.get(rel, set())
+    seen = set()
+    for name, line in _imports(path):
+        if name in known:
+            seen.add(name)
+            continue
+        parts = name.split(".")
+        if parts[0] == "lumpdyn" and len(parts) > 1:
+            target = parts[1]
+            if target != pkg and target not in SHARED and target not in ALLOWED[pkg]:
+                bad.append(f"line {line}: {name}")
+        elif pkg in NUMERICAL_ONLY and parts[0] not in NUMERICAL_ONLY[pkg] and parts[0] in PLOTTING | {"pyuff", "pandas"}:
+            bad.append(f"line {line}: {name} (the kernel imports numpy and scipy only)")
+    assert not bad, f"{rel} imports against DESIGN.md: " + "; ".join(bad)
+    assert seen == known, f"{rel}: fixed, remove from KNOWN: {known - seen}"
+
+
+def test_no_library_module_sets_the_matplotlib_backend():
+    offenders = []
+    for pkg, path in _modules():
+        if pkg == "cli":
+            continue
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "use"
+                    and getattr(node.func.value, "id", None) == "matplotlib"):
+                offenders.append(f"{path.relative_to(SRC)}:{node.lineno}")
+    assert not offenders, "matplotlib.use in library modules: " + ", ".join(offenders)
