@@ -15,6 +15,11 @@ COMMAND_HELP = {"report": "one self-contained HTML report (model, modes, test, s
 #: the help line ``lumpdyn --help`` shows without importing this module
 COMMAND_HELP = {"report": "one self-contained HTML report (model, modes, test, sweep, study)"}
 
+#: one-line help of each command this module registers (lumpdyn --help reads it without importing)
+COMMAND_HELP = {
+    "report": "one self-contained HTML report (model, modes, test, sweep, study)",
+}
+
 def register(subparsers) -> None:
     """Add the ``report`` sub-command."""
     from lumpdyn.cli.common import positive_int

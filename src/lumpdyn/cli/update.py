@@ -22,6 +22,11 @@ from lumpdyn.cli.common import (
 )
 from lumpdyn.errors import DataFileError, InputError
 
+#: one-line help of each command this module registers (lumpdyn --help reads it without importing)
+COMMAND_HELP = {
+    "update": "update model parameters against measured modes (bounded least squares)",
+}
+
 CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
 
 
