@@ -61,6 +61,11 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
     from lumpdyn.vehicles.parameters import list_parameters
 
     built = build(spec.config())
+    if spec.base.get("damping"):
+        from lumpdyn.vehicles.damped import check_damping
+        from lumpdyn.vehicles.parameters import with_parameters
+
+        built = with_parameters(built, check_damping(spec.base["damping"]))
     known = {p.name: p for p in list_parameters(built)}
     for name in spec.names:
         if name not in known:
@@ -106,6 +111,7 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
     t0 = time.perf_counter()
     where = executors.run(prepared.evaluator, todo, on_result, workers, scheduler) if todo else "nothing to do"
     wall = time.perf_counter() - t0
+    store.write_manifest()
     n_new = int(sum(prepared.chunk(c).shape[0] for c in written))
     summary = {"out": str(out), "method": prepared.evaluator.used, "executor": where,
                "n_configs": int(prepared.values.shape[0]), "n_chunks": prepared.n_chunks,
