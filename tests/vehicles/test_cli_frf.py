@@ -38,7 +38,9 @@ def test_frf_uff_round_trip_through_ema_identify(run, tmp_path):
     path = tmp_path / "m.uff"
     rc, out, err = run("frf", "--input", "10", "--out", path, "--json")
     assert rc == 0 and not err and json.loads(out)["kind"] == "accelerance"
-    rc, out, err = run("ema", "identify", path, "--damping-max", "70", "--json")
+    # the model's roll is 97 % damped (real poles nearby): no modal model of complex pairs holds these
+    # FRFs, and the NLS refinement of the default selection goes astray on them (issue 10, docs/ema.md)
+    rc, out, err = run("ema", "identify", path, "--damping-max", "70", "--method", "clusters", "--json")
     assert rc == 0
     ident = json.loads(out)["modes"]
     f_id = np.array([m["frequency_hz"] for m in ident])

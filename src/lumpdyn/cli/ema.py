@@ -36,6 +36,10 @@ def register(sub) -> None:
     i.add_argument("--damping-max", type=float, default=25.0, metavar="PCT",
                    help="highest damping ratio of a physical pole [%%] (default 25); raise it for very "
                         "damped modes such as a 40 %% pitch mode")
+    i.add_argument("--method", choices=("confirmed", "clusters"), default="confirmed",
+                   help="selection: candidate clusters confirmed against the FRFs' noise and refined by "
+                        "nonlinear least squares (default), or the diagram's stable clusters alone (for "
+                        "FRFs a modal model cannot hold, e.g. overdamped modes with real poles)")
     i.add_argument("--rig", default="", metavar="F1,F2,...",
                    help="known test-rig frequencies [Hz]: modes near them are flagged 'rig'")
     i.add_argument("--kind", choices=FRF_KINDS, help="FRF kind where the file does not say it (.txt)")
@@ -91,7 +95,8 @@ def run_identify(args) -> int:
     with warnings.catch_warnings():  # printed below, as one line each
         warnings.simplefilter("ignore", AcquisitionWarning)
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
-                          damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig)
+                          damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
+                          method=args.method)
     if len(result) == 0:
         raise InputError(result.message or "no physical pole found")
     if args.stabilization:  # written whole (atomically), and only once the identification worked

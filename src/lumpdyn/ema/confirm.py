@@ -19,7 +19,7 @@ from threadpoolctl import threadpool_limits
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.lsfd import _basis
 from lumpdyn.ema.nls import _lines, _project, refine
-from lumpdyn.ema.select import Selection, candidates
+from lumpdyn.ema.select import Selection, candidates, select_auto
 from lumpdyn.ema.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
 from lumpdyn.fe.modes import mac
@@ -40,11 +40,19 @@ class Noise:
     line_weight : ndarray (n_f,)
         Weight of each line for the fits the FRFs share (the inverse RMS relative standard
         deviation over the FRFs; mean square 1) [-].
+    noise_free : bool
+        Every FRF's misfit is at ``PRECISION`` or below: the data are noise-free (a model's FRFs).
     """
 
     variance: np.ndarray
     level: np.ndarray
     line_weight: np.ndarray
+    noise_free: bool = False
+
+
+#: relative precision below which no FRF is trusted (of its RMS value): files store a few
+#: significant digits, and no structure is a modal model to better than this [-]
+PRECISION = 1e-4
 
 
 def noise_model(misfit, model, n_col) -> Noise:
@@ -54,7 +62,8 @@ def noise_model(misfit, model, n_col) -> Noise:
     floor ``alpha_c`` plus ``beta_c`` times the squared model response, reweighted by the inverse
     of the fitted variance (a squared Gaussian misfit scatters in proportion to its mean; without
     the weights a few large lines near the peaks decide ``beta``); the sum is scaled so its total
-    matches the misfit per degree of freedom.
+    matches the misfit per degree of freedom, and no variance is below ``PRECISION`` squared times
+    the FRF's mean square (noise-free data would make any pole "needed").
 
     Parameters
     ----------
@@ -78,9 +87,12 @@ def noise_model(misfit, model, n_col) -> Noise:
     floor = 1e-3 * np.max(var, axis=0, keepdims=True) + 1e-300
     var = np.maximum(var, floor)
     var *= (np.sum(e2, axis=0) / (n_f - n_col / 2)) / np.mean(var, axis=0)  # per degree of freedom
+    floor = (PRECISION**2) * np.mean(h2, axis=0, keepdims=True)
+    free = bool(np.all(np.mean(var, axis=0) <= 4 * floor[0]))
+    var = np.maximum(var, floor)
     level = np.sqrt(np.mean(var, axis=0))
     rel = np.mean(var / level**2, axis=1)
-    return Noise(var, level, 1.0 / np.sqrt(rel / np.mean(rel)))
+    return Noise(var, level, 1.0 / np.sqrt(rel / np.mean(rel)), free)
 
 
 def _gains(f, rhs, lam, kind, residuals, wt):
@@ -237,18 +249,23 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
                      max_rounds: int = 12) -> Selection:
     """Physical poles: diagram candidates confirmed against the FRFs, refined by NLS, recalled.
 
+    Noise-free FRFs (a model's; :attr:`Noise.noise_free`) leave a noise test nothing to weigh:
+    their poles are exact in the diagram, and :func:`lumpdyn.ema.select.select_auto` selects them.
+
     1. :func:`lumpdyn.ema.select.candidates` (clusters of poles that stay within their own
        bandwidth over part of the orders; over-selects);
     2. :func:`confirm` against the FRFs, with the noise levels of the fit with every candidate;
     3. rounds of :func:`lumpdyn.ema.nls.refine` (all kept poles together), :func:`confirm` again
        (a pole the refined others make unnecessary goes), then :func:`recall` (a pole where the
-       model leaves more than noise), until nothing changes.  A pole refined out of the band or
-       out of ``damping_range`` (lower bound excluded) [-] is not a physical pole and goes, and so
-       does the weaker of two poles within two half-power bandwidths of each other whose residue
-       vectors are alike (MAC >= ``duplicate_mac``): one mode whose peak is not quite one pole's
+       model leaves more than noise), until nothing changes.  A pole refined out of the band or to
+       a bound of ``damping_range`` [-] goes; a pole at a band edge (within its half-power
+       half-bandwidth or two lines of it) is a computational term: it stays in the fit (it stands
+       for what lies beyond the band, and dropping it would push the others to take its part) but
+       is not reported as a mode.  Out goes the weaker of two poles within half a half-power half-bandwidth of each other whose
+       residue vectors are alike (MAC >= ``duplicate_mac``): one mode whose peak is not quite one pole's
        (noise proportional to the response, leakage, a slightly time-varying structure), not two
-       modes; close modes differ in shape.  Likewise a pole at least twice as damped as a sharper
-       one and centred on it, within three of the sharp one's half-power half-bandwidths (a skirt
+       modes; close modes differ in shape.  Likewise a pole whose half-bandwidth is at least four times a
+       sharper one's, centred on it, within three of the sharp one's half-power half-bandwidths (a skirt
        under the sharp peak, as measured peaks that are not quite one pole's show at high orders):
        the sharper peak is the mode.
 
@@ -268,18 +285,35 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
     if 2 * len(cand) + 4 >= 2 * n_lines:  # too many to test at once: the best supported ones
         cand = _first(cand, max(1, n_lines // 2 - 2))
     keep, noise = confirm(frf, cand.pole, band, residuals=residuals)
+    if noise.noise_free:  # nothing for a noise test to weigh: the diagram's clusters are exact
+        return select_auto(diagram)
     lam, origin = cand.pole[keep], np.flatnonzero(keep)
+
+    # duplicates out first, by the diagram's shape vectors: refining two poles of one mode goes astray
+    first = ~_duplicates(frf, lam, band, residuals, np.ones(lam.size, bool), duplicate_mac,
+                         diagram.poles.vector[cand.index[origin]])
+    lam, origin = lam[first], origin[first]
+    df_line = (band[1] - band[0]) / max(n_lines - 1, 1)
+
+    def computational(lam):  # at a band edge, outside the band, or at the damping bound
+        fn, zeta = np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)
+        zone = np.maximum(zeta * fn, 2 * df_line)
+        return (fn < band[0] + zone) | (fn > band[1] - zone)
 
     def settle(lam, origin):
         for _ in range(max_rounds):
             if lam.size == 0:
                 break
-            lam = refine(frf, lam, band, noise=noise.level, line_weight=noise.line_weight,
-                         residuals=residuals, damping_max=damping_range[1], max_nfev=12).poles
+            try:
+                new = refine(frf, lam, band, noise=noise.level, line_weight=noise.line_weight,
+                             residuals=residuals, damping_max=damping_range[1], max_nfev=12).poles
+                lam = new if np.all(np.isfinite(new)) else lam
+            except np.linalg.LinAlgError:  # a degenerate basis: keep the poles as they were
+                pass
             fn, zeta = np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)
-            inside = ((fn >= band[0]) & (fn <= band[1]) & (zeta > damping_range[0])
-                      & (zeta < 0.999 * damping_range[1]))
-            keep = _scatter(inside, confirm(frf, lam[inside], band, residuals=residuals, noise=noise)[0])
+            keep = ((fn >= band[0]) & (fn <= band[1]) & (zeta > damping_range[0])
+                    & (zeta < 0.999 * damping_range[1]))
+            keep[keep] = confirm(frf, lam[keep], band, residuals=residuals, noise=noise)[0]
             keep &= ~_duplicates(frf, lam, band, residuals, keep, duplicate_mac)
             lam, origin = lam[keep], origin[keep]
             if keep.all():
@@ -298,6 +332,8 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         if -2 - k not in trial[1]:
             break
         lam, origin = trial
+    mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
+    lam, origin = lam[mode], origin[mode]
     if lam.size == 0:
         return replace(cand, pole=lam, frequency_hz=np.zeros(0), damping_ratio=np.zeros(0),
                        index=np.zeros(0, int), support=np.zeros(0), spread=np.zeros(0), flags=(),
@@ -318,7 +354,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
 def _first(sel: Selection, n: int) -> Selection:
     return replace(sel, pole=sel.pole[:n], frequency_hz=sel.frequency_hz[:n],
                    damping_ratio=sel.damping_ratio[:n], index=sel.index[:n], support=sel.support[:n],
-                   spread=sel.spread[:n], flags=sel.flags[:n])
+                   spread=sel.spread[:n], flags=sel.flags[:n], scatter=sel.scatter[:n])
 
 
 def _scatter(mask, values):
@@ -327,10 +363,10 @@ def _scatter(mask, values):
     return out
 
 
-def _duplicates(frf, lam, band, residuals, keep, threshold):
-    """Poles (mask) that repeat a higher-peaked neighbour within two half-power bandwidths: residue
-    vectors of MAC >= ``threshold``, or a skirt (at least twice as damped, within three of the sharp
-    pole's half-power half-bandwidths of it)."""
+def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
+    """Poles (mask) that repeat a higher-peaked neighbour: within half a half-power half-bandwidth
+    with residue vectors of MAC >= ``threshold``, or a skirt (a half-bandwidth at least four times
+    the sharp pole's, within three of the sharp pole's half-bandwidths of it)."""
     live = np.flatnonzero(keep)
     out = np.zeros(lam.size, dtype=bool)
     if live.size < 2:
@@ -338,17 +374,18 @@ def _duplicates(frf, lam, band, residuals, keep, threshold):
     f, rhs = _lines(frf, band)
     coef = _project(f, rhs, lam[live], frf.kind, residuals)[2]
     vec = (coef[: live.size] + 1j * coef[live.size : 2 * live.size]).T  # residues (n_frf, n)
+    shape = vec if vectors is None else np.asarray(vectors)[live].T  # (k, n)
     sig = np.abs(lam[live].real)
     strength = np.sqrt(np.sum(np.abs(vec) ** 2, axis=0)) / np.maximum(sig, 1e-300)  # peak height
     wide = np.maximum(sig[:, None], sig[None, :])
     gap = np.abs(lam[live][:, None] - lam[live][None, :])
-    near = gap <= 2 * wide
+    near = gap <= 0.5 * wide
     fgap = np.abs(lam[live].imag[:, None] - lam[live].imag[None, :])
     sharp = np.minimum(sig[:, None], sig[None, :])
-    skirt = (fgap <= 3 * sharp) & (wide >= 2 * sharp)
-    same = (mac(vec) >= threshold) | skirt
+    skirt = (fgap <= 3 * sharp) & (wide >= 4 * sharp)
+    same = (near & (mac(shape) >= threshold)) | skirt
     for i in np.argsort(strength):
-        others = near[i] & same[i] & ~out[live]
+        others = same[i] & ~out[live]
         others[i] = False
         if np.any(others & (strength >= strength[i])):
             out[live[i]] = True

@@ -41,6 +41,9 @@ class Selection:
         Per pole, e.g. ``("rig",)`` for a pole near a known test-rig mode.
     message : str
         Empty, or why poles are missing (e.g. nothing was found).
+    scatter : ndarray (n,) or None
+        Median distance of the cluster's poles from the chosen one, in the complex plane [rad/s]
+        (how far the orders disagree about the pole).
     """
 
     pole: np.ndarray
@@ -51,6 +54,7 @@ class Selection:
     spread: np.ndarray
     flags: tuple = ()
     message: str = ""
+    scatter: np.ndarray | None = None
 
     def __len__(self) -> int:
         return self.pole.size
@@ -115,7 +119,7 @@ def clusters(diagram: StabilizationDiagram, *, letters: str = "s", frequency_gap
 def _summarise(diagram, groups, message=""):
     n_orders = diagram.poles.orders.size
     pt = diagram.poles
-    idx, sup, spr = [], [], []
+    idx, sup, spr, sca = [], [], [], []
     for g in groups:
         lf, lz = np.log(pt.frequency_hz[g]), np.log(pt.damping_ratio[g])
         tol = diagram.tolerances
@@ -123,12 +127,13 @@ def _summarise(diagram, groups, message=""):
         idx.append(int(g[np.argmin(dist)]))
         sup.append(np.unique(pt.order[g]).size / n_orders)
         spr.append(float(np.std(pt.frequency_hz[g]) / np.mean(pt.frequency_hz[g])))
+        sca.append(float(np.median(np.abs(pt.pole[g] - pt.pole[idx[-1]]))))
     idx = np.asarray(idx, dtype=int)
     srt = np.argsort(pt.frequency_hz[idx]) if idx.size else idx
     idx = idx[srt]
     return Selection(pt.pole[idx], pt.frequency_hz[idx], pt.damping_ratio[idx], idx,
                      np.asarray(sup, float)[srt], np.asarray(spr, float)[srt],
-                     tuple(() for _ in idx), message)
+                     tuple(() for _ in idx), message, np.asarray(sca, float)[srt])
 
 
 def select_auto(diagram: StabilizationDiagram, *, min_support: float = 0.3, letters: str = "s",
@@ -292,4 +297,4 @@ def candidates(diagram: StabilizationDiagram, *, reach: float = 0.5, min_orders=
     srt = np.argsort(-sel.support, kind="stable")
     return replace(sel, pole=sel.pole[srt], frequency_hz=sel.frequency_hz[srt],
                    damping_ratio=sel.damping_ratio[srt], index=sel.index[srt], support=sel.support[srt],
-                   spread=sel.spread[srt], flags=tuple(sel.flags[i] for i in srt))
+                   spread=sel.spread[srt], flags=tuple(sel.flags[i] for i in srt), scatter=sel.scatter[srt])
