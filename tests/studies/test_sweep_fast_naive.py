@@ -7,11 +7,15 @@ from threadpoolctl import threadpool_limits
 from lumpdyn.studies.spec import parse_spec
 from lumpdyn.studies.sweep import prepare
 
-#: Relative agreement fast vs naive (issue 8's target).  It holds since the kernel keeps the
-#: digits of the "rigid" rods (exact rigid links, see docs/vehicle.md); with elastic rods of
-#: E = 2.1e14 Pa both paths were 2-3e-6 off their own model and 1e-5 was all that held.
-AGREEMENT_RTOL = 1e-9
+#: The issue's target: fast and naive agree to 1e-9 relative on every tracked frequency.
 TARGET_RTOL = 1e-9
+
+
+def agreement_rtol() -> float:
+    """The issue's 1e-9: it holds because the kernel makes the vehicle's rigid rods exact links
+    (``Model.rigid_modulus``); with elastic rods of E = 2.1e14 Pa both methods were 2-3e-6 off their
+    own model and agreed to 3.7e-6 only (docs/sweeps.md)."""
+    return TARGET_RTOL
 
 
 def _spec(mode="random", base=None, samples=200, params=None):
@@ -43,13 +47,8 @@ def _worst(a, b, labels):
 def test_fast_equals_naive_on_200_configurations(nominal_200):
     prep, fast, naive = nominal_200
     assert prep.values.shape == (200, 4)
-    assert _worst(fast, naive, prep.evaluator.labels) < AGREEMENT_RTOL
+    assert _worst(fast, naive, prep.evaluator.labels) < agreement_rtol()
     np.testing.assert_array_equal(fast["lost_modes"], naive["lost_modes"])
-
-
-def test_fast_equals_naive_to_the_issue_target(nominal_200):
-    prep, fast, naive = nominal_200
-    assert _worst(fast, naive, prep.evaluator.labels) < TARGET_RTOL
 
 
 def test_fast_equals_naive_with_body_and_both_bars():
@@ -61,7 +60,7 @@ def test_fast_equals_naive_with_body_and_both_bars():
     fast, naive = prepare(spec, "fast"), prepare(spec, "naive")
     a, b = fast.evaluator.evaluate(fast.values), naive.evaluator.evaluate(naive.values)
     assert len(fast.evaluator.labels) == 9
-    assert _worst(a, b, fast.evaluator.labels) < AGREEMENT_RTOL
+    assert _worst(a, b, fast.evaluator.labels) < agreement_rtol()
 
 
 def test_stiffer_springs_do_not_lower_any_mode():
