@@ -34,6 +34,10 @@ def register(sub) -> None:
     i.add_argument("--damping-max", type=float, default=25.0, metavar="PCT",
                    help="highest damping ratio of a physical pole [%%] (default 25); raise it for very "
                         "damped modes such as a 40 %% pitch mode")
+    i.add_argument("--method", choices=("confirmed", "clusters"), default="confirmed",
+                   help="selection: candidate clusters confirmed against the FRFs' noise and refined by "
+                        "nonlinear least squares (default), or the diagram's stable clusters alone (for "
+                        "FRFs a modal model cannot hold, e.g. overdamped modes with real poles)")
     i.add_argument("--rig", default="", metavar="F1,F2,...",
                    help="known test-rig frequencies [Hz]: modes within --rig-tolerance of them are flagged "
                    "'rig' (default none)")
@@ -121,7 +125,7 @@ def run_identify(args) -> int:
         warnings.simplefilter("ignore", AcquisitionWarning)
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
                           damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
-                          rig_tolerance=args.rig_tolerance / 100.0)
+                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method)
     if len(result) == 0:
         raise InputError(result.message or "no physical pole found")
     if png:  # every output made first, then all written together (each atomically)
