@@ -8,12 +8,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-#: one-line help, read without importing this module (``lumpdyn --help`` stays light)
-COMMAND_HELP = {"report": "one self-contained HTML report (model, modes, test, sweep, study)"}
-
-
 #: the help line ``lumpdyn --help`` shows without importing this module
 COMMAND_HELP = {"report": "one self-contained HTML report (model, modes, test, sweep, study)"}
+
 
 def register(subparsers) -> None:
     """Add the ``report`` sub-command."""
