@@ -70,7 +70,7 @@ class ParametricSystem:
         if system.n_q > 2500:
             raise SolverError("parametric systems use dense algebra: at most 2500 reduced DOFs")
         T = system.constraints.T.tocsr()
-        names, nominal, vecs, weights, owner = [], [], [], [], []
+        names, nominal, weights, owner = [], [], [], []
         used = set()
         for i, (name, rows) in enumerate(parameters.items()):
             values = []
@@ -83,21 +83,16 @@ class ParametricSystem:
                 if w == 0:
                     raise InputError(f"parameter {name!r}: zero weight on Els row {row + 1}")
                 used.add(row)
-                n1, d1, n2, d2, k = m.els[row]
-                t = T[m.dof_index(n1, d1)].toarray().ravel()
-                if n2 != 0:
-                    t = t - T[m.dof_index(n2, d2)].toarray().ravel()
-                vecs.append(t)
                 weights.append(float(w))
                 owner.append(i)
-                values.append(k / w)
+                values.append(m.els[row, 4] / w)
             if not values:
                 raise InputError(f"parameter {name!r} touches no Els row")
             if np.ptp(values) > 1e-9 * max(abs(np.mean(values)), 1e-300):
                 raise InputError(f"parameter {name!r}: its Els rows imply different nominal values {values}")
             names.append(str(name))
             nominal.append(float(np.mean(values)))
-        V = np.array(vecs).T if vecs else np.zeros((system.n_q, 0))
+        V = _row_vectors(system, T, parameters)
         w = np.array(weights)
         own = np.array(owner, dtype=int)
         p0 = np.array(nominal)
@@ -218,8 +213,6 @@ def _pinv_solve(A: np.ndarray, B: np.ndarray) -> np.ndarray:
 
 def _mass_factors(system, T, cells) -> tuple[np.ndarray, np.ndarray]:
     """``M_i = W E W^T`` (q-space) of one mass parameter: its Mss ``(row, col, coefficient)`` cells."""
-    from types import SimpleNamespace
-
     from lumpdyn.fe.assembly import node_mass_blocks
 
     m = system.model
@@ -229,8 +222,8 @@ def _mass_factors(system, T, cells) -> tuple[np.ndarray, np.ndarray]:
         if not 0 <= row < m.mss.shape[0] or not 1 <= col <= 7:
             raise InputError(f"Mss cell ({row + 1}, {col + 1}) does not exist")
         unit = np.zeros((1, 8))
-        unit[0, col] = float(coef)
-        dofs, blocks = node_mass_blocks(SimpleNamespace(mss=unit, node_index=lambda _: 0, node_indices=lambda ids: np.zeros(len(ids), dtype=int)))
+        unit[0, 0], unit[0, col] = 1, float(coef)
+        _, blocks = node_mass_blocks(Model(geo=[[1, 0.0, 0.0, 0.0]], mss=unit))  # d(block) / d(value)
         lam, Q = np.linalg.eigh(blocks[0])
         nz = np.abs(lam) > 1e-14 * np.abs(lam).max()
         Tn = T[m.dof_index(int(m.mss[row, 0]), 1) + np.arange(6)].toarray()  # (6, n_q)
