@@ -40,8 +40,11 @@ def test_format_table_sizes_columns_to_content():
     assert len(ends) == 1  # one right edge for the whole column, however wide its widest cell
 
 
-def test_modal_table_stays_aligned():
-    out = lumpdyn("modal", "--body", "--arb", "both")
+def test_modal_table_stays_aligned_with_five_digit_frequencies():
+    # the bar modes of body + both bars pass 10 kHz from mode 41 on (the chassis model has 7 modes only)
+    out = lumpdyn("modal", "--body", "--arb", "both", "--modes", "45")
+    assert any(len(line.split()) > 1 and float(line.split()[1]) > 9999 for line in out.splitlines()
+               if line.strip()[:1].isdigit())
     rows = [line for line in out.splitlines() if line.strip()[:1].isdigit()]
     head = next(line for line in out.splitlines() if line.startswith("mode "))
     end = head.index("f [Hz]") + len("f [Hz]")

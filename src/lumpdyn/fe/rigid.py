@@ -5,14 +5,15 @@ nodes (the beam's limit ``E -> inf``)::
 
     u2 - u1 - theta1 x (x2 - x1) = 0,    theta2 - theta1 = 0.
 
-The rows of every rigid link, written on the independent DOFs of the master-slave
-joints (``C T_ms q = 0``), may be redundant: a suspension's links close kinematic
-loops (low arm, upright, top arm, chassis), so they cannot all be master-slave
-joints.  They are scaled to O(1) entries (rotations times a length ``L0``, the
-mean link length, so lever arms enter as ``r / L0``) and eliminated by
-column-pivoted QR, in stages:
+First, :func:`links_as_joints` turns every link that can be one into a master-slave
+joint (its slave node massless, free of other joints and Bcs, not yet connected to the
+master: no circular chain).  The rest close loops.  Their rows, written on the independent
+DOFs of the master-slave joints (``C T_ms q = 0``), may be redundant (a suspension's
+links close loops: low arm, upright, top arm, chassis).  They are scaled to O(1)
+entries (rotations times a length ``L0``, the mean link length, so lever arms enter
+as ``r / L0``) and eliminated by column-pivoted QR, in stages:
 
-1. massless free DOFs first (the arms' own DOFs), per connected block of links,
+1. massless free DOFs first (the arms' own DOFs), per connected block when large,
 2. then DOFs that carry mass (what remains of the loops: a wheel's path about the
    chassis, a body on its mounts),
 3. rows left on Bcs DOFs only hold between fixed DOFs and are dropped.
@@ -30,6 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.linalg.lapack as lapack
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
@@ -105,10 +107,14 @@ def _stage(A: np.ndarray, rows: np.ndarray, cols: np.ndarray, tol: float):
             continue
         if rr.size == 0:
             continue
-        Q, R, p = sla.qr(A[np.ix_(rr, cc)], pivoting=True)
-        d = np.abs(np.diag(R))
+        # Householder QR with column pivoting (LAPACK geqp3), Q^T applied to the whole rows (ormqr)
+        qr, jpvt, tau, _, info = lapack.dgeqp3(A[np.ix_(rr, cc)])
+        if info != 0:
+            raise ConstraintError(f"rigid links: QR failed (LAPACK info {info})")
+        p = jpvt - 1
+        d = np.abs(np.diag(qr))
         k = int(np.sum(d > tol * max(d[0] if d.size else 0.0, 1.0)))
-        A[rr] = Q.T @ A[rr]
+        A[rr], _, info = lapack.dormqr("L", "T", qr[:, : tau.size], tau, A[rr], max(1, 64 * A.shape[1]))
         piv_r.append(rr[:k])
         piv_c.append(cc[p[:k]])
         left = rr[k:]
@@ -151,9 +157,7 @@ def eliminate_rigid_links(model, ends: np.ndarray, T_all: sp.csr_matrix, indep: 
         return T_all, np.arange(n_in), 0
     A = A[:, used]
     A[np.abs(A) < 1e-15 * np.abs(A).max()] = 0.0  # chains of exact joints cancel to round-off
-    M = sp.csr_matrix(mass)
-    Tu = T_all[:, used]
-    mdiag = np.asarray((Tu.multiply(M @ Tu)).sum(axis=0)).ravel()
+    mdiag = np.asarray(T_all.multiply(sp.csr_matrix(mass) @ T_all).sum(axis=0)).ravel()[used]
     mdiag = mdiag * (1.0 / sq[used]) ** 2  # in scaled unknowns, comparable across DOF kinds
     massless = mdiag <= 1e-13 * max(np.abs(mdiag).max(initial=0.0), 1e-300)
     fix = fixed[used]
