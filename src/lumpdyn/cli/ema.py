@@ -24,19 +24,20 @@ def register(sub) -> None:
     es.required = True
     i = es.add_parser("identify", help="modes from FRF files by pLSCF (PolyMAX class) and LSFD",
                       description="Identify modes from one or several FRF files (same reference; "
-                                  "several files are summed, as two acquisitions in Test.Lab's basket: a "
-                                  "point measured in several of them is used from all in the fit and "
-                                  "reported once, as the noise-weighted mean of its copies).")
+                                  "several files are summed, as two acquisitions in Test.Lab's basket).")
     i.add_argument("files", nargs="+", metavar="FILE", help="FRF files: .uff/.unv (UFF 58), .csv, .npz, .txt")
     i.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"), help="band [Hz] (default: all lines)")
     i.add_argument("--order", type=int, default=150,
-                   help="highest model order, poles for one reference as in Test.Lab (default 150); "
-                        "above what the band's lines determine it is capped, with a warning")
+                   help="highest model order, poles for one reference as in Test.Lab (default 150)")
     i.add_argument("--select", default="auto", metavar="auto|F1,F2,...",
                    help="automatic selection, or approximate frequencies [Hz] (default auto)")
     i.add_argument("--damping-max", type=float, default=25.0, metavar="PCT",
                    help="highest damping ratio of a physical pole [%%] (default 25); raise it for very "
                         "damped modes such as a 40 %% pitch mode")
+    i.add_argument("--method", choices=("confirmed", "clusters"), default="confirmed",
+                   help="selection: candidate clusters confirmed against the FRFs' noise and refined by "
+                        "nonlinear least squares (default), or the diagram's stable clusters alone (for "
+                        "FRFs a modal model cannot hold, e.g. overdamped modes with real poles)")
     i.add_argument("--rig", default="", metavar="F1,F2,...",
                    help="known test-rig frequencies [Hz]: modes within --rig-tolerance of them are flagged "
                    "'rig' (default none)")
@@ -124,7 +125,7 @@ def run_identify(args) -> int:
         warnings.simplefilter("ignore", AcquisitionWarning)
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
                           damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
-                          rig_tolerance=args.rig_tolerance / 100.0)
+                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method)
     if len(result) == 0:
         raise InputError(result.message or "no physical pole found")
     if png:  # every output made first, then all written together (each atomically)
@@ -148,9 +149,6 @@ def run_identify(args) -> int:
         return 0
     print(f"band {result.band_hz[0]:g}-{result.band_hz[1]:g} Hz, model order up to {result.max_order}, "
           f"{len(result)} modes")
-    if result.shared_points:
-        print(f"points in several acquisitions ({', '.join(result.shared_points)}): used from all in the fit, "
-              "shape = inverse-variance weighted mean of their copies")
     print(f"{'mode':>4} {'f [Hz]':>10} {'zeta [%]':>9} {'MPC':>6} {'MPD [deg]':>9}  flags")
     for k in range(len(result)):
         print(f"{k + 1:>4} {result.frequency_hz[k]:>10.4f} {100 * result.damping_ratio[k]:>9.3f} "
@@ -181,8 +179,8 @@ def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
 
     if synthesis and result.lsfd is None:
         raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
-    if uff:  # one shape value per point (shared points of several acquisitions merged)
-        try:
+    if uff:
+        try:  # one shape value per point (shared points of several acquisitions merged)
             outs.add(uff, _made(lambda p: write_uff55(p, result.frequency_hz, result.damping_ratio, result.shapes,
                                                       result.outputs, complex_modes=complex_modes)))
         except InputError as exc:
@@ -197,7 +195,6 @@ def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
 
 
 def _summed(sets):
-    """The acquisitions stacked, every copy of a shared point kept (as the fit used them)."""
     from lumpdyn.ema.data import combine_frf
 
-    return sets[0] if len(sets) == 1 else combine_frf(sets, duplicates="keep")
+    return sets[0] if len(sets) == 1 else combine_frf(sets)
