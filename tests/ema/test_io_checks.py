@@ -144,9 +144,9 @@ def test_csv_messages(tmp_path):
     with pytest.raises(DataFileError, match="fewer than two lines"):
         read_frf_csv(p, kind="mobility")
     p.write_text("frequency_hz,re(1+Z/9+Z),im(1+Z/9+Z)\n1,0.5,0.1\n")
-    with pytest.raises(DataFileError, match=r"kind= \(CLI: --kind\)"):
+    with pytest.raises(DataFileError, match=r"give the FRF kind"):
         read_frf_csv(p)
-    with pytest.raises(DataFileError, match=r"kind= \(CLI: --kind\)"):
+    with pytest.raises(DataFileError, match=r"give the FRF kind"):
         read_frf(tmp_path / "x.txt")
     p.write_text("# kind: mobility\n# kind: receptance\nfrequency_hz,re(1+Z/9+Z),im(1+Z/9+Z)\n1,0.5,0.1\n")
     with pytest.raises(DataFileError, match="disagree"):

@@ -72,7 +72,7 @@ def test_units_labels_are_converted_to_si(tmp_path):
     np.testing.assert_allclose(read_uff_frf(tmp_path / "mm.uff").frf[0, 0], h, rtol=1e-9)
     d.update(ordinate_axis_units_lab="NONE")
     pyuff.UFF(str(tmp_path / "none.uff")).write_sets([d], mode="overwrite")
-    with pytest.raises(DataFileError, match="pass kind="):
+    with pytest.raises(DataFileError, match="give the FRF kind"):
         read_uff_frf(tmp_path / "none.uff")
 
 

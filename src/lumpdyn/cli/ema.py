@@ -91,6 +91,9 @@ def _read(paths, kind, df=None, f0=None):
 
     paths = [input_file(p, "FILE") for p in paths]
     text = [p for p in paths if p.suffix.lower() == ".txt"]
+    if text and kind is None:
+        raise InputError(f"{text[0]}: a .txt FRF file does not say its FRF kind; give --kind, one of "
+                         f"{', '.join(FRF_KINDS)}")
     if text and (df is None or f0 is None):
         warnings.warn(f"{text[0].name}: a .txt FRF has no frequency axis; assumed "
                       f"{'first line 0 Hz' if f0 is None else ''}{', ' if f0 is None and df is None else ''}"

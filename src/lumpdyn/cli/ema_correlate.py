@@ -87,11 +87,10 @@ def _is_number(x) -> bool:
 
 def run(args) -> int:
     from lumpdyn.cli.vehicle import config_from_args
-    from lumpdyn.ema.correlate import correlate, plot_mac, rigid_interpolate
-    from lumpdyn.ema.geometry import parse_dof, read_points_csv, thesis_points
-    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.ema.correlate import plot_mac
+    from lumpdyn.ema.geometry import read_points_csv, thesis_points
+    from lumpdyn.updating.correlation import correlate_with_model
     from lumpdyn.vehicles.losi5ive import build
-    from lumpdyn.vehicles.sensors import carrier_nodes, shift_to_model
 
     if not 0.0 <= args.min_mac <= 1.0:
         raise InputError(f"--min-mac must be in [0, 1], got {args.min_mac}")
@@ -102,28 +101,13 @@ def run(args) -> int:
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
     f_exp, labels, phi_exp = read_modes(args.result)
     geo = read_points_csv(args.points) if args.points else thesis_points()
-    try:
-        xyz = np.array([geo.position(lab) for lab in labels])
-        dirs = geo.directions(labels)
-    except (KeyError, InputError) as exc:
-        raise InputError(f"{args.result}: a shape point is not in the sensor geometry ({exc})") from None
-    rotational = [lab for lab in labels if abs(parse_dof(lab)[1]) > 3]
-    if rotational:
-        raise InputError(f"{args.result}: rotational DOFs cannot be correlated yet ({', '.join(rotational)})")
-    groups = list(geo.meta.get("group", ["chassis"] * len(geo.point_ids)))
-    group_of = {pid: g for pid, g in zip(geo.point_ids, groups)}
-    wheel_ids = [pid for pid, g in group_of.items() if g == "wheel"]
     built = build(config_from_args(args))
-    shift = shift_to_model(built, np.array([geo.position(pid) for pid in wheel_ids]))
-    xyz_model = xyz + shift
-    sensor_groups = [group_of[geo.point_ids[geo.index(parse_dof(lab)[0])]] for lab in labels]
-    carriers = carrier_nodes(built, xyz_model, sensor_groups)
-    vm = analyse(built, args.modes)
-    model = vm.system.model
-    rows = np.array([model.node_index(n) for n in carriers])
-    phi_num = rigid_interpolate(model.geo[:, 1:4], vm.modes.shapes, xyz_model, dirs, sensor_nodes=rows)
-    c = correlate(f_exp, phi_exp, vm.frequencies_hz, phi_num, min_mac=args.min_mac,
-                  max_frequency_error_pct=args.max_frequency_error)
+    try:
+        link = correlate_with_model(built, f_exp, labels, phi_exp, geo, args.modes, min_mac=args.min_mac,
+                                    max_frequency_error_pct=args.max_frequency_error)
+    except InputError as exc:
+        raise InputError(f"{args.result}: {exc}") if "shape point" in str(exc) or "rotational" in str(exc) else exc
+    c, vm, carriers = link.correlation, link.modes, link.carriers
     if png:
         outs.add(png, figure_png(plot_mac(c, exp_labels=[f"{f:.3g} Hz" for f in f_exp],
                                           num_labels=[f"{lab} {f:.3g}" for lab, f in zip(vm.labels, vm.frequencies_hz)])))

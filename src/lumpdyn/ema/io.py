@@ -43,8 +43,8 @@ def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
         return tabular.read_frf_npz(path)
     if ext == ".txt":
         if kind is None:
-            raise DataFileError(f"{path}: a one-complex-per-line file does not say its FRF kind; give kind= "
-                                f"(CLI: --kind), one of {', '.join(FRF_KINDS)}")
+            raise DataFileError(f"{path}: a one-complex-per-line file does not say its FRF kind; give the FRF kind, "
+                                f"one of {', '.join(FRF_KINDS)}")
         return tabular.read_frf_text([path], kind=kind, **options)
     raise DataFileError(f"{path}: unknown FRF file type {ext!r} (expected .uff, .unv, .csv, .npz, .txt)")
 

@@ -217,7 +217,7 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
     kind = kind or (found[0] if found else None)
     if kind not in FRF_KINDS:
         raise DataFileError(f"{path}: FRF kind unknown ({kind!r}); add a '# kind: accelerance' line "
-                            f"or give kind= (CLI: --kind), one of {', '.join(FRF_KINDS)}")
+                            f"or give the FRF kind, one of {', '.join(FRF_KINDS)}")
     table.require_data()
     header = table.header
     if header[0] != "frequency_hz":

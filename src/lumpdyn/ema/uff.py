@@ -136,7 +136,7 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
     kind = known.pop() if known else kind
     if kind not in FRF_KINDS:
         raise DataFileError(f"{path}: the file does not say whether its FRFs are receptance, mobility or "
-                            "accelerance; pass kind= (CLI: --kind)")
+                            "accelerance; give the FRF kind")
     outs = list(dict.fromkeys(o for o, _ in h))
     refs = list(dict.fromkeys(r for _, r in h))
     f = next(iter(h.values()))[0]
