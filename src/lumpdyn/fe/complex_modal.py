@@ -64,7 +64,8 @@ def _shift_invert(K, M, C, nev: int, sigma: float):
     dtype = np.result_type(K.dtype, M.dtype, C.dtype)
     op = spla.LinearOperator((2 * na, 2 * na), matvec=matvec, dtype=dtype)
     try:
-        mu, V = spla.eigs(op, k=nev, which="LM", ncv=min(2 * na, max(2 * nev + 1, 24)))
+        v0 = np.random.default_rng(0).standard_normal(2 * na)  # a fixed start: the same answer every run
+        mu, V = spla.eigs(op, k=nev, which="LM", ncv=min(2 * na, max(2 * nev + 1, 24)), v0=v0)
     except (spla.ArpackNoConvergence, spla.ArpackError, RuntimeError, ValueError):
         return None
     mu = np.where(mu == 0, 1e-300, mu)
