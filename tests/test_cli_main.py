@@ -43,13 +43,27 @@ def test_usage_errors_share_the_error_prefix():
     assert p.returncode == 2 and p.stderr.startswith("lumpdyn: error: solve: ") and p.stderr.count("\n") == 1
 
 
+def _wait_for_cpu(pid: int, seconds: float, timeout: float = 120.0) -> None:
+    """Wait until process ``pid`` has used ``seconds`` of CPU time (Linux /proc), or ``timeout`` passes."""
+    tick = os.sysconf("SC_CLK_TCK")
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+        except OSError:
+            return
+        if (int(fields[11]) + int(fields[12])) / tick >= seconds:
+            return
+        time.sleep(0.05)
+
+
 def test_ctrl_c_one_line_exit_130_no_partial_file(tmp_path):
     png = tmp_path / "conv.png"
-    nodes = ",".join(["200"] * 60)
+    nodes = ",".join(["200"] * 1000)  # about 40 s of work: it is interrupted well inside it
     p = subprocess.Popen([sys.executable, "-m", "lumpdyn.cli.main", "springs", "convergence", "front-gold",
                           "--nodes", nodes, "--png", str(png)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    time.sleep(3.0)
+    _wait_for_cpu(p.pid, 2.0)  # past the imports (about 0.5 s of CPU), inside the work, whatever the load
     assert p.poll() is None, "finished before it could be interrupted"
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)

@@ -22,7 +22,7 @@ ALLOWED = {
 SHARED = {"errors", "_files", "_progress", "_frozen", "__init__", "__version__"}
 #: violations known when this test was written, each to be removed when fixed (the test below fails
 #: if one is fixed and still listed, so the list can only shrink)
-KNOWN = {"vehicles/rig.py": {"lumpdyn.ema.geometry"}}
+KNOWN: dict = {}
 #: third-party imports only the listed layers may make
 NUMERICAL_ONLY = {"fe": {"numpy", "scipy"}}
 PLOTTING = {"matplotlib", "plotly"}

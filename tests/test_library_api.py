@@ -45,9 +45,9 @@ def test_model_correlates_with_its_own_modes_from_python():
 def test_library_messages_name_no_cli_option():
     pattern = re.compile(r"""(?:raise \w+\(|warn\()\s*f?["'][^"']*(?:\(CLI: |--[a-z][a-z-]+)""")
     offenders = []
-    # the kernel, springs and ema layers, and the vehicle analysis the issue named (updating/fit.py and
-    # vehicles/rig.py still speak of --parameters, --bounds, --rig-point: not checked here yet)
-    paths = [*SRC.glob("fe/*.py"), *SRC.glob("springs/*.py"), *SRC.glob("ema/*.py"), SRC / "vehicles" / "analysis.py"]
+    # the kernel, springs, ema and vehicle layers (studies, updating and report still name options in
+    # some messages: NOTES.md lists them for the next session)
+    paths = [*SRC.glob("fe/*.py"), *SRC.glob("springs/*.py"), *SRC.glob("ema/*.py"), *SRC.glob("vehicles/*.py")]
     for path in paths:
         text = path.read_text(encoding="utf-8")
         offenders += [f"{path.relative_to(SRC)}: {m.group(0)[:60]}" for m in pattern.finditer(text)]

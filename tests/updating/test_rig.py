@@ -6,7 +6,7 @@ import pytest
 from lumpdyn.errors import InputError
 from lumpdyn.fe import solve_modal
 from lumpdyn.vehicles.losi5ive import build
-from lumpdyn.vehicles.rig import RIG_PARAMETERS, attach, defaults, shaker_position
+from lumpdyn.updating.rig import RIG_PARAMETERS, attach, defaults, shaker_position
 
 
 @pytest.fixture(scope="module")

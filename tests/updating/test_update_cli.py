@@ -76,7 +76,7 @@ def test_bad_input_one_line_exit_2(cli, measured, tmp_path):
         ((_write(tmp_path, {"modes": []}), "--parameters", "tyre_n_per_m"), "no \"modes\""),
         ((_write(tmp_path, mixed, "mixed.json"), "--parameters", "tyre_n_per_m", "--min-mac", "0.999"), "MAC >="),
         ((path, "--parameters", "no_such_parameter"), "no_such_parameter"),
-        ((path, "--parameters", "tyre_n_per_m", "--bounds", "tyre_n_per_m=1:2"), "excludes the start"),
+        ((path, "--parameters", "tyre_n_per_m", "--bounds", "tyre_n_per_m=1:2"), "exclude the start"),
         ((path, "--parameters", "tyre_n_per_m", "--bounds", "tyre_n_per_m=9"), "NAME=LO:HI"),
         ((two, "--parameters", ",".join(TRUE)), "--regularisation"),
         ((path, "--parameters", "rig_mass_kg"), "--rig-point"),

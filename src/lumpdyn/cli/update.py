@@ -2,7 +2,7 @@
 
 Also the options every model command of this group shares (``modal``, ``plan``, ``update``):
 ``--set NAME=VALUE`` (repeatable), ``--config FILE`` (a TOML file written by ``update --out``)
-and ``--rig-point 9|10`` (the shaker rig of :mod:`lumpdyn.vehicles.rig`).
+and ``--rig-point 9|10`` (the shaker rig of :mod:`lumpdyn.updating.rig`).
 """
 
 from __future__ import annotations
@@ -89,7 +89,7 @@ def model_setup(args):
     from lumpdyn.cli.vehicle import config_from_args
     from lumpdyn.vehicles.config import VehicleConfig
     from lumpdyn.vehicles.losi5ive import build
-    from lumpdyn.vehicles.rig import RIG_PARAMETERS
+    from lumpdyn.updating.rig import RIG_PARAMETERS
 
     values, rig_point = {}, getattr(args, "rig_point", None)
     if getattr(args, "config", None):
@@ -113,7 +113,7 @@ def model_setup(args):
 def built_from_args(args):
     """The BuiltVehicle of the model options, ``--config``, ``--set`` and ``--rig-point``."""
     from lumpdyn.updating.sensitivity import with_values
-    from lumpdyn.vehicles.rig import attach
+    from lumpdyn.updating.rig import attach
 
     base, rig_point, rig, values = model_setup(args)
     built = with_values(base, values)

@@ -198,7 +198,7 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
     """
     names = list(dict.fromkeys(names))
     if not names:
-        raise InputError("--parameters: give at least one parameter")
+        raise InputError("no parameter to update: give at least one")
     start = {n: evaluator.nominal(n) for n in names}
     lo, hi = _bounds(names, start, bounds or {})
     problem = _Problem(evaluator, measured, sensors, names, min_mac)
@@ -326,7 +326,7 @@ def _sigma(measured, frequency_std: float) -> np.ndarray:
 def _bounds(names, start, bounds) -> tuple:
     unknown = [n for n in bounds if n not in names]
     if unknown:
-        raise InputError(f"--bounds {unknown[0]}: not among --parameters ({', '.join(names)})")
+        raise InputError(f"bounds for {unknown[0]}: not among the parameters updated ({', '.join(names)})")
     lo, hi = [], []
     for n in names:
         p = start[n]
@@ -339,9 +339,9 @@ def _bounds(names, start, bounds) -> tuple:
         else:
             a, b = 0.0, 1e6
         if not (np.isfinite(a) and np.isfinite(b) and a < b):
-            raise InputError(f"--bounds {n}={a:g}:{b:g}: need finite LO < HI")
+            raise InputError(f"bounds {n}={a:g}:{b:g}: need finite LO < HI")
         if not a <= p <= b:
-            raise InputError(f"--bounds {n}={a:g}:{b:g} excludes the start value {p:g}")
+            raise InputError(f"bounds {n}={a:g}:{b:g} exclude the start value {p:g}")
         lo.append(a)
         hi.append(b)
     return np.array(lo), np.array(hi)

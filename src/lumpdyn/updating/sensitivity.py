@@ -63,7 +63,7 @@ class Evaluator:
     """
 
     def __init__(self, base, n_modes: int, rig_point=None, rig_values=None):
-        from lumpdyn.vehicles.rig import RIG_PARAMETERS, defaults
+        from lumpdyn.updating.rig import RIG_PARAMETERS, defaults
 
         self.base = base
         self.n_modes = int(n_modes)
@@ -78,7 +78,7 @@ class Evaluator:
         if name in self.rig_values:
             return float(self.rig_values[name])
         if name in self._rig_names:
-            raise InputError(f"parameter {name} needs the test rig: give --rig-point 9|10")
+            raise InputError(f"parameter {name} needs the test rig attached at shaker point 9 or 10 (--rig-point)")
         if name in self.base.values:
             return float(self.base.values[name])
         from lumpdyn.vehicles.parameters import data_paths
@@ -91,10 +91,10 @@ class Evaluator:
     def _built(self, values: dict):
         rig = {k: v for k, v in values.items() if k in self._rig_names}
         if rig and not self.rig_point:
-            raise InputError(f"parameter {next(iter(rig))} needs the test rig: give --rig-point 9|10")
+            raise InputError(f"parameter {next(iter(rig))} needs the test rig attached at shaker point 9 or 10 (--rig-point)")
         built = with_values(self.base, {k: v for k, v in values.items() if k not in self._rig_names})
         if self.rig_point:
-            from lumpdyn.vehicles.rig import attach
+            from lumpdyn.updating.rig import attach
 
             built = attach(built, self.rig_point, {**self.rig_values, **rig})
         return built

@@ -48,7 +48,7 @@ NAMED = {
     "body_izz_kg_m2": ("kg m^2", "mass", "body yaw inertia about its barycentre (body case)"),
     "barycentre_x_m": ("m", "geometry", "chassis barycentre x (forward, from the front axle)"),
     "barycentre_z_m": ("m", "geometry", "chassis barycentre z (up, from the wheel-centre plane)"),
-    # with the shaker rig attached (lumpdyn.vehicles.rig, `--rig-point 9|10`)
+    # with the shaker rig attached (lumpdyn.updating.rig, `--rig-point 9|10`)
     "rig_stiffness_n_per_m": ("N/m", "stiffness", "shaker rig: stinger and load cell axial stiffness"),
     "rig_mass_kg": ("kg", "mass", "shaker rig: moving mass (armature, load cell, stinger)"),
     "rig_ground_n_per_m": ("N/m", "stiffness", "shaker rig: moving mass to ground (shaker suspension)"),

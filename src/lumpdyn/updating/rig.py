@@ -19,7 +19,7 @@ with three named parameters (SI):
     suspension of the moving mass to ground (Els row A-ground, uz); 0 for a floating shaker.
 
 Their default values live in ``data/rig.toml`` (assumed values, not thesis data).  The rig is
-off unless :func:`attach` is called (``lumpdyn modal --rig-point 9|10``).
+off unless :func:`attach` is called (on the command line: ``lumpdyn modal --rig-point 9|10``).
 """
 
 from __future__ import annotations
@@ -56,7 +56,7 @@ def shaker_position(built, point) -> np.ndarray:
     geo = thesis_points()
     allowed = defaults()["points"]
     if str(point) not in allowed:
-        raise InputError(f"--rig-point {point}: the rig can sit at shaker point {' or '.join(allowed)}")
+        raise InputError(f"shaker point {point}: the rig can sit at shaker point {' or '.join(allowed)}")
     wheels = [p for p, g in zip(geo.point_ids, geo.meta["group"]) if g == "wheel"]
     shift = shift_to_model(built, np.array([geo.position(p) for p in wheels]))
     return geo.position(str(point)) + shift
