@@ -53,9 +53,15 @@ def progress(total: int | None, description: str, quiet: bool = False, unit: str
     if not enabled(quiet):
         yield _Silent()
         return
+    import shutil
+
     from tqdm import tqdm
 
-    bar = tqdm(total=total, desc=description, unit=unit, file=sys.stderr, leave=False, dynamic_ncols=True)
+    # the size from COLUMNS/LINES or the terminal; one that reports none (a bare pty) would get no
+    # bar at all from tqdm, so 80 x 24 is assumed there
+    size = shutil.get_terminal_size((80, 24))
+    cols, rows = (size.columns or 80), (size.lines or 24)
+    bar = tqdm(total=total, desc=description, unit=unit, file=sys.stderr, leave=False, ncols=cols, nrows=rows)
     try:
         yield bar
     finally:

@@ -124,11 +124,14 @@ def run_identify(args) -> int:
     uff = outs.file(args.uff, "--uff", UFF_SUFFIXES) if args.uff else None
     synthesis = outs.file(args.synthesis, "--synthesis", UFF_SUFFIXES) if args.synthesis else None
     sets = _read(args.files, args.kind, args.df, args.f0)
-    with warnings.catch_warnings():  # printed below, as one line each
-        warnings.simplefilter("ignore", AcquisitionWarning)
+    from lumpdyn._progress import progress
+    from lumpdyn.ema.identify import STAGES
+
+    with warnings.catch_warnings(), progress(STAGES, "identify", quiet=args.json, unit="stage") as bar:
+        warnings.simplefilter("ignore", AcquisitionWarning)  # printed below, as one line each
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
                           damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
-                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method)
+                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method, on_progress=bar.update)
     if len(result) == 0:
         raise InputError(result.message or "no physical pole found")
     if png:  # every output made first, then all written together (each atomically)

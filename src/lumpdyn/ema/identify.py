@@ -180,7 +180,7 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
              weighting="output", damping_range=(0.0, 0.25), tolerances=None, min_support: float = 0.3,
              select_tolerance: float = 0.05, rig_frequencies_hz=(), rig_tolerance: float = 0.03,
              residuals: bool = True, min_significance: float = 1.0,
-             method: str = "confirmed", blas_threads: int | None = 1) -> IdentifiedModes:
+             method: str = "confirmed", blas_threads: int | None = 1, on_progress=None) -> IdentifiedModes:
     """Identify modes from FRFs in one call.
 
     Parameters
@@ -212,6 +212,9 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         Relative distance [-] for the rig flag.
     residuals : bool
         LSFD with lower and upper residuals.
+    on_progress : callable(n), optional
+        Called with 1 after each of the :data:`STAGES` stages (diagram, selection, shapes), e.g. a
+        progress bar's ``update``.
     min_significance : float
         Selected poles whose modes explain less than this many times the synthesis misfit near
         their frequency (:func:`lumpdyn.ema.lsfd.mode_significance`) are dropped as
@@ -234,11 +237,15 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
     with limit:
         return _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances,
                          min_support, select_tolerance, rig_frequencies_hz, rig_tolerance, residuals,
-                         min_significance, method)
+                         min_significance, method, on_progress or (lambda n=1: None))
+
+
+#: stages :func:`identify` reports to ``on_progress``: diagram, selection, shapes
+STAGES = 3
 
 
 def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances, min_support,
-              select_tolerance, rig_frequencies_hz, rig_tolerance, residuals, min_significance, method):
+              select_tolerance, rig_frequencies_hz, rig_tolerance, residuals, min_significance, method, step):
     sets = [frf] if isinstance(frf, FRFData) else list(frf)
     if not sets or not all(isinstance(s, FRFData) for s in sets):
         raise InputError("identify needs an FRFData or a non-empty list of them")
@@ -246,8 +253,10 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
     data = sets[0] if stacked is None else stacked.data
     tol = dict(DEFAULT_TOLERANCES, **(tolerances or {}))
     diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
+    step(1)
     sel = _select(data, diagram, select, min_support, rig_frequencies_hz, rig_tolerance, select_tolerance,
                   method, residuals, damping_range)
+    step(1)
     band = diagram.poles.band_hz
     fit = None
     while len(sel):
@@ -258,6 +267,7 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
         dropped = ", ".join(f"{f:.4g}" for f in sel.frequency_hz[~keep])
         note = f"stable poles at {dropped} Hz dropped: their modes do not stand out from the fit misfit"
         sel = _subset(sel, keep, note)
+    step(1)
     notes = []
     capped = diagram.poles.info.get("order_capped")
     if capped:
