@@ -84,6 +84,25 @@ def test_road_frf_writes_transmissibilities(run, tmp_path):
     assert (tmp_path / "r.uff").stat().st_size > 0
 
 
+def test_road_frf_identified_by_ema_identify(run, tmp_path):
+    """Road-input transmissibilities (UFF 58, acceleration over base acceleration) go through ema identify."""
+    path = tmp_path / "road.uff"
+    assert run("frf", "--road", "all", "--out", path)[0] == 0
+    rc, out, err = run("ema", "identify", path, "--damping-max", "70", "--json")
+    assert rc == 0, err
+    ident = json.loads(out)["modes"]
+    f_id = np.array([m["frequency_hz"] for m in ident])
+    z_id = np.array([m["damping_ratio"] for m in ident])
+    rows = {r["label"]: r for r in analyse_damped(build()).rows()}
+    # the modes the four patches drive apart from their neighbours: bounce and the front hops in phase
+    # (the pitch (58 %) and the rear hops (23 %, 0.2 Hz apart) overlap too much for a tight check)
+    for label, rel_f, rel_z in (("bounce+pitch", 0.01, 0.05), ("front hop in-phase", 0.005, 0.05)):
+        row = rows[label]
+        k = np.argmin(np.abs(f_id / row["frequency_hz"] - 1))
+        assert f_id[k] == pytest.approx(row["frequency_hz"], rel=rel_f), (label, f_id)
+        assert z_id[k] == pytest.approx(row["damping_ratio"], rel=rel_z), (label, z_id)
+
+
 @pytest.mark.parametrize("argv, needle", [
     (["frf", "--input", "10", "--outputs", "1-8,15"], "unknown point 15"),
     (["frf", "--input", "10", "--band", "30", "2"], "--band"),

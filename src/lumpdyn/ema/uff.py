@@ -56,7 +56,8 @@ def _frf_kind_and_scale(d, path) -> tuple[str | None, float]:
     """FRF kind (None if the record does not say) and the factor to SI, from data types and labels.
 
     Raises :class:`~lumpdyn.errors.DataFileError` for unknown labels and for anything but a
-    motion (displacement, velocity, acceleration) over a force, e.g. volts per newton.
+    motion (displacement, velocity, acceleration) over a force, or over the same motion of a base
+    (a transmissibility, read in accelerance form), e.g. volts per newton.
     """
     num_lab, den_lab = d.get("ordinate_axis_units_lab"), d.get("orddenom_axis_units_lab")
     num, den = lookup_unit(num_lab), lookup_unit(den_lab)
@@ -67,9 +68,16 @@ def _frf_kind_and_scale(d, path) -> tuple[str | None, float]:
     num = num or unit_of(num_lab, path, d, "ordinate")  # unit_of raises for the unknown label
     den = den or unit_of(den_lab, path, d, "denominator")
     (num_q, num_s), (den_q, den_s) = _quantity(d, path, "ordinate", num), _quantity(d, path, "orddenom", den)
+    if den_q in _KIND_OF and num_q == den_q:
+        # a transmissibility: the response to a base motion of the same quantity (road input). With
+        # z = x - x_b, M z'' + C z' + K z = -M r a_b, so x''/a_b = 1 + (j w)^2 z/a_b: the accelerance form
+        # of a receptance to the inertial load, plus 1 (taken by the lower residual). The same poles and
+        # shape ratios, so it is identified as an accelerance (the residues scale with the base's mass).
+        return "accelerance", num_s / den_s
     if den_q not in (None, "force") or num_q not in (None, *_KIND_OF):
         raise DataFileError(f"{path}: dataset {d['_index']} is {num_q or 'unknown'} over {den_q or 'unknown'}, "
-                            "not a response (displacement, velocity, acceleration) over force")
+                            "not a response (displacement, velocity, acceleration) over a force or over the "
+                            "same motion of a base")
     return _KIND_OF.get(num_q), num_s / den_s
 
 
