@@ -95,7 +95,7 @@ def attach(built, point="10", values=None):
     for name, val in v.items():
         if not np.isfinite(val) or val < 0 or (name == "rig_mass_kg" and val <= 0):
             raise InputError(f"{name} = {val!r} must be a finite {'positive' if 'mass' in name else 'non-negative'} number")
-    from lumpdyn.vehicles.losi5ive import Cell
+    from lumpdyn.vehicles.rows import Cell
 
     m = built.model
     xyz = shaker_position(built, point)

@@ -30,7 +30,7 @@ from lumpdyn.vehicles.geometry import (
     strut_components,
 )
 from lumpdyn.vehicles.parameters import cell_values, mass_and_geometry_cells, with_parameters
-from lumpdyn.vehicles.tables import Tables
+from lumpdyn.vehicles.rows import Cell, RowBuilder
 
 #: stiffness and damping parameter names (values in SI units); every name a sweep may vary,
 #: masses and geometry included, is listed by :func:`lumpdyn.vehicles.parameters.list_parameters`
@@ -42,16 +42,6 @@ PARAMETERS = (
     "strut_rear_n_s_per_m",
     "tyre_n_s_per_m",
 )
-
-
-@dataclass(frozen=True)
-class Cell:
-    """A model table cell set by a parameter: ``table[row, col] = coefficient * value``."""
-
-    table: str  #: model attribute: "els", "dmp", "rod", "mss", "geo"
-    row: int
-    col: int
-    coefficient: float
 
 
 @dataclass(frozen=True)
@@ -90,7 +80,7 @@ def _rigid_rod(data: VehicleData, n1: int, n2: int, col: int) -> list:
     return [n1, n2, col, 0.0, d, d, 0.0, r.density, r.young_modulus, r.poisson_ratio]
 
 
-def _add_corner(data: VehicleData, t: Tables, corner: str) -> None:
+def _add_corner(data: VehicleData, t: RowBuilder, corner: str) -> None:
     _, axle, _ = CORNERS[corner]
     n = corner_nodes(corner)
     chassis = 502 if axle == "front" else 504
@@ -119,7 +109,7 @@ def _add_corner(data: VehicleData, t: Tables, corner: str) -> None:
     t.bcs.append([n["wheel"], 6])
 
 
-def _add_springs(data: VehicleData, t: Tables, cfg: VehicleConfig, xyz: dict) -> dict:
+def _add_springs(data: VehicleData, t: RowBuilder, cfg: VehicleConfig, xyz: dict) -> dict:
     """Strut and tyre Els/Dmp rows (or axial strut rods); returns the StrutAngles per axle."""
     angles = {}
     for corner, (_, axle, _) in CORNERS.items():
@@ -138,7 +128,7 @@ def _add_springs(data: VehicleData, t: Tables, cfg: VehicleConfig, xyz: dict) ->
     return angles
 
 
-def _add_chassis(data: VehicleData, t: Tables) -> None:
+def _add_chassis(data: VehicleData, t: RowBuilder) -> None:
     ix, iy, iz = data.chassis_inertia
     t.mss.append([BARYCENTRE, data.chassis_mass, ix, iy, iz, 0, 0, 0])
     t.bcs += [[BARYCENTRE, 1], [BARYCENTRE, 2], [BARYCENTRE, 6]]
@@ -146,7 +136,7 @@ def _add_chassis(data: VehicleData, t: Tables) -> None:
     t.rjs += [[503, 502], [503, 504], [502, 501], [504, 505]]
 
 
-def _add_body(data: VehicleData, t: Tables) -> None:
+def _add_body(data: VehicleData, t: RowBuilder) -> None:
     b = data.body
     t.mss.append([BODY, b.mass, *b.inertia, 0, 0, 0])
     for corner, node in BODY_ATTACH.items():
@@ -154,10 +144,10 @@ def _add_body(data: VehicleData, t: Tables) -> None:
         t.rjs.append([501 if corner[0] == "F" else 505, node])
 
 
-def structure(data: VehicleData, cfg: VehicleConfig) -> tuple[Tables, dict, dict]:
-    """The tables of ``cfg`` with the stiffness cells still symbolic (see :class:`Tables`)."""
+def structure(data: VehicleData, cfg: VehicleConfig) -> tuple[RowBuilder, dict, dict]:
+    """The tables of ``cfg`` with the stiffness cells still symbolic (see :class:`~lumpdyn.vehicles.rows.RowBuilder`)."""
     xyz, nuts = layout(data, cfg.dh_m)
-    t = Tables()
+    t = RowBuilder()
     _add_chassis(data, t)
     for corner in CORNERS:
         _add_corner(data, t, corner)
@@ -184,7 +174,7 @@ def parameter_values(data: VehicleData, cfg: VehicleConfig) -> dict:
     }
 
 
-def _groups(data: VehicleData, cfg: VehicleConfig, t: Tables) -> dict:
+def _groups(data: VehicleData, cfg: VehicleConfig, t: RowBuilder) -> dict:
     groups = {"chassis": (BARYCENTRE,), "sprung": (BARYCENTRE, BODY) if cfg.body else (BARYCENTRE,)}
     for corner in CORNERS:
         groups[corner] = (corner_nodes(corner)["wheel"],)

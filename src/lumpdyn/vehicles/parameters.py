@@ -27,6 +27,7 @@ import numpy as np
 from lumpdyn._frozen import FrozenDict
 from lumpdyn.errors import InputError
 from lumpdyn.vehicles.geometry import BARYCENTRE, BODY, CORNERS, corner_nodes
+from lumpdyn.vehicles.rows import Cell
 
 #: name -> (unit, kind, description) of the named parameters
 NAMED = {
@@ -83,8 +84,6 @@ class ParameterInfo:
 
 def mass_and_geometry_cells(model, body: bool) -> dict:
     """Mss and Geo cells of the named mass and geometry parameters of a built model."""
-    from lumpdyn.vehicles.losi5ive import Cell
-
     mss_rows = {int(n): i for i, n in enumerate(model.mss[:, 0])}
     geo_rows = {int(n): i for i, n in enumerate(model.geo[:, 0])}
     cells: dict = {}

@@ -7,6 +7,8 @@ builder can tell a sweep exactly which cells a parameter touches.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from lumpdyn.fe import Model
@@ -15,7 +17,17 @@ from lumpdyn.fe import Model
 AXIAL_DIAMETER_RATIO = 1e-3
 
 
-class Tables:
+@dataclass(frozen=True)
+class Cell:
+    """A model table cell set by a parameter: ``table[row, col] = coefficient * value``."""
+
+    table: str  #: model attribute: "els", "dmp", "rod", "mss", "geo"
+    row: int
+    col: int
+    coefficient: float
+
+
+class RowBuilder:
     """Rows of each LUPOS table, plus the symbolic parameter cells."""
 
     def __init__(self):
@@ -64,10 +76,8 @@ class Tables:
         Returns
         -------
         model : lumpdyn.fe.Model
-        cells : dict parameter name -> tuple of :class:`~lumpdyn.vehicles.losi5ive.Cell`
+        cells : dict parameter name -> tuple of :class:`Cell`
         """
-        from lumpdyn.vehicles.losi5ive import Cell
-
         els = np.array(self.els, dtype=float).reshape(-1, 5)
         dmp = np.array(self.dmp, dtype=float).reshape(-1, 5)
         cells: dict = {}

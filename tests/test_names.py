@@ -1,0 +1,66 @@
+"""One meaning per name (issue 12, item 15), checked on the source with ast (nothing imported)."""
+
+import ast
+from pathlib import Path
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "lumpdyn"
+
+
+def _top_level_imports(path: Path) -> set:
+    """Modules ``path`` imports at module level (lazy imports inside functions are not cycles at load time)."""
+    out = set()
+    for node in ast.parse(path.read_text(encoding="utf-8")).body:
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            out.add(node.module)
+            out.update(f"{node.module}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+    return out
+
+
+def _all_imports(path: Path) -> set:
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            out.add(node.module)
+            out.update(f"{node.module}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+    return out
+
+
+def test_row_builder_and_losi5ive_import_each_other_in_one_direction_only():
+    veh = SRC / "vehicles"
+    rows = _all_imports(veh / "rows.py")
+    assert not any(m.startswith("lumpdyn.vehicles.losi5ive") for m in rows), "rows.py imports losi5ive"
+    assert "lumpdyn.vehicles.rows" in _top_level_imports(veh / "losi5ive.py")
+    assert not (veh / "tables.py").exists()
+
+
+def test_no_import_cycle_between_vehicles_modules_at_load_time():
+    veh = SRC / "vehicles"
+    names = {p.stem for p in veh.glob("*.py")} - {"__init__"}
+    graph = {}
+    for n in names:
+        imps = _top_level_imports(veh / f"{n}.py")
+        graph[n] = {m for m in names if f"lumpdyn.vehicles.{m}" in imps}
+    state: dict = {}
+
+    def visit(n, stack):
+        state[n] = 1
+        for m in graph[n]:
+            assert state.get(m) != 1, f"import cycle: {' -> '.join(stack + [n, m])}"
+            if m not in state:
+                visit(m, stack + [n])
+        state[n] = 2
+
+    for n in sorted(names):
+        if n not in state:
+            visit(n, [])
+
+
+def test_cell_alias_still_importable():
+    from lumpdyn.vehicles.losi5ive import Cell as old
+    from lumpdyn.vehicles.rows import Cell
+
+    assert old is Cell
