@@ -64,3 +64,15 @@ def test_cell_alias_still_importable():
     from lumpdyn.vehicles.rows import Cell
 
     assert old is Cell
+
+
+def test_no_module_called_table_or_tables():
+    """The LUPOS schema, the row builder and the thesis comparison each have a name of their own."""
+    found = sorted(str(p.relative_to(SRC)) for p in SRC.rglob("*.py") if p.stem in ("table", "tables"))
+    assert not found, f"modules named table(s): {found}"
+    assert (SRC / "fe" / "schema.py").exists() and (SRC / "springs" / "comparison.py").exists()
+
+
+def test_csv_table_has_its_own_name():
+    classes = {n.name for n in ast.walk(ast.parse((SRC / "ema" / "_textio.py").read_text())) if isinstance(n, ast.ClassDef)}
+    assert "CsvTable" in classes and "Table" not in classes

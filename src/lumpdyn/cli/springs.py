@@ -112,15 +112,15 @@ def _nodes_list(text: str) -> list[int]:
 
 
 def run_table(args) -> int:
-    from lumpdyn.springs import table
+    from lumpdyn.springs import comparison
 
     _check_nodes(args.nodes)
-    rows, alts = table.compare(nodes_per_coil=args.nodes)
+    rows, alts = comparison.compare(nodes_per_coil=args.nodes)
     if args.json:
         print_json({"nodes_per_coil": args.nodes, "springs": [r.as_dict() for r in rows],
                     "alternative_inputs": [r.as_dict() for r in alts]})
     else:
-        print(table.format_tables(rows, alts, args.nodes))
+        print(comparison.format_tables(rows, alts, args.nodes))
     return 0
 
 

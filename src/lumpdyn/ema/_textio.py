@@ -36,7 +36,7 @@ def _is_comment(line: str) -> bool:
     return not line.strip() or line.lstrip().startswith("#")
 
 
-class Table:
+class CsvTable:
     """A CSV file split into leading comments, header and data lines with their file rows.
 
     Attributes

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lumpdyn._files import package_data
-from lumpdyn.ema._textio import Table
+from lumpdyn.ema._textio import CsvTable
 from lumpdyn.errors import DataFileError, InputError
 
 _DOF_RE = re.compile(r"^\s*(?P<point>.*?)\s*(?:(?P<sign>[+-])\s*(?P<dir>R?[XYZ]))?\s*$", re.IGNORECASE)
@@ -241,7 +241,7 @@ def read_points_csv(path) -> Geometry:
     Geometry
         Points with global DOF axes and no trace lines.
     """
-    table = Table(path)
+    table = CsvTable(path)
     need = ("point", "x_m", "y_m", "z_m")
     if table.header is None or any(c not in table.header for c in need):
         raise DataFileError(f"{path}: points CSV needs a header with columns {', '.join(need)} and data rows")

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from lumpdyn._files import package_data, write_atomic
-from lumpdyn.ema._textio import Table, read_text
+from lumpdyn.ema._textio import CsvTable, read_text
 from lumpdyn.ema._units import STANDARD_GRAVITY, UNITS, unit_key  # noqa: F401 (STANDARD_GRAVITY re-exported)
 from lumpdyn.ema.data import FRF_KINDS, FRFData, TimeData
 from lumpdyn.errors import DataFileError, InputError
@@ -114,7 +114,7 @@ def read_channel_table(path) -> tuple[Channel, ...]:
     tuple of Channel
         One per data row, in file order.
     """
-    table = Table(path)
+    table = CsvTable(path)
     need = ("channel", "point", "direction", "sensitivity", "sensitivity_unit")
     if table.header is None or any(c not in table.header for c in need):
         raise DataFileError(f"{path}: channel table needs columns {', '.join(need)} and data rows")
@@ -170,7 +170,7 @@ def read_time_csv(path, *, time_column: str = "time_s", quantity: str = "voltage
     TimeData
         Labels are the column headers.
     """
-    table = Table(path)
+    table = CsvTable(path)
     table.require_data()
     header = table.header
     if time_column not in header or len(header) < 2:
@@ -208,7 +208,7 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
     FRFData
         Values as written (SI); ``meta["source"]`` is the path.
     """
-    table = Table(path)
+    table = CsvTable(path)
     found = list(dict.fromkeys(m.group(1).lower() for m in map(_KIND_LINE.match, table.comments) if m))
     if len(found) > 1:
         raise DataFileError(f"{path}: '# kind:' lines disagree ({', '.join(found)})")

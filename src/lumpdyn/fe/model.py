@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lumpdyn.errors import InputError
-from lumpdyn.fe.tables import BY_NAME, SPEC, TABLES, as_table, validate
+from lumpdyn.fe.schema import BY_NAME, SPEC, TABLES, as_table, validate
 
 DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
 
@@ -17,7 +17,7 @@ class Model:
     """A lumped-parameter FE model made of LUPOS tables.
 
     Every table is a read-only float array in LUPOS column order (see
-    :mod:`lumpdyn.fe.tables`); any table may be omitted.  The model is checked
+    :mod:`lumpdyn.fe.schema`); any table may be omitted.  The model is checked
     on construction: a bad row raises :class:`~lumpdyn.errors.InputError`
     naming the table, the row and the value.
 

@@ -2,7 +2,7 @@
 
 Thesis chapter 2 four ways: catalogue (data file), theory (:mod:`.theory`), the LUPOS
 ``Spring()`` coil of Timoshenko beams (:mod:`.coil`) and the tension/compression test
-regression (:mod:`.tension`); :mod:`.table` puts them side by side.
+regression (:mod:`.tension`); :mod:`.comparison` puts them side by side.
 """
 
 from lumpdyn.springs.coil import (
@@ -26,7 +26,7 @@ from lumpdyn.springs.data import (
     spring,
     spring_names,
 )
-from lumpdyn.springs.table import SpringRow, compare, format_tables
+from lumpdyn.springs.comparison import SpringRow, compare, format_tables
 from lumpdyn.springs.tension import (
     LinearityCheck,
     LineFit,
