@@ -55,7 +55,7 @@ def test_mirror_symmetry_of_the_tables():
 def test_rigid_links_are_rigid(data):
     """The rigid elements are exact links, the limit of the elastic rods: the thesis's elastic rods
     (E = data.rigid, and twice that) move no soft frequency by 1e-4 relative from them."""
-    stiff = dataclasses.replace(data, rigid=dataclasses.replace(data.rigid, young_modulus=2 * data.rigid.young_modulus))
+    stiff = dataclasses.replace(data, rigid=dataclasses.replace(data.rigid, young_modulus_pa=2 * data.rigid.young_modulus_pa))
     exact = solve_modal(build(data=data, arb="both").model, n_modes=9).frequencies_hz
     for d in (data, stiff):
         elastic = build(data=d, arb="both").model.replace(rigid_modulus=None)

@@ -111,7 +111,7 @@ def _unit(name: str) -> str:
 def _assumptions(built) -> list:
     cfg, data = built.config, built.data
     out = [
-        f"Arms, hubs and supports are massless rigid rods (section 3.2; E = {data.rigid.young_modulus:.3g} Pa, "
+        f"Arms, hubs and supports are massless rigid rods (section 3.2; E = {data.rigid.young_modulus_pa:.3g} Pa, "
         "not given by the thesis; doubling it moves no frequency by more than 1e-4 relative).",
         "Wheel centres carry mass only: the thesis gives no wheel rotary inertia.",
         "Joint DOF sets are derived so that each corner is the thesis's kinematic chain (data file [joints]).",

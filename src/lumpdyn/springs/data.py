@@ -15,6 +15,7 @@ from pathlib import Path
 
 from lumpdyn._files import package_data, read_toml
 from lumpdyn.errors import DataFileError, InputError
+from lumpdyn.fe.materials import Material
 
 SPRING_NAMES = (
     "front-blue",
@@ -27,30 +28,6 @@ SPRING_NAMES = (
 )
 
 DIAMETER_SOURCES = ("printed", "reproducing")
-
-
-@dataclass(frozen=True)
-class Material:
-    """Isotropic wire material.
-
-    Attributes
-    ----------
-    young_modulus_pa : float
-        E [Pa].
-    poisson_ratio : float
-        nu [-].
-    density_kg_per_m3 : float
-        rho [kg/m^3].
-    """
-
-    young_modulus_pa: float
-    poisson_ratio: float
-    density_kg_per_m3: float
-
-    @property
-    def shear_modulus_pa(self) -> float:
-        """G = E / (2 (1 + nu)) [Pa]."""
-        return self.young_modulus_pa / (2.0 * (1.0 + self.poisson_ratio))
 
 
 @dataclass(frozen=True)

@@ -39,13 +39,13 @@ from lumpdyn.vehicles.geometry import BAR_BASE, BAR_INNER_START, HOOKS, corner_n
 def _bar_rod(data: VehicleData, n1: int, n2: int) -> list:
     a = data.arb
     d = a.bar_diameter
-    return [n1, n2, 6, 0.0, d, d, 0.0, a.bar.density, a.bar.young_modulus, a.bar.poisson_ratio]
+    return [n1, n2, 6, 0.0, d, d, 0.0, a.bar.density_kg_per_m3, a.bar.young_modulus_pa, a.bar.poisson_ratio]
 
 
 def _hardware(data: VehicleData, n1: int, n2: int) -> list:
     a = data.arb
     mat = data.rigid if a.hardware_rigid else a.hardware
-    return [n1, n2, 5, 0.0, a.hardware_width, a.hardware_thickness, 0.0, mat.density, mat.young_modulus,
+    return [n1, n2, 5, 0.0, a.hardware_width, a.hardware_thickness, 0.0, mat.density_kg_per_m3, mat.young_modulus_pa,
             mat.poisson_ratio]  # fmt: skip
 
 

@@ -19,7 +19,9 @@ from lumpdyn._frozen import FrozenDict
 import numpy as np
 
 from lumpdyn._files import package_data, read_toml
+from lumpdyn._checks import finite_number
 from lumpdyn.errors import DataFileError, InputError
+from lumpdyn.fe.materials import Material
 from lumpdyn.vehicles.dampers import damping_coefficients
 from lumpdyn.vehicles.spring_rates import SOURCES, computed_rate
 from lumpdyn.vehicles.tyres import tyre_slug
@@ -49,12 +51,7 @@ def _section(raw: dict, dotted: str) -> dict:
 def _num(table: dict, key: str, where: str, positive: bool = False) -> float:
     if key not in table:
         raise DataFileError(f"vehicle data: [{where}] has no {key!r}")
-    v = table[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise DataFileError(f"vehicle data: {where}.{key} = {v!r} is not a finite number")
-    if positive and v <= 0:
-        raise DataFileError(f"vehicle data: {where}.{key} = {v!r} must be positive")
-    return float(v)
+    return finite_number(table[key], f"vehicle data: {where}.{key}", positive=positive, error=DataFileError)
 
 
 def _vec(table: dict, key: str, where: str, n: int = 3) -> np.ndarray:
@@ -110,15 +107,6 @@ class Body:
     barycentre_above_plate: float
     attachment_front: np.ndarray
     attachment_rear: np.ndarray
-
-
-@dataclass(frozen=True)
-class Material:
-    """Isotropic material: ``E`` [Pa], ``nu`` [-], ``rho`` [kg/m^3]."""
-
-    young_modulus: float
-    poisson_ratio: float
-    density: float
 
 
 @dataclass(frozen=True)

@@ -77,7 +77,7 @@ class BuiltVehicle:
 def _rigid_rod(data: VehicleData, n1: int, n2: int, col: int) -> list:
     r = data.rigid
     d = data.rigid_diameter
-    return [n1, n2, col, 0.0, d, d, 0.0, r.density, r.young_modulus, r.poisson_ratio]
+    return [n1, n2, col, 0.0, d, d, 0.0, r.density_kg_per_m3, r.young_modulus_pa, r.poisson_ratio]
 
 
 def _add_corner(data: VehicleData, t: RowBuilder, corner: str) -> None:
@@ -189,7 +189,7 @@ def build_at(cfg: VehicleConfig, data: VehicleData | None = None) -> BuiltVehicl
     t, angles, nuts = structure(data, cfg)
     values = parameter_values(data, cfg)
     # the massless "rigid" rods and links (E = data.rigid) are exact rigid links: docs/vehicle.md
-    model, cells = t.to_model(values, name=f"Losi_5ive_7dofs {cfg.key}", rigid_modulus=data.rigid.young_modulus)
+    model, cells = t.to_model(values, name=f"Losi_5ive_7dofs {cfg.key}", rigid_modulus=data.rigid.young_modulus_pa)
     extra = mass_and_geometry_cells(model, cfg.body)
     cells.update(extra)
     values.update(cell_values(model, extra))
