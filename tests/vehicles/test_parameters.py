@@ -74,7 +74,7 @@ def test_list_parameters_units_and_nominals():
         ({"body_mass_kg": 1.0}, "does not exist in the chassis-none"),
         ({"chassis_mass_kg": 0.0}, "must be positive"),
         ({"tyre_n_per_m": -5.0}, "must not be negative"),
-        ({"strut_rear_n_s_per_m": float("nan")}, "must be finite"),
+        ({"strut_rear_n_s_per_m": float("nan")}, "not a finite number"),
         ({"chassis.mass_kg": "heavy"}, "is not a number"),
     ],
 )

@@ -5,13 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from lumpdyn.errors import InputError
+from lumpdyn._checks import all_positive
 
 
-def _positive(**values):
-    for k, v in values.items():
-        a = np.asarray(v, dtype=float)
-        if not np.all(np.isfinite(a)) or np.any(a <= 0):
-            raise InputError(f"{k} = {v!r} must be positive")
+_positive = all_positive
 
 
 def shear_modulus(young_modulus_pa, poisson_ratio):

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lumpdyn._checks import finite_number
 from lumpdyn.errors import InputError
 
 MODES = ("product", "zip", "random", "sobol")
@@ -100,9 +101,7 @@ def _fail(where: str, what: str):
 
 
 def _number(v, where: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        _fail(where, f"{v!r} is not a finite number")
-    return float(v)
+    return finite_number(v, where)
 
 
 def _relative(v, where: str) -> float:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+from lumpdyn._checks import finite_number
 from lumpdyn.errors import DataFileError
 
 AXLES = ("front", "rear")
@@ -53,9 +54,7 @@ def tyre_damping(loss_factor: float, stiffness_n_per_m: float, wheel_mass_kg: fl
 
 def _number(table, key: str, where: str) -> float:
     v = table.get(key) if isinstance(table, dict) else None
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise DataFileError(f"vehicle data: {where}.{key} = {v!r} is not a finite number")
-    return float(v)
+    return finite_number(v, f"vehicle data: {where}.{key}", error=DataFileError)
 
 
 def damping_coefficients(section: dict, tyre_n_per_m: float, wheel_mass_kg: float) -> dict:

@@ -25,6 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from lumpdyn._frozen import FrozenDict
+from lumpdyn._checks import finite_number
 from lumpdyn.errors import InputError
 from lumpdyn.vehicles.geometry import BARYCENTRE, BODY, CORNERS, corner_nodes
 from lumpdyn.vehicles.rows import Cell
@@ -155,17 +156,8 @@ def list_parameters(built) -> tuple:
 
 
 def _check(name: str, value, kind: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"parameter {name} = {value!r} is not a number") from None
-    if not math.isfinite(v):
-        raise InputError(f"parameter {name} = {value!r} must be finite")
-    if kind in ("stiffness", "damping") and v < 0:
-        raise InputError(f"parameter {name} = {v:g} must not be negative")
-    if kind == "mass" and v <= 0:
-        raise InputError(f"parameter {name} = {v:g} must be positive")
-    return v
+    return finite_number(value, f"parameter {name}", strict=False, positive=kind == "mass",
+                         non_negative=kind in ("stiffness", "damping"))
 
 
 def _unknown(built, name: str) -> InputError:
