@@ -7,8 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lumpdyn.errors import InputError
-
-FRF_KINDS = ("receptance", "mobility", "accelerance")
+from lumpdyn.fe.frf import KINDS as FRF_KINDS  # one list of FRF kinds, the kernel's
 
 
 class DataWarning(UserWarning):
