@@ -19,7 +19,7 @@ ALLOWED = {
     "cli": {"fe", "springs", "vehicles", "studies", "ema", "updating", "report"},
 }
 #: modules at the package root every layer may use (stdlib-only helpers)
-SHARED = {"errors", "_files", "_progress", "_frozen", "__init__", "__version__"}
+SHARED = {"errors", "_files", "_progress", "_frozen", "_checks", "__init__", "__version__"}
 #: violations known when this test was written, each to be removed when fixed (the test below fails
 #: if one is fixed and still listed, so the list can only shrink)
 KNOWN: dict = {}
@@ -84,3 +84,18 @@ def test_no_library_module_sets_the_matplotlib_backend():
                     and getattr(node.func.value, "id", None) == "matplotlib"):
                 offenders.append(f"{path.relative_to(SRC)}:{node.lineno}")
     assert not offenders, "matplotlib.use in library modules: " + ", ".join(offenders)
+
+
+@pytest.mark.parametrize("path", sorted(SRC.glob("*.py")), ids=lambda p: p.name)
+def test_root_modules_are_shared_helpers_below_every_layer(path):
+    """Modules at the package root are the shared layer: listed in SHARED, importing no layer package."""
+    assert path.stem in SHARED, f"{path.name} at the package root is not in SHARED"
+    bad = [f"line {line}: {name}" for name, line in _imports(path)
+           if name.startswith("lumpdyn.") and name.split(".")[1] not in SHARED]
+    assert not bad, f"{path.name} imports a layer package: " + "; ".join(bad)
+
+
+def test_every_package_module_is_checked():
+    checked = {p for _, p in _modules()}
+    every = {p for p in SRC.rglob("*.py") if p.parent != SRC and "data" not in p.relative_to(SRC).parts[:1]}
+    assert every <= checked, f"modules no layer rule checks: {sorted(str(p.relative_to(SRC)) for p in every - checked)}"

@@ -76,3 +76,53 @@ def test_no_module_called_table_or_tables():
 def test_csv_table_has_its_own_name():
     classes = {n.name for n in ast.walk(ast.parse((SRC / "ema" / "_textio.py").read_text())) if isinstance(n, ast.ClassDef)}
     assert "CsvTable" in classes and "Table" not in classes
+
+
+def _classes_and_functions(name: str):
+    for path in sorted(SRC.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, (ast.ClassDef, ast.FunctionDef)) and node.name == name:
+                yield str(path.relative_to(SRC))
+
+
+def test_one_material_class():
+    assert list(_classes_and_functions("Material")) == ["fe/materials.py"]
+    from lumpdyn.fe.materials import Material
+    from lumpdyn.springs import Material as spring_material
+    from lumpdyn.vehicles.data import Material as vehicle_material
+
+    assert spring_material is Material and vehicle_material is Material
+
+
+def test_number_checks_live_in_one_module():
+    """The finite/positive number checks of vehicles, studies and springs are ``lumpdyn._checks``."""
+    import pytest
+
+    from lumpdyn._checks import finite_number
+    from lumpdyn.errors import DataFileError, InputError
+
+    assert finite_number(2, "x", positive=True) == 2.0
+    for bad, kw, text in ((True, {}, "not a number"), (float("nan"), {}, "not a finite"), (0.0, {"positive": True}, "positive"),
+                          (-1.0, {"non_negative": True}, "negative"), ("2", {}, "not a number")):
+        with pytest.raises(InputError, match=text):
+            finite_number(bad, "x", **kw)
+    assert finite_number("2", "x", strict=False) == 2.0
+    with pytest.raises(DataFileError):
+        finite_number(None, "x", error=DataFileError)
+    for rel in ("vehicles/data.py", "vehicles/dampers.py", "vehicles/parameters.py", "studies/spec.py", "springs/theory.py"):
+        text = (SRC / rel).read_text(encoding="utf-8")
+        assert "lumpdyn._checks" in text, rel
+        assert "is not a finite number\")" not in text.replace("'", '"'), rel
+
+
+def test_one_list_of_frf_kinds():
+    from lumpdyn.ema.data import FRF_KINDS
+    from lumpdyn.fe.frf import KINDS
+
+    assert FRF_KINDS is KINDS
+
+
+def test_no_review_test_files():
+    """Review tests live in the topic files they check (issue 12, item 18)."""
+    tests = Path(__file__).resolve().parent
+    assert not sorted(p.name for p in tests.rglob("test_review_*.py"))
