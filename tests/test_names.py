@@ -1,0 +1,128 @@
+"""One meaning per name (issue 12, item 15), checked on the source with ast (nothing imported)."""
+
+import ast
+from pathlib import Path
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "lumpdyn"
+
+
+def _top_level_imports(path: Path) -> set:
+    """Modules ``path`` imports at module level (lazy imports inside functions are not cycles at load time)."""
+    out = set()
+    for node in ast.parse(path.read_text(encoding="utf-8")).body:
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            out.add(node.module)
+            out.update(f"{node.module}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+    return out
+
+
+def _all_imports(path: Path) -> set:
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            out.add(node.module)
+            out.update(f"{node.module}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+    return out
+
+
+def test_row_builder_and_losi5ive_import_each_other_in_one_direction_only():
+    veh = SRC / "vehicles"
+    rows = _all_imports(veh / "rows.py")
+    assert not any(m.startswith("lumpdyn.vehicles.losi5ive") for m in rows), "rows.py imports losi5ive"
+    assert "lumpdyn.vehicles.rows" in _top_level_imports(veh / "losi5ive.py")
+    assert not (veh / "tables.py").exists()
+
+
+def test_no_import_cycle_between_vehicles_modules_at_load_time():
+    veh = SRC / "vehicles"
+    names = {p.stem for p in veh.glob("*.py")} - {"__init__"}
+    graph = {}
+    for n in names:
+        imps = _top_level_imports(veh / f"{n}.py")
+        graph[n] = {m for m in names if f"lumpdyn.vehicles.{m}" in imps}
+    state: dict = {}
+
+    def visit(n, stack):
+        state[n] = 1
+        for m in graph[n]:
+            assert state.get(m) != 1, f"import cycle: {' -> '.join(stack + [n, m])}"
+            if m not in state:
+                visit(m, stack + [n])
+        state[n] = 2
+
+    for n in sorted(names):
+        if n not in state:
+            visit(n, [])
+
+
+def test_cell_alias_still_importable():
+    from lumpdyn.vehicles.losi5ive import Cell as old
+    from lumpdyn.vehicles.rows import Cell
+
+    assert old is Cell
+
+
+def test_no_module_called_table_or_tables():
+    """The LUPOS schema, the row builder and the thesis comparison each have a name of their own."""
+    found = sorted(str(p.relative_to(SRC)) for p in SRC.rglob("*.py") if p.stem in ("table", "tables"))
+    assert not found, f"modules named table(s): {found}"
+    assert (SRC / "fe" / "schema.py").exists() and (SRC / "springs" / "comparison.py").exists()
+
+
+def test_csv_table_has_its_own_name():
+    classes = {n.name for n in ast.walk(ast.parse((SRC / "ema" / "_textio.py").read_text())) if isinstance(n, ast.ClassDef)}
+    assert "CsvTable" in classes and "Table" not in classes
+
+
+def _classes_and_functions(name: str):
+    for path in sorted(SRC.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, (ast.ClassDef, ast.FunctionDef)) and node.name == name:
+                yield str(path.relative_to(SRC))
+
+
+def test_one_material_class():
+    assert list(_classes_and_functions("Material")) == ["fe/materials.py"]
+    from lumpdyn.fe.materials import Material
+    from lumpdyn.springs import Material as spring_material
+    from lumpdyn.vehicles.data import Material as vehicle_material
+
+    assert spring_material is Material and vehicle_material is Material
+
+
+def test_number_checks_live_in_one_module():
+    """The finite/positive number checks of vehicles, studies and springs are ``lumpdyn._checks``."""
+    import pytest
+
+    from lumpdyn._checks import finite_number
+    from lumpdyn.errors import DataFileError, InputError
+
+    assert finite_number(2, "x", positive=True) == 2.0
+    for bad, kw, text in ((True, {}, "not a number"), (float("nan"), {}, "not a finite"), (0.0, {"positive": True}, "positive"),
+                          (-1.0, {"non_negative": True}, "negative"), ("2", {}, "not a number")):
+        with pytest.raises(InputError, match=text):
+            finite_number(bad, "x", **kw)
+    assert finite_number("2", "x", strict=False) == 2.0
+    with pytest.raises(DataFileError):
+        finite_number(None, "x", error=DataFileError)
+    for rel in ("vehicles/data.py", "vehicles/dampers.py", "vehicles/parameters.py", "studies/spec.py", "springs/theory.py"):
+        text = (SRC / rel).read_text(encoding="utf-8")
+        assert "lumpdyn._checks" in text, rel
+        assert "is not a finite number\")" not in text.replace("'", '"'), rel
+
+
+def test_one_list_of_frf_kinds():
+    from lumpdyn.ema.data import FRF_KINDS
+    from lumpdyn.fe.frf import KINDS
+
+    assert FRF_KINDS is KINDS
+
+
+def test_no_review_test_files():
+    """Review tests live in the topic files they check (issue 12, item 18)."""
+    tests = Path(__file__).resolve().parent
+    assert not sorted(p.name for p in tests.rglob("test_review_*.py"))
