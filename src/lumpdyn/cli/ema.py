@@ -50,6 +50,11 @@ def register(sub) -> None:
                    help=".txt FRFs: line spacing [Hz] (default 1, with a warning)")
     i.add_argument("--f0", type=non_negative_float, default=None, metavar="HZ",
                    help=".txt FRFs: frequency of the first line [Hz] (default 0, with a warning)")
+    i.add_argument("--points", default=None, metavar="P1,P2,...",
+                   help=".txt FRFs: the DOF of each .txt file in order, as NODE+DIR (3+Z) or a node number "
+                        "(3, read as 3+Z); needed for --uff and --synthesis (default: the file names)")
+    i.add_argument("--reference", default=None, metavar="POINT",
+                   help=".txt FRFs: the reference DOF, as for --points (default 'ref', no node number)")
     i.add_argument("--png", metavar="FILE.png", help="write the stabilization diagram (default none)")
     add_alias(i, "--stabilization", "--png")
     i.add_argument("--background", choices=("sum", "mif"), default="sum",
@@ -62,8 +67,9 @@ def register(sub) -> None:
     i.add_argument("--json", action="store_true", help="print one JSON object")
     i.set_defaults(func=run_identify)
 
-    from lumpdyn.cli import ema_correlate
+    from lumpdyn.cli import ema_correlate, ema_frf
 
+    ema_frf.register(es)
     ema_correlate.register(es)
 
 
@@ -85,12 +91,38 @@ MIN_MPC = 0.5  #: default of --min-mpc
 UFF_SUFFIXES = (".uff", ".unv")
 
 
-def _read(paths, kind, df=None, f0=None):
+def dof_option(text: str, option: str) -> str:
+    """A DOF label ``NODE+DIR`` from ``"3+Z"`` or a bare node number ``"3"`` (read as ``3+Z``)."""
+    t = str(text).strip()
+    if t.isdigit():
+        t = f"{int(t)}+Z"
+    node, sep, direction = t.rpartition("+") if "+" in t else t.rpartition("-")
+    if not (node.isdigit() and sep and direction.upper() in ("X", "Y", "Z")):
+        raise InputError(f"{option}: {text!r} is not a point: give NODE+DIR such as 3+Z, or a node number")
+    return f"{int(node)}{sep}{direction.upper()}"
+
+
+def _txt_labels(text, points, reference) -> tuple[list | None, str | None]:
+    """Output DOFs of the .txt files (``--points``) and their reference DOF (``--reference``)."""
+    if (points or reference) and not text:
+        raise InputError("--points and --reference apply to .txt FRF files only")
+    labels = None
+    if points:
+        labels = [dof_option(t, "--points") for t in points.split(",") if t.strip()]
+        if len(labels) != len(text):
+            raise InputError(f"--points: {len(labels)} points for {len(text)} .txt files (one each, in order)")
+        if len(set(labels)) != len(labels):
+            raise InputError(f"--points: a point is given twice ({points})")
+    return labels, (dof_option(reference, "--reference") if reference else None)
+
+
+def _read(paths, kind, df=None, f0=None, points=None, reference=None):
     """FRF sets of the given files, with the package's readers (paths checked first)."""
     from lumpdyn.ema.io import read_frf
 
     paths = [input_file(p, "FILE") for p in paths]
     text = [p for p in paths if p.suffix.lower() == ".txt"]
+    labels, ref = _txt_labels(text, points, reference)
     if text and kind is None:
         raise InputError(f"{text[0]}: a .txt FRF file does not say its FRF kind; give --kind, one of "
                          f"{', '.join(FRF_KINDS)}")
@@ -101,7 +133,17 @@ def _read(paths, kind, df=None, f0=None):
     if (df is not None or f0 is not None) and not text:
         raise InputError("--df and --f0 apply to .txt FRF files only")
     options = {"df_hz": 1.0 if df is None else df, "f0_hz": 0.0 if f0 is None else f0}
-    return [read_frf(p, kind=kind, **(options if p.suffix.lower() == ".txt" else {})) for p in paths]
+    if ref:
+        options["reference"] = ref
+    out, k = [], 0
+    for p in paths:
+        if p.suffix.lower() != ".txt":
+            out.append(read_frf(p, kind=kind))
+            continue
+        named = {"outputs": [labels[k]]} if labels else {}
+        out.append(read_frf(p, kind=kind, **options, **named))
+        k += 1
+    return out
 
 
 def run_identify(args) -> int:
@@ -123,7 +165,7 @@ def run_identify(args) -> int:
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
     uff = outs.file(args.uff, "--uff", UFF_SUFFIXES) if args.uff else None
     synthesis = outs.file(args.synthesis, "--synthesis", UFF_SUFFIXES) if args.synthesis else None
-    sets = _read(args.files, args.kind, args.df, args.f0)
+    sets = _read(args.files, args.kind, args.df, args.f0, args.points, args.reference)
     with warnings.catch_warnings():  # printed below, as one line each
         warnings.simplefilter("ignore", AcquisitionWarning)
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
@@ -163,13 +205,13 @@ def run_identify(args) -> int:
     return 0
 
 
-def _made(write) -> bytes:
+def _made(write, suffix: str = ".uff") -> bytes:
     """Bytes a path-writing function produces, made in a temporary folder (nothing written in place)."""
     import tempfile
     from pathlib import Path
 
     with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "out.uff"
+        path = Path(tmp) / f"out{suffix}"
         write(path)
         return path.read_bytes()
 
@@ -187,14 +229,20 @@ def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
             outs.add(uff, _made(lambda p: write_uff55(p, result.frequency_hz, result.damping_ratio, result.shapes,
                                                       result.outputs, complex_modes=complex_modes)))
         except InputError as exc:
-            raise InputError(f"--uff {uff}: {exc}") from None
+            raise InputError(f"--uff {uff}: {exc}{_POINTS_HINT}") from None
     if synthesis:
         lo, hi = result.band_hz
         keep = (frf.frequency_hz >= lo) & (frf.frequency_hz <= hi) & (frf.frequency_hz > 0)
         f = frf.frequency_hz[keep]
         H = synthesize(result.lsfd, f)
         data = FRFData(f, H, frf.outputs, frf.references, kind=result.lsfd.kind)
-        outs.add(synthesis, _made(lambda p: write_uff58(p, data, coherence=False, id_line="lumpdyn synthesis")))
+        try:
+            outs.add(synthesis, _made(lambda p: write_uff58(p, data, coherence=False, id_line="lumpdyn synthesis")))
+        except InputError as exc:
+            raise InputError(f"--synthesis {synthesis}: {exc}{_POINTS_HINT}") from None
+
+
+_POINTS_HINT = " (name the points of .txt files with --points and --reference)"
 
 
 def _summed(sets):

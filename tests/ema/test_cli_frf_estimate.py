@@ -1,0 +1,105 @@
+"""`lumpdyn ema frf`: FRFs from time histories on the command line, against a system known exactly."""
+
+import json
+
+import numpy as np
+import pytest
+
+from lumpdyn.cli.main import main
+from lumpdyn.ema.tabular import read_frf_csv
+from lumpdyn.ema.uff import read_uff_frf
+
+FS = 512.0  # Hz
+N = 2**15
+M, K, ZETA = 1.0, (2 * np.pi * 40.0) ** 2, 0.05  # kg, N/m: a 40 Hz SDOF with 5 % damping
+C = 2 * ZETA * np.sqrt(K * M)
+
+
+def accelerance(f):
+    """Exact accelerance of the SDOF [m/s^2/N]."""
+    w = 2 * np.pi * np.asarray(f)
+    return -(w**2) / (K - w**2 * M + 1j * w * C)
+
+
+@pytest.fixture(scope="module")
+def time_csv(tmp_path_factory):
+    """Random force and the SDOF's periodic steady-state acceleration (FFT filtering), in SI units."""
+    rng = np.random.default_rng(1)
+    force = rng.standard_normal(N)
+    f = np.fft.rfftfreq(N, 1 / FS)
+    acc = np.fft.irfft(accelerance(f) * np.fft.rfft(force), N)
+    path = tmp_path_factory.mktemp("frf") / "sdof.csv"
+    t = np.arange(N) / FS
+    np.savetxt(path, np.column_stack([t, force, acc]), delimiter=",", header="time_s,1+Z,2+Z", comments="")
+    return path
+
+
+def cli(capsys, *argv):
+    rc = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+@pytest.mark.parametrize("estimator", ["H1", "H2", "Hv"])
+def test_estimators_match_the_exact_sdof_accelerance(capsys, tmp_path, time_csv, estimator):
+    out = tmp_path / "frf.csv"
+    rc, text, err = cli(capsys, "ema", "frf", time_csv, "--estimator", estimator, "--reference", "1+Z",
+                        "--kind", "accelerance", "--averages", "16", "--out", out, "--json")
+    assert rc == 0, err
+    doc = json.loads(text)
+    assert doc["estimator"] == estimator and doc["n_averages"] >= 16 and doc["references"] == ["1+Z"]
+    frf = read_frf_csv(out)
+    f, h = frf.frequency_hz, frf.frf[0, 0]
+    band = (f > 5) & (f < 200)
+    err_rel = np.abs(h[band] - accelerance(f[band])) / np.abs(accelerance(f[band]))
+    # noise-free data: only the Hann window's leakage bias is left, largest at the resonance
+    assert err_rel.max() < 0.03, err_rel.max()
+    assert np.median(err_rel) < 0.005
+    assert np.min(frf.coherence[0, 0, band]) > 0.9
+
+
+def test_averages_overlap_and_window_are_applied(capsys, tmp_path, time_csv):
+    out = tmp_path / "frf.uff"
+    rc, text, err = cli(capsys, "ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
+                        "--averages", "8", "--overlap", "0", "--window", "none", "--out", out, "--json")
+    assert rc == 0, err
+    doc = json.loads(text)
+    assert doc["n_averages"] == 8 and doc["segment_samples"] == N // 8 and doc["window"] == "none"
+    assert doc["line_spacing_hz"] == pytest.approx(FS / (N // 8))
+    frf = read_uff_frf(out)  # UFF 58 written back with its kind and DOF labels
+    assert frf.kind == "accelerance" and list(frf.outputs) == ["2+Z"] and list(frf.references) == ["1+Z"]
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (("--reference", "9+Z"), "--reference 9+Z: is not a channel"),
+    (("--overlap", "100"), "--overlap 100: must be below 100"),
+    ((), "no force channel"),  # CSV in SI without --channels: nothing says which channel is the force
+    (("--reference", "1+Z", "--averages", "100000"), "--averages 100000"),
+])
+def test_bad_input_one_line_nothing_written(capsys, tmp_path, time_csv, argv, needle):
+    out = tmp_path / "frf.uff"
+    rc, text, err = cli(capsys, "ema", "frf", time_csv, "--kind", "accelerance", *argv, "--out", out)
+    assert rc == 2 and needle in err and err.count("\n") == 1 and not text
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.fixture
+def shared_time_file():
+    """The shared MPSTD time file, beside the checkout or beside a worktree under /work/wt."""
+    from pathlib import Path
+
+    for up in Path(__file__).resolve().parents[2:5]:
+        path = up / "shared" / "data" / "external" / "MPSTD_Set001_2024_10_08_10_27_07.uff"
+        if path.is_file():
+            return path
+    pytest.skip("MPSTD_Set001_2024_10_08_10_27_07.uff not found in shared/data/external")
+
+
+def test_shared_time_file_without_force_is_refused(capsys, tmp_path, shared_time_file):
+    # four accelerations, no force channel, the label 1+Z twice: no reference is usable
+    out = tmp_path / "frf.uff"
+    for argv, needle in [((), "no force channel"), (("--reference", "1+Z"), "is repeated (channels 1, 4)"),
+                         (("--reference", "2+Z"), "is acceleration, not a force")]:
+        rc, text, err = cli(capsys, "ema", "frf", shared_time_file, *argv, "--out", out)
+        assert rc == 2 and needle in err and err.count("\n") == 1, err
+    assert list(tmp_path.iterdir()) == []
