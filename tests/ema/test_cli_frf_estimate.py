@@ -103,3 +103,35 @@ def test_shared_time_file_without_force_is_refused(capsys, tmp_path, shared_time
         rc, text, err = cli(capsys, "ema", "frf", shared_time_file, *argv, "--out", out)
         assert rc == 2 and needle in err and err.count("\n") == 1, err
     assert list(tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------------------- .txt FRFs with point numbers
+
+def test_txt_frfs_with_points_write_uff55_and_synthesis(capsys, tmp_path, data_dir):
+    from lumpdyn.ema.uff55 import read_uff_modes
+
+    files = [data_dir / f"meas_point_{k}.txt" for k in (1, 2, 3)]
+    modes, synth = tmp_path / "m.uff", tmp_path / "s.uff"
+    rc, _, err = cli(capsys, "ema", "identify", *files, "--kind", "accelerance", "--df", "1", "--f0", "0",
+                     "--points", "1,2,3+Z", "--reference", "1", "--order", "30", "--uff", modes, "--synthesis", synth)
+    assert rc == 0, err
+    m = read_uff_modes(modes)
+    dofs = list(m.dofs)
+    z = [dofs.index(d) for d in ("1+Z", "2+Z", "3+Z")]  # the named nodes, the values in their Z component
+    others = [i for i in range(len(dofs)) if i not in z]
+    assert np.all(np.abs(m.shapes[z]).max(axis=0) > 0) and not np.any(m.shapes[others])
+    back = read_uff_frf(synth)
+    assert list(back.outputs) == ["1+Z", "2+Z", "3+Z"] and list(back.references) == ["1+Z"]
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (("--points", "1,2"), "--points: 2 points for 3 .txt files"),
+    (("--points", "1,1,2"), "--points: a point is given twice"),
+    (("--points", "a,b,c"), "--points: 'a' is not a point"),
+])
+def test_bad_txt_points_one_line(capsys, tmp_path, data_dir, argv, needle):
+    files = [data_dir / f"meas_point_{k}.txt" for k in (1, 2, 3)]
+    rc, out, err = cli(capsys, "ema", "identify", *files, "--kind", "accelerance", "--df", "1", "--f0", "0",
+                       *argv, "--uff", tmp_path / "m.uff")
+    assert rc == 2 and needle in err and err.count("\n") == 1 and not out
+    assert list(tmp_path.iterdir()) == []

@@ -7,12 +7,13 @@ from pathlib import Path
 
 import numpy as np
 
-from lumpdyn.cli.common import Outputs, add_alias, figure_png, input_file, positive_float, print_json
+from lumpdyn.cli.common import Outputs, add_alias, figure_png, input_file, positive_float, print_json, requires
 from lumpdyn.errors import DataFileError, InputError
 
 
 #: default of --max-frequency-error [%] (as lumpdyn.ema.correlate.MAX_FREQUENCY_ERROR_PCT, not imported: help stays fast)
 MAX_FREQUENCY_ERROR_PCT = 25.0
+WHEEL_POINTS = "1,2,3,4"  #: default of --wheel-points (thesis Table 5.2.2: points 1-4 are the wheel centres)
 
 
 def register(ema_sub) -> None:
@@ -29,7 +30,13 @@ def register(ema_sub) -> None:
     add_model_options(p)
     p.add_argument("--modes", type=int, default=None, metavar="N", help="model modes to consider (default 7 to 9)")
     p.add_argument("--points", default=None, metavar="CSV",
-                   help="sensor points (default: thesis Tables 5.2.2 and 5.3.3.1)")  # fmt: skip
+                   help="sensor points as CSV: point, x_m, y_m, z_m (default: thesis Tables 5.2.2 and 5.3.3.1)")  # fmt: skip
+    p.add_argument("--geometry", default=None, metavar="FILE.uff",
+                   help="sensor points as a geometry UFF: nodes (15 or 2411) with their coordinate systems "
+                        "(18, 2420) and units (164); instead of --points (default none)")
+    p.add_argument("--wheel-points", default=WHEEL_POINTS, metavar="N1,N2,N3,N4",
+                   help="with --geometry: the four nodes at the wheel centres, which place the test geometry "
+                        f"on the model; the others are chassis points (default {WHEEL_POINTS}, the thesis numbering)")
     p.add_argument("--min-mac", type=float, default=0.3, help="smallest MAC reported as a pair (default 0.3)")
     p.add_argument("--max-frequency-error", type=positive_float, default=MAX_FREQUENCY_ERROR_PCT, metavar="PCT",
                    help="pairs whose frequencies differ by more are flagged as doubtful "
@@ -81,6 +88,18 @@ def read_modes(path) -> tuple[np.ndarray, list[str], np.ndarray]:
     return np.array(freqs), labels, np.array(cols).T
 
 
+def _grouped(geo, wheels, path):
+    """``geo`` with a ``group`` per point: ``wheel`` for the four wheel nodes, ``chassis`` for the others."""
+    from dataclasses import replace
+
+    missing = [w for w in wheels if w not in geo.point_ids]
+    if missing:
+        raise InputError(f"--geometry {path}: wheel node(s) {', '.join(missing)} not in the file "
+                         "(name the wheel centres with --wheel-points)")
+    group = tuple("wheel" if p in wheels else "chassis" for p in geo.point_ids)
+    return replace(geo, meta={**geo.meta, "group": group})
+
+
 def _is_number(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool)
 
@@ -89,18 +108,28 @@ def run(args) -> int:
     from lumpdyn.cli.vehicle import config_from_args
     from lumpdyn.ema.correlate import plot_mac
     from lumpdyn.ema.geometry import read_points_csv, thesis_points
+    from lumpdyn.ema.uff import read_uff_geometry
     from lumpdyn.updating.correlation import correlate_with_model
     from lumpdyn.vehicles.losi5ive import build
 
     if not 0.0 <= args.min_mac <= 1.0:
         raise InputError(f"--min-mac must be in [0, 1], got {args.min_mac}")
     input_file(args.result, "RESULT.json")
+    if args.points and args.geometry:
+        raise InputError("--points and --geometry both give the sensor points; give one of them")
     if args.points:
         input_file(args.points, "--points", (".csv",))
+    if args.geometry:
+        input_file(args.geometry, "--geometry", (".uff", ".unv"))
     outs = Outputs()
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
     f_exp, labels, phi_exp = read_modes(args.result)
-    geo = read_points_csv(args.points) if args.points else thesis_points()
+    wheels = [t.strip() for t in args.wheel_points.split(",") if t.strip()]
+    requires(args, "--wheel-points", "--geometry", given=args.wheel_points != WHEEL_POINTS)
+    if len(wheels) != 4 or len(set(wheels)) != 4:
+        raise InputError(f"--wheel-points {args.wheel_points}: give four different node numbers")
+    geo = (read_points_csv(args.points) if args.points else
+           _grouped(read_uff_geometry(args.geometry), wheels, args.geometry) if args.geometry else thesis_points())
     built = build(config_from_args(args))
     try:
         link = correlate_with_model(built, f_exp, labels, phi_exp, geo, args.modes, min_mac=args.min_mac,
