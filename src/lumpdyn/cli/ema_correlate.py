@@ -5,8 +5,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import numpy as np
-
 from lumpdyn.cli.common import Outputs, add_alias, figure_png, input_file, positive_float, print_json, requires
 from lumpdyn.errors import DataFileError, InputError
 
@@ -47,8 +45,10 @@ def register(ema_sub) -> None:
     p.set_defaults(func=run)
 
 
-def read_modes(path) -> tuple[np.ndarray, list[str], np.ndarray]:
+def read_modes(path) -> tuple["np.ndarray", list[str], "np.ndarray"]:
     """(frequencies [Hz], point labels, complex shapes (p, n)) from an identification JSON."""
+    import numpy as np
+
     p = Path(path)
     try:
         data = json.loads(p.read_text())
