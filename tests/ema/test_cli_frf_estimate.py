@@ -135,3 +135,25 @@ def test_bad_txt_points_one_line(capsys, tmp_path, data_dir, argv, needle):
                        *argv, "--uff", tmp_path / "m.uff")
     assert rc == 2 and needle in err and err.count("\n") == 1 and not out
     assert list(tmp_path.iterdir()) == []
+
+
+def test_volts_with_a_channel_table_give_the_si_frf(capsys, tmp_path, time_csv):
+    # the same signals as transducer voltages (load cell 2.316 mV/N, accelerometer 10.31 mV/g):
+    # the channel table converts them, tells force from acceleration and relabels by point
+    a = np.loadtxt(time_csv, delimiter=",", skiprows=1)
+    g = 9.80665
+    volts = np.column_stack([a[:, 0], a[:, 1] * 2.316e-3, a[:, 2] * 10.31e-3 / g])
+    raw = tmp_path / "raw.csv"
+    np.savetxt(raw, volts, delimiter=",", header="time_s,ch1,ch2", comments="")
+    table = tmp_path / "channels.csv"
+    table.write_text("channel,point,direction,quantity,sensitivity,sensitivity_unit\n"
+                     "ch1,9,+Z,force,2.316,mV/N\nch2,3,+Z,acceleration,10.31,mV/g\n")
+    out = tmp_path / "frf.csv"
+    rc, text, err = cli(capsys, "ema", "frf", raw, "--channels", table, "--averages", "16", "--out", out, "--json")
+    assert rc == 0, err
+    doc = json.loads(text)
+    assert doc["references"] == ["9+Z"] and doc["outputs"] == ["3+Z"] and doc["kind"] == "accelerance"
+    frf = read_frf_csv(out)
+    band = (frf.frequency_hz > 5) & (frf.frequency_hz < 200)
+    exact = accelerance(frf.frequency_hz[band])
+    assert np.max(np.abs(frf.frf[0, 0, band] - exact) / np.abs(exact)) < 0.03
