@@ -92,8 +92,9 @@ def test_bad_geometry_path_one_line(capsys, tmp_path, modes_json, name, needle):
 
 
 def test_testlab_geometry_is_read(capsys, modes_json, data_dir):
-    # a Test.Lab geometry of another structure (nodes 1-36 in chained systems, mm): it is read, and its
-    # points are carried by the model or refused in one line, never a traceback
+    # a Test.Lab geometry of another structure (nodes 1-36 in chained systems): read, its nodes 1-4 placed
+    # on the wheel centres and every sensor carried by a model node (a format check, not a physical pairing)
     rc, out, err = correlate(capsys, modes_json, "--geometry", data_dir / "testlab_geometry_161_164_18_15_82.uff",
                              "--json")
-    assert (rc == 0 and json.loads(out)["sensors"]) or (rc == 2 and err.count("\n") == 1), err
+    assert rc == 0, err
+    assert sorted(json.loads(out)["sensors"]) == SENSORS
