@@ -6,21 +6,12 @@ from pathlib import Path
 SRC = Path(__file__).resolve().parents[1] / "src" / "lumpdyn"
 
 
-def _top_level_imports(path: Path) -> set:
-    """Modules ``path`` imports at module level (lazy imports inside functions are not cycles at load time)."""
+def _imports(path: Path, top_level_only: bool = False) -> set:
+    """Modules ``path`` imports: all of them, or those at module level only (lazy imports inside
+    functions are not cycles at load time)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
     out = set()
-    for node in ast.parse(path.read_text(encoding="utf-8")).body:
-        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            out.add(node.module)
-            out.update(f"{node.module}.{a.name}" for a in node.names)
-        elif isinstance(node, ast.Import):
-            out.update(a.name for a in node.names)
-    return out
-
-
-def _all_imports(path: Path) -> set:
-    out = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in (tree.body if top_level_only else ast.walk(tree)):
         if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
             out.add(node.module)
             out.update(f"{node.module}.{a.name}" for a in node.names)
@@ -31,9 +22,9 @@ def _all_imports(path: Path) -> set:
 
 def test_row_builder_and_losi5ive_import_each_other_in_one_direction_only():
     veh = SRC / "vehicles"
-    rows = _all_imports(veh / "rows.py")
+    rows = _imports(veh / "rows.py")
     assert not any(m.startswith("lumpdyn.vehicles.losi5ive") for m in rows), "rows.py imports losi5ive"
-    assert "lumpdyn.vehicles.rows" in _top_level_imports(veh / "losi5ive.py")
+    assert "lumpdyn.vehicles.rows" in _imports(veh / "losi5ive.py", top_level_only=True)
     assert not (veh / "tables.py").exists()
 
 
@@ -42,7 +33,7 @@ def test_no_import_cycle_between_vehicles_modules_at_load_time():
     names = {p.stem for p in veh.glob("*.py")} - {"__init__"}
     graph = {}
     for n in names:
-        imps = _top_level_imports(veh / f"{n}.py")
+        imps = _imports(veh / f"{n}.py", top_level_only=True)
         graph[n] = {m for m in names if f"lumpdyn.vehicles.{m}" in imps}
     state: dict = {}
 

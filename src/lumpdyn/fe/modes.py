@@ -19,10 +19,11 @@ def _as_columns(phi) -> np.ndarray:
     return a
 
 
-def mac(phi_a, phi_b=None) -> np.ndarray:
+def mac(phi_a, phi_b=None, mass=None) -> np.ndarray:
     """Modal assurance criterion between two sets of shapes.
 
-    ``MAC[i, j] = |phi_a_i^H phi_b_j|^2 / ((phi_a_i^H phi_a_i)(phi_b_j^H phi_b_j))``.
+    ``MAC[i, j] = |phi_a_i^H phi_b_j|^2 / ((phi_a_i^H phi_a_i)(phi_b_j^H phi_b_j))``, or with a
+    weight ``M`` (the mass matrix: mass-weighted MAC) ``|a^H M b|^2 / ((a^H M a)(b^H M b))``.
 
     Parameters
     ----------
@@ -30,6 +31,8 @@ def mac(phi_a, phi_b=None) -> np.ndarray:
         First set of shapes (columns), real or complex.
     phi_b : array (n_dof, n_b), optional
         Second set; ``phi_a`` itself when omitted (AutoMAC).
+    mass : array or sparse matrix (n_dof, n_dof), optional
+        Symmetric positive semi-definite weight; none (the identity) when omitted.
 
     Returns
     -------
@@ -40,9 +43,10 @@ def mac(phi_a, phi_b=None) -> np.ndarray:
     b = a if phi_b is None else _as_columns(phi_b)
     if a.shape[0] != b.shape[0]:
         raise InputError(f"MAC needs shapes on the same DOFs: {a.shape[0]} vs {b.shape[0]} rows")
-    cross = np.abs(a.conj().T @ b) ** 2
-    na = np.real(np.sum(a.conj() * a, axis=0))
-    nb = np.real(np.sum(b.conj() * b, axis=0))
+    Ma, Mb = (a, b) if mass is None else (mass @ a, mass @ b)
+    cross = np.abs(a.conj().T @ Mb) ** 2
+    na = np.real(np.sum(a.conj() * Ma, axis=0))
+    nb = np.real(np.sum(b.conj() * Mb, axis=0))
     den = np.outer(na, nb)
     with np.errstate(invalid="ignore", divide="ignore"):
         out = np.where(den > 0, cross / np.where(den > 0, den, 1.0), 0.0)

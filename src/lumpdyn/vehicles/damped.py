@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.errors import InputError
-from lumpdyn.fe import solve_complex
+from lumpdyn.fe import mac, solve_complex
 from lumpdyn.fe.results import ComplexModalResult
 from lumpdyn.vehicles.analysis import VehicleModes, analyse
 from lumpdyn.vehicles.losi5ive import BuiltVehicle
@@ -74,13 +74,9 @@ def damping_values(built: BuiltVehicle) -> dict:
 
 
 def weighted_mac(phi_a: np.ndarray, phi_b: np.ndarray, mass) -> np.ndarray:
-    """Mass-weighted MAC ``|a^H M b|^2 / ((a^H M a)(b^H M b))`` between columns, (n_a, n_b)."""
-    Ma, Mb = mass @ phi_a, mass @ phi_b
-    cross = np.abs(phi_a.conj().T @ Mb) ** 2
-    na = np.real(np.einsum("ik,ik->k", phi_a.conj(), Ma))
-    nb = np.real(np.einsum("ik,ik->k", phi_b.conj(), Mb))
-    den = np.outer(na, nb)
-    return np.clip(np.where(den > 0, cross / np.where(den > 0, den, 1.0), 0.0), 0.0, 1.0)
+    """Mass-weighted MAC ``|a^H M b|^2 / ((a^H M a)(b^H M b))`` between columns, (n_a, n_b)
+    (:func:`lumpdyn.fe.mac` with the mass matrix as weight)."""
+    return mac(phi_a, phi_b, mass=mass)
 
 
 @dataclass(frozen=True)
