@@ -81,7 +81,7 @@ def test_yaml_is_refused_with_a_clear_message(tmp_path):
 
 
 def test_fe_kernel_imports_only_down_the_layer_table():
-    allowed = ("numpy", "scipy", "lumpdyn.fe", "lumpdyn.errors", "lumpdyn._files")
+    allowed = ("numpy", "scipy", "lumpdyn.fe", "lumpdyn.errors", "lumpdyn._files", "lumpdyn._lazy")
     root = pathlib.Path(lumpdyn.fe.__file__).parent
     bad = []
     for path in sorted(root.glob("*.py")):
