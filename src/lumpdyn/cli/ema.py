@@ -67,10 +67,22 @@ def register(sub) -> None:
     i.add_argument("--json", action="store_true", help="print one JSON object")
     i.set_defaults(func=run_identify)
 
-    from lumpdyn.cli import ema_correlate, ema_frf
+    words = getattr(sub, "command_words", None)
+    wanted = words[1] if words and len(words) > 1 and words[0] == "ema" else None
+    import importlib
 
-    ema_frf.register(es)
-    ema_correlate.register(es)
+    for name, module in (("frf", "ema_frf"), ("correlate", "ema_correlate")):
+        if wanted is not None and wanted != name:  # not asked for: listed, nothing imported
+            es.add_parser(name, help=SUBCOMMAND_HELP[name], add_help=False)
+            continue
+        importlib.import_module(f"lumpdyn.cli.{module}").register(es)
+
+
+#: one-line help of the sub-commands registered from their own modules (listed without importing them)
+SUBCOMMAND_HELP = {
+    "frf": "FRFs from time histories (H1, H2 or Hv; Welch-averaged, with coherence)",
+    "correlate": "pair identified modes with the vehicle model's by MAC (like thesis Table 5.3.4.2)",
+}
 
 
 def _frequencies(text: str, option: str) -> list[float]:

@@ -16,11 +16,13 @@ WHEEL_POINTS = "1,2,3,4"  #: default of --wheel-points (thesis Table 5.2.2: poin
 
 def register(ema_sub) -> None:
     """Add ``correlate`` to the ``lumpdyn ema`` sub-commands."""
+    from lumpdyn.cli.ema import SUBCOMMAND_HELP
+
     from lumpdyn.cli.vehicle import add_model_options
 
     p = ema_sub.add_parser(
         "correlate",
-        help="pair identified modes with the vehicle model's by MAC (like thesis Table 5.3.4.2)",
+        help=SUBCOMMAND_HELP["correlate"],
         description="Correlate identified modes (the JSON of `lumpdyn ema identify`) with the Losi 5ive-T "
         "model's modes: model shapes are carried rigidly to the sensor points, pairs found by MAC.",
     )

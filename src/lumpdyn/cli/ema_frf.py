@@ -14,8 +14,10 @@ OVERLAP_PCT = 50.0  #: default of --overlap [%]
 
 def register(ema_sub) -> None:
     """Add ``frf`` to the ``lumpdyn ema`` sub-commands."""
+    from lumpdyn.cli.ema import SUBCOMMAND_HELP
+
     p = ema_sub.add_parser(
-        "frf", help="FRFs from time histories (H1, H2 or Hv; Welch-averaged, with coherence)",
+        "frf", help=SUBCOMMAND_HELP["frf"],
         description="Estimate FRFs and coherence from time histories: UFF 58 time data (function type 1) or a "
                     "CSV with a header time_s, CH1, CH2, ... . Several files are stacked channel by channel "
                     "(same sample rate and length). References must be force channels.")

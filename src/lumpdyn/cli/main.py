@@ -59,7 +59,9 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"lumpdyn {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    wanted = _command_word(sys.argv[1:] if argv is None else argv)
+    words = [w for w in (sys.argv[1:] if argv is None else argv) if not w.startswith("-")]
+    wanted = words[0] if words else None
+    sub.command_words = words  # a module with sub-commands of its own registers only the one named
     for name in COMMANDS:
         helps = _command_help(name)
         if helps is not None and wanted not in helps:
@@ -72,32 +74,29 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 
 
 def _command_help(name: str) -> dict | None:
-    """A command module's ``COMMAND_HELP`` literal, read from its source without importing it."""
+    """A command module's ``COMMAND_HELP`` literal, read from its source without importing it.
+
+    Only the literal is parsed (from ``COMMAND_HELP = {`` to the first ``}`` that closes it), so
+    listing the commands costs no import and almost no parsing."""
     import ast
-    import importlib.util
+    import os
 
-    spec = importlib.util.find_spec(f"lumpdyn.cli.{name}")
-    if spec is None or not spec.origin:
-        return None
+    path = os.path.join(os.path.dirname(__file__), f"{name}.py")
     try:
-        with open(spec.origin, encoding="utf-8") as f:
-            tree = ast.parse(f.read())
-    except (OSError, SyntaxError):
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError:
         return None
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "COMMAND_HELP" for t in node.targets):
-            try:
-                return dict(ast.literal_eval(node.value))
-            except ValueError:
-                return None
-    return None
-
-
-def _command_word(argv) -> str | None:
-    """The sub-command named on the command line (the first word that is not an option)."""
-    for word in argv:
-        if not word.startswith("-"):
-            return word
+    start = text.find("\nCOMMAND_HELP = {")
+    if start < 0:
+        return None
+    start += len("\nCOMMAND_HELP = ")
+    end = text.find("}", start)
+    while end >= 0:  # the first closing brace that ends a literal
+        try:
+            return dict(ast.literal_eval(text[start : end + 1]))
+        except (ValueError, SyntaxError):
+            end = text.find("}", end + 1)
     return None
 
 

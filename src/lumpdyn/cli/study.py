@@ -12,14 +12,12 @@ from lumpdyn.cli.common import Outputs, figure_png, finite_float, format_table, 
 from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError
 
-COMMAND_HELP = {"study": "the parametric studies of chapter 4: springs, ring-nut dh, tyres"}
-
-#: options a study varies itself, per study: giving them is an error (dest -> option text)
 #: one-line help of each command this module registers (lumpdyn --help reads it without importing)
 COMMAND_HELP = {
     "study": "the parametric studies of chapter 4: springs, ring-nut dh, tyres",
 }
 
+#: options a study varies itself, per study: giving them is an error (dest -> option text)
 SWEPT = {
     "springs": {"front": "--front", "rear": "--rear"},
     "dh": {"dh": "--dh", "ride_height": "--ride-height"},

@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import nnls
 from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
@@ -75,15 +74,12 @@ def noise_model(misfit, model, n_col) -> Noise:
     n_f = misfit.shape[0] // 2
     e2 = misfit[:n_f] ** 2 + misfit[n_f:] ** 2
     h2 = model[:n_f] ** 2 + model[n_f:] ** 2
-    var = np.empty_like(e2)
-    ones = np.ones(n_f)
-    for c in range(e2.shape[1]):  # a 2-parameter fit per FRF, iteratively reweighted
-        g = h2[:, c] / max(float(np.mean(h2[:, c])), 1e-300)
-        v = np.full(n_f, max(float(np.mean(e2[:, c])), 1e-300))
-        for _ in range(4):  # |e|^2 scatters like its mean: weights 1 / v (a gamma GLM's IRLS)
-            coef = nnls(np.column_stack([ones, g]) / v[:, None], e2[:, c] / v)[0]
-            v = np.maximum(coef[0] + coef[1] * g, 1e-6 * np.max(coef[0] + coef[1] * g) + 1e-300)
-        var[:, c] = v
+    g = h2 / np.maximum(np.mean(h2, axis=0), 1e-300)  # a 2-parameter fit per FRF, reweighted
+    var = np.broadcast_to(np.maximum(np.mean(e2, axis=0), 1e-300), e2.shape)
+    for _ in range(4):  # |e|^2 scatters like its mean: weights 1 / v (a gamma GLM's IRLS)
+        floor, slope = _nnls2(1.0 / var, g / var, e2 / var)
+        fitted = floor + slope * g
+        var = np.maximum(fitted, 1e-6 * np.max(fitted, axis=0) + 1e-300)
     floor = 1e-3 * np.max(var, axis=0, keepdims=True) + 1e-300
     var = np.maximum(var, floor)
     var *= (np.sum(e2, axis=0) / (n_f - n_col / 2)) / np.mean(var, axis=0)  # per degree of freedom
@@ -93,6 +89,28 @@ def noise_model(misfit, model, n_col) -> Noise:
     level = np.sqrt(np.mean(var, axis=0))
     rel = np.mean(var / level**2, axis=1)
     return Noise(var, level, 1.0 / np.sqrt(rel / np.mean(rel)), free)
+
+
+def _nnls2(u, g, y):
+    """Per column, ``(a, b) >= 0`` minimising ``|a u + b g - y|^2`` (arrays (n, n_col)).
+
+    The optimum of a convex problem over the quadrant is the unconstrained one when it is
+    feasible, else the best of the optima on its two edges (each a clipped 1-D fit) and the corner.
+    """
+    uu, gg, ug = (u * u).sum(0), (g * g).sum(0), (u * g).sum(0)
+    uy, gy, yy = (u * y).sum(0), (g * y).sum(0), (y * y).sum(0)
+    det = uu * gg - ug**2
+    ok = det > 1e-12 * uu * gg
+    safe = np.where(ok, det, 1.0)
+    a0, b0 = (gg * uy - ug * gy) / safe, (uu * gy - ug * uy) / safe
+    cost = lambda a, b: yy - 2 * (a * uy + b * gy) + a * a * uu + 2 * a * b * ug + b * b * gg
+    a1 = np.maximum(uy / np.maximum(uu, 1e-300), 0.0)  # b = 0 edge
+    b2 = np.maximum(gy / np.maximum(gg, 1e-300), 0.0)  # a = 0 edge
+    inner = ok & (a0 >= 0) & (b0 >= 0)
+    edge_a = cost(a1, 0.0) <= cost(0.0, b2)
+    a = np.where(inner, a0, np.where(edge_a, a1, 0.0))
+    b = np.where(inner, b0, np.where(edge_a, 0.0, b2))
+    return a, b
 
 
 def _gains(f, rhs, lam, kind, residuals, wt):
@@ -111,25 +129,33 @@ def _gains(f, rhs, lam, kind, residuals, wt):
     ratio = wt / wt[:, :1]
     if np.allclose(ratio, ratio[:1], rtol=1e-9):  # one weight profile for all FRFs: one QR
         u, sc = wt[:, 0], ratio[0]
-        q, r = np.linalg.qr(a * u[:, None])
-        qy = q.T @ (rhs * u[:, None])
-        rinv = np.linalg.inv(r)
-        x = rinv @ qy  # (n_col, n_frf)
+        x, rinv, misfit = _least_squares(a * u[:, None], rhs * u[:, None])  # x (n_col, n_frf)
         blocks = np.linalg.inv((rinv @ rinv.T)[k[:, :, None], k[:, None, :]])  # (n, 2, 2)
         need = np.einsum("nac,nab,nbc->n", x[k] * sc, blocks, x[k] * sc)
-        return need, (rhs * u[:, None] - q @ qy) * sc
+        return need, misfit * sc
     aw = wt.T[:, :, None] * a[None, :, :]  # (n_frf, 2 n_f, n_col)
     yw = (rhs * wt).T[:, :, None]
-    q, r = np.linalg.qr(aw)
-    qy = np.matmul(q.transpose(0, 2, 1), yw)  # (n_frf, n_col, 1)
-    rinv = np.linalg.inv(r)
-    x = np.matmul(rinv, qy)[:, :, 0]  # (n_frf, n_col)
+    x, rinv, misfit = _least_squares(aw, yw)
+    x = x[:, :, 0]  # (n_frf, n_col)
     c = np.matmul(rinv, rinv.transpose(0, 2, 1))
     blocks = np.linalg.inv(c[:, k[:, :, None], k[:, None, :]])  # (n_frf, n, 2, 2)
     xk = x[:, k]  # (n_frf, n, 2)
     need = np.einsum("cna,cnab,cnb->n", xk, blocks, xk)
-    misfit = (yw - np.matmul(q, qy))[:, :, 0].T
-    return need, misfit
+    return need, misfit[:, :, 0].T
+
+
+def _least_squares(a, y):
+    """``min |a x - y|`` by the corrected semi-normal equations: ``R`` of a Householder QR (Q is
+    never formed, half the work), ``x`` from ``R^T R x = a^T y`` and one refinement step, which
+    is as accurate as solving with Q for the conditions met here.  ``a`` (..., m, n), ``y``
+    (..., m, k); returns ``x``, ``R^-1`` and the misfit ``y - a x``."""
+    rinv = np.linalg.inv(np.linalg.qr(a, mode="r"))
+    at = np.swapaxes(a, -1, -2)
+    rr = np.matmul(rinv, np.swapaxes(rinv, -1, -2))  # (a^T a)^-1
+    x = np.matmul(rr, np.matmul(at, y))
+    misfit = y - np.matmul(a, x)
+    x = x + np.matmul(rr, np.matmul(at, misfit))
+    return x, rinv, y - np.matmul(a, x)
 
 
 def _row_weights(noise: Noise | None, shape, shared: bool = False):

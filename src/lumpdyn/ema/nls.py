@@ -86,7 +86,13 @@ def _misfit(f, rhs, fn, zeta, kind, residuals, rw=None):
 
 
 def _jacobian(f, rhs, fn, zeta, kind, residuals, w, rw=None):
-    """Variable-projection Jacobian (Kaufman's form) of the weighted misfit wrt ``ln f_n, ln zeta``."""
+    """Variable-projection Jacobian (Kaufman's form) of the weighted misfit wrt ``ln f_n, ln zeta``.
+
+    The derivative of FRF ``c``'s model wrt parameter ``t`` of pole ``r`` is
+    ``P_r z + Q_r conj(z)`` with ``P_r = kappa / (jw - lambda_r)^2``, ``Q_r`` its conjugate-pole twin and
+    ``z = R_rc dlambda_r/dt``: in stacked real form ``Re z u_r + Im z v_r`` with ``u_r`` = P + Q and
+    ``v_r`` = i (P - Q).  So only the ``2 n`` columns ``u, v`` are projected, and the Jacobian is
+    assembled from them."""
     lam = _poles(fn, zeta)
     _, q, coef = _project(f, rhs, lam, kind, residuals, rw)
     n = lam.size
@@ -95,21 +101,21 @@ def _jacobian(f, rhs, fn, zeta, kind, residuals, w, rw=None):
     kap = jw ** _POWER[kind]
     a2 = kap / (jw - lam[None, :]) ** 2  # (n_f, n)
     b2 = kap / (jw - lam.conj()[None, :]) ** 2
+    uv = np.concatenate([a2 + b2, 1j * (a2 - b2)], axis=1)  # (n_f, 2n) complex
+    basis = np.concatenate([uv.real, uv.imag])  # (2 n_f, 2n): u_r, then v_r
+    if rw is not None:
+        basis = basis * rw[:, None]
+    basis -= q @ (q.T @ basis)
     wn = 2 * np.pi * fn
     dl = np.stack([lam, -zeta * wn * (1 + 1j * zeta / np.sqrt(1 - zeta**2))])  # dlambda/dln f, /dln zeta
-    # d(model)/d(parameter t of pole r) for every FRF c: R_rc a2_r dl_tr + conj(R_rc) b2_r conj(dl_tr)
-    ra = a2[:, None, :] * res.T[None, :, :]  # (n_f, n_frf, n)
-    rb = b2[:, None, :] * res.conj().T[None, :, :]
-    dm = np.empty((2 * f.size, res.shape[1], 2 * n))
-    for t in range(2):
-        v = ra * dl[t][None, None, :] + rb * dl[t].conj()[None, None, :]
-        dm[: f.size, :, t * n : (t + 1) * n] = v.real
-        dm[f.size :, :, t * n : (t + 1) * n] = v.imag
-    flat = dm.reshape(2 * f.size, -1)
-    if rw is not None:
-        flat = flat * rw[:, None]
-    flat = flat - q @ (q.T @ flat)
-    return -(flat.reshape(dm.shape) * w[None, :, None]).reshape(-1, 2 * n)
+    z = (dl[:, :, None] * res[None, :, :] * w[None, None, :]).transpose(1, 2, 0)  # (n, n_frf, 2)
+    # J[row, c, t, r] = -(Re z[r, c, t] u_r[row] + Im z[r, c, t] v_r[row]): one product with a
+    # coefficient matrix that is zero off each pole's own columns
+    coef = np.zeros((2, n, z.shape[1], 2, n))
+    r = np.arange(n)
+    coef[0, r, :, :, r] = -z.real
+    coef[1, r, :, :, r] = -z.imag
+    return (basis @ coef.reshape(2 * n, -1)).reshape(-1, 2 * n)
 
 
 def noise_levels(frf: FRFData, poles, band_hz=None, *, residuals: bool = True) -> np.ndarray:

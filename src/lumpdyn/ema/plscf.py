@@ -35,9 +35,6 @@ import contextlib
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.fft as sfft
-import scipy.linalg as sla
-from scipy.linalg import blas, lapack
 from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema._polyroots import arrange_blocks, block_values, next_roots, powers
@@ -161,7 +158,7 @@ def _lag_sums(theta, c, p_max):
     n = round(n_fft)
     if (abs(n_fft - n) < 1e-6 and n >= max(n_f, p_max + 1)
             and np.allclose(np.diff(theta), step, rtol=0, atol=1e-9 * step)):
-        return sfft.ifft(c, n, axis=1)[:, : p_max + 1] * (n * np.exp(1j * theta[0] * np.arange(p_max + 1)))
+        return np.fft.ifft(c, n, axis=1)[:, : p_max + 1] * (n * np.exp(1j * theta[0] * np.arange(p_max + 1)))
     return c @ powers(np.exp(1j * theta), p_max)
 
 
@@ -195,8 +192,8 @@ def _reduced_system(theta, h, w, p_max):
         s_rows = np.lib.stride_tricks.sliding_window_view(lags, p1, axis=1)[:, ::-1].transpose(1, 0, 2)
         s_rows = np.ascontiguousarray(s_rows)  # (p+1, n_out, p+1): S_o[r, :] at [r, o]
         if same:
-            out["nfft"] = sfft.next_fast_len(2 * p_max + 1, real=True)
-            out["lag_fft"] = sfft.rfft(lags, out["nfft"], axis=1)
+            out["nfft"] = _fast_length(2 * p_max + 1)
+            out["lag_fft"] = np.fft.rfft(lags, out["nfft"], axis=1)
     else:
         # T[(r,i),(s,j)] = Re t_ij[s-r];  Re t_ij[-d] = Re t_ji[d]
         t_full = np.where(lag[None, None] >= 0, t_lag[:, :, np.abs(lag)],
@@ -210,17 +207,15 @@ def _reduced_system(theta, h, w, p_max):
     def inverse_factor(o):
         ro = r_lag[o][np.abs(lag)]
         try:
-            chol = sla.cholesky(ro, lower=True, check_finite=False)
+            chol = np.linalg.cholesky(ro)
         except np.linalg.LinAlgError:
-            chol = sla.cholesky(ro + 1e-12 * np.trace(ro) / p1 * eye, lower=True)
-        return sla.solve_triangular(chol, eye, lower=True, check_finite=False)
+            chol = np.linalg.cholesky(ro + 1e-12 * np.trace(ro) / p1 * eye)
+        return np.linalg.solve(chol, eye)
 
     if same:
         l0 = inverse_factor(0)
         lscale = np.sqrt(r_lag[0, 0] / r_lag[:, 0])  # L_o^-1 = lscale_o L_0^-1
-        # L_0^-1 S (lower triangular from the left), as (S^T L_0^-T)^T with S^T in Fortran order
-        g = blas.dtrmm(1.0, l0, s_rows.reshape(p1, -1).T, side=1, lower=1, trans_a=1).T
-        g = g.reshape(s_rows.shape) * lscale[None, :, None]
+        g = (l0 @ s_rows.reshape(p1, -1)).reshape(s_rows.shape) * lscale[None, :, None]  # L_0^-1 S
         out.update(l0=l0, l0t=np.ascontiguousarray(l0.T), lscale=lscale)
     else:
         linv = np.stack([inverse_factor(o) for o in range(n_out)])
@@ -235,14 +230,32 @@ def _reduced_system(theta, h, w, p_max):
 def _solve_denominator(mp_mat, m, p):
     """Monic denominator (alpha_p = I) minimising the reduced quadratic form; (p+1, m, m).
 
-    Only the upper triangle of ``mp_mat`` is read."""
+    ``mp_mat`` is symmetric; a singular leading block falls back to least squares."""
     a11 = mp_mat[: m * p, : m * p]
     a12 = mp_mat[: m * p, m * p : m * (p + 1)]
-    _, low, info = lapack.dposv(a11, -a12)  # Cholesky solve of the positive definite block
-    if info != 0:
-        full = np.triu(a11) + np.triu(a11, 1).T
-        low = np.linalg.lstsq(full, -a12, rcond=None)[0]
+    try:
+        low = np.linalg.solve(a11, -a12)
+    except np.linalg.LinAlgError:
+        low = None
+    if low is None or not np.all(np.isfinite(low)):
+        low = np.linalg.lstsq(a11, -a12, rcond=None)[0]
     return np.concatenate([low, np.eye(m)]).reshape(p + 1, m, m)
+
+
+def _fast_length(n: int) -> int:
+    """The smallest ``2^a 3^b 5^c >= n``: an FFT length pocketfft does fast."""
+    best = 1 << max(int(n - 1).bit_length(), 0)
+    p5 = 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            q = p35
+            while q < n:
+                q *= 2
+            best = min(best, q)
+            p35 *= 3
+        p5 *= 5
+    return best
 
 
 def highest_order(n_lines: int, n_outputs: int, n_references: int = 1, zero_line: bool = False) -> int:
@@ -336,17 +349,16 @@ def _all_orders(red, orders, m, n_out, dt, band, damping_range, iterate):
     """Denominator, roots and vectors of every order.
 
     The reduced matrix of order ``p`` is the leading block of ``T`` minus a running sum of outer
-    products of the rows of ``G`` (kept in place, upper triangle only, by symmetric rank-k
-    updates); the roots of each order start from those of the order before it.
+    products of the rows of ``G`` (rank-k updates in place); the roots of each order start from those of the order before it.
     """
     g = red["g"]
-    mp = np.asfortranarray(red["t"])  # T - sum of G rows' outer products so far
+    mp = np.array(red["t"])  # T - sum of G rows' outer products so far
     g_rows = g.reshape(-1, g.shape[2])
     row = 0
     alphas = []
     for p in orders:
         rows = g_rows[row * n_out : (p + 1) * n_out]
-        mp = blas.dsyrk(-1.0, rows.T, beta=1.0, c=mp, trans=0, lower=0, overwrite_c=1)
+        mp -= rows.T @ rows
         row = p + 1
         alphas.append(_solve_denominator(mp, m, p))
     roots, fell, z = [], [], np.zeros(0, dtype=complex)
@@ -380,7 +392,7 @@ def _numerator_products(alphas, red):
     a_rev = np.zeros((len(alphas), nfft))
     for k, alpha in enumerate(alphas):
         a_rev[k, : alpha.shape[0]] = alpha[::-1, 0, 0]
-    conv = sfft.irfft(red["lag_fft"][None] * sfft.rfft(a_rev, axis=1)[:, None, :], nfft, axis=2)
+    conv = np.fft.irfft(red["lag_fft"][None] * np.fft.rfft(a_rev, axis=1)[:, None, :], nfft, axis=2)
     conv *= red["lscale"][None, :, None] ** 2
     return [conv[k, :, p_max : p_max + alpha.shape[0]][:, ::-1] for k, alpha in enumerate(alphas)]
 
