@@ -14,7 +14,8 @@ side run as a fresh Python process from start to its result: ``python -m lumpdyn
 identify FILE --order 300 --json`` (the whole lumpdyn process: imports, reading, diagram,
 selection, NLS refinement, shapes, JSON) against a script that imports sdypy-EMA, reads the
 file with pyuff, runs ``get_poles`` (``pol_order_high=150``) and ``select_closest_poles`` and
-prints JSON; both with ``OPENBLAS_NUM_THREADS=1``.
+prints JSON; both with ``OPENBLAS_NUM_THREADS=1``.  A process that only imports numpy is timed
+beside them: the start-up floor of any numpy program on the machine.
 
     python benchmarks/bench_ema.py [--order 300] [--repeat 5] [--threads 1] [--whole-repeat 3]
 """
@@ -171,12 +172,14 @@ def whole(data, truth, args):
             out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
             return time.perf_counter() - t0, json.loads(out)
 
-        t_ours, t_theirs = [], []
+        floor = [sys.executable, "-c", "import numpy, json; print(json.dumps({}))"]
+        t_ours, t_theirs, t_floor = [], [], []
         for _ in range(args.whole_repeat):  # interleaved, so both see the same load
             dt, res_ours = run(ours)
             t_ours.append(dt)
             dt, res_theirs = run(theirs)
             t_theirs.append(dt)
+            t_floor.append(run(floor)[0])
     f_ours = [m["frequency_hz"] for m in res_ours["modes"]]
     z_ours = [m["damping_ratio"] for m in res_ours["modes"]]
     fe, ze = errors(f_ours, z_ours, truth)
@@ -186,8 +189,10 @@ def whole(data, truth, args):
           f"({len(f_ours)} modes, worst f error {100 * fe.max():.4f} %, damping {100 * ze.max():.2f} %)")
     print(f"  sdypy-EMA script     : median {statistics.median(t_theirs):.3f} s, fastest {min(t_theirs):.3f} s "
           f"(worst f error {100 * fe2.max():.4g} %, damping {100 * ze2.max():.4g} %)")
+    print(f"  python + numpy alone : median {statistics.median(t_floor):.3f} s, fastest {min(t_floor):.3f} s "
+          "(the start-up every numpy process pays)")
     print(f"  ratio sdypy-EMA / lumpdyn: medians {statistics.median(t_theirs) / statistics.median(t_ours):.1f}x, "
-          f"fastest {min(t_theirs) / min(t_ours):.1f}x")
+          f"fastest {min(t_theirs) / min(t_ours):.1f}x; 20x would need {statistics.median(t_theirs) / 20:.3f} s")
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.lsfd import _basis
-from lumpdyn.ema.nls import _lines, _project, refine
+from lumpdyn.ema.nls import _lines, _project, _refined, refine
 from lumpdyn.ema.select import Selection, candidates, select_auto
 from lumpdyn.ema.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
@@ -145,17 +145,11 @@ def _gains(f, rhs, lam, kind, residuals, wt):
 
 
 def _least_squares(a, y):
-    """``min |a x - y|`` by the corrected semi-normal equations: ``R`` of a Householder QR (Q is
-    never formed, half the work), ``x`` from ``R^T R x = a^T y`` and one refinement step, which
-    is as accurate as solving with Q for the conditions met here.  ``a`` (..., m, n), ``y``
-    (..., m, k); returns ``x``, ``R^-1`` and the misfit ``y - a x``."""
+    """``min |a x - y|`` (``a`` (..., m, n), ``y`` (..., m, k)) by the corrected semi-normal
+    equations (:func:`lumpdyn.ema.nls._refined`): ``x``, ``R^-1`` and the misfit ``y - a x``."""
     rinv = np.linalg.inv(np.linalg.qr(a, mode="r"))
-    at = np.swapaxes(a, -1, -2)
-    rr = np.matmul(rinv, np.swapaxes(rinv, -1, -2))  # (a^T a)^-1
-    x = np.matmul(rr, np.matmul(at, y))
-    misfit = y - np.matmul(a, x)
-    x = x + np.matmul(rr, np.matmul(at, misfit))
-    return x, rinv, y - np.matmul(a, x)
+    x, misfit = _refined(a, y, np.matmul(rinv, np.swapaxes(rinv, -1, -2)))
+    return x, rinv, misfit
 
 
 def _row_weights(noise: Noise | None, shape, shared: bool = False):

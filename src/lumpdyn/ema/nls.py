@@ -64,20 +64,45 @@ def _poles(fn, zeta):
 
 
 def _project(f, rhs, lam, kind, residuals, rw=None):
-    """LSFD of ``rhs`` (2 n_f, n_frf) on the poles ``lam``: (misfit, q, coefficients).
+    """LSFD of ``rhs`` (2 n_f, n_frf) on the poles ``lam``: (misfit, project, coefficients).
 
+    ``project(b)`` is ``b`` less its least-squares fit by the basis (the misfit's projector);
     ``rw`` (2 n_f,): weights of the rows, already applied to ``rhs``."""
     b = _basis(f, lam, kind, residuals)
     a = np.concatenate([b.real, b.imag])
     if rw is not None:
         a = a * rw[:, None]
     scale = np.linalg.norm(a, axis=0)
-    scale = np.where(scale > 0, scale, 1.0)
-    q, r = np.linalg.qr(a / scale)
-    qy = q.T @ rhs
-    coef = np.linalg.solve(r, qy) / scale[:, None] if np.all(np.abs(np.diag(r)) > 1e-14) else \
-        np.linalg.lstsq(a, rhs, rcond=None)[0]
-    return rhs - q @ qy, q, coef
+    a = a / np.where(scale > 0, scale, 1.0)
+    r = np.linalg.qr(a, mode="r")
+    if np.all(np.abs(np.diag(r)) > 1e-14):
+        rinv = np.linalg.inv(r)
+        rr = rinv @ rinv.T  # (a^T a)^-1
+
+        def project(v):
+            return v - a @ (rr @ (a.T @ v))
+
+        x, misfit = _refined(a, rhs, rr)
+    else:  # a degenerate basis: minimum-norm least squares
+        x = np.linalg.lstsq(a, rhs, rcond=None)[0]
+        pinv = np.linalg.pinv(a)
+
+        def project(v):
+            return v - a @ (pinv @ v)
+
+        misfit = rhs - a @ x
+    return misfit, project, x / np.where(scale > 0, scale, 1.0)[:, None]
+
+
+def _refined(a, y, rr):
+    """Corrected semi-normal equations: ``x`` from ``(a^T a) x = a^T y`` with ``rr = (a^T a)^-1``
+    (from the ``R`` of a QR of ``a``, Q never formed), one refinement step, and the misfit
+    ``y - a x``; as accurate as a solve with Q for the conditions met here.  Batched over leading
+    axes."""
+    at = np.swapaxes(a, -1, -2)
+    x = np.matmul(rr, np.matmul(at, y))
+    x = x + np.matmul(rr, np.matmul(at, y - np.matmul(a, x)))
+    return x, y - np.matmul(a, x)
 
 
 def _misfit(f, rhs, fn, zeta, kind, residuals, rw=None):
@@ -94,7 +119,7 @@ def _jacobian(f, rhs, fn, zeta, kind, residuals, w, rw=None):
     ``v_r`` = i (P - Q).  So only the ``2 n`` columns ``u, v`` are projected, and the Jacobian is
     assembled from them."""
     lam = _poles(fn, zeta)
-    _, q, coef = _project(f, rhs, lam, kind, residuals, rw)
+    _, project, coef = _project(f, rhs, lam, kind, residuals, rw)
     n = lam.size
     res = coef[:n] + 1j * coef[n : 2 * n]  # (n, n_frf): residue of every pole in every FRF
     jw = 2j * np.pi * f[:, None]
@@ -105,7 +130,7 @@ def _jacobian(f, rhs, fn, zeta, kind, residuals, w, rw=None):
     basis = np.concatenate([uv.real, uv.imag])  # (2 n_f, 2n): u_r, then v_r
     if rw is not None:
         basis = basis * rw[:, None]
-    basis -= q @ (q.T @ basis)
+    basis = project(basis)
     wn = 2 * np.pi * fn
     dl = np.stack([lam, -zeta * wn * (1 + 1j * zeta / np.sqrt(1 - zeta**2))])  # dlambda/dln f, /dln zeta
     z = (dl[:, :, None] * res[None, :, :] * w[None, None, :]).transpose(1, 2, 0)  # (n, n_frf, 2)
