@@ -67,12 +67,12 @@ def register(sub) -> None:
     i.add_argument("--json", action="store_true", help="print one JSON object")
     i.set_defaults(func=run_identify)
 
-    words = getattr(sub, "command_words", None)
-    wanted = words[1] if words and len(words) > 1 and words[0] == "ema" else None
+    words = getattr(sub, "command_words", None)  # None: not built by lumpdyn.cli.main, register all
+    wanted = (words[1] if len(words) > 1 else None) if words is not None else "*"
     import importlib
 
     for name, module in (("frf", "ema_frf"), ("correlate", "ema_correlate")):
-        if wanted is not None and wanted != name:  # not asked for: listed, nothing imported
+        if wanted not in ("*", name):  # not asked for: listed, nothing imported
             es.add_parser(name, help=SUBCOMMAND_HELP[name], add_help=False)
             continue
         importlib.import_module(f"lumpdyn.cli.{module}").register(es)

@@ -85,7 +85,8 @@ def _split_multiplicity(diagram, members, depth=0):
     centres = np.quantile(lf, (np.arange(k) + 0.5) / k)
     for _ in range(20):  # 1-D k-means in log frequency
         lab = np.argmin(np.abs(lf[:, None] - centres[None, :]), axis=1)
-        new = np.array([lf[lab == c].mean() if np.any(lab == c) else centres[c] for c in range(k)])
+        n = np.bincount(lab, minlength=k)
+        new = np.where(n > 0, np.bincount(lab, weights=lf, minlength=k) / np.maximum(n, 1), centres)
         if np.allclose(new, centres):
             break
         centres = new
