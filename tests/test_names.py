@@ -113,6 +113,30 @@ def test_one_list_of_frf_kinds():
     assert FRF_KINDS is KINDS
 
 
+def test_one_frf_class_for_model_and_test():
+    """The kernel's FRF solver and EMA share FRFData (fe/frfdata.py); FRFResult is gone."""
+    assert list(_classes_and_functions("FRFData")) == ["fe/frfdata.py"]
+    assert not list(_classes_and_functions("FRFResult"))
+    assert not [p for p in SRC.rglob("*.py") if "FRFResult" in p.read_text(encoding="utf-8")]
+    import lumpdyn.ema
+    import lumpdyn.ema.data
+    import lumpdyn.fe
+
+    assert lumpdyn.fe.FRFData is lumpdyn.ema.FRFData is lumpdyn.ema.data.FRFData
+    assert "FRFResult" not in lumpdyn.fe.__all__ and not hasattr(lumpdyn.fe, "FRFResult")
+
+
+def test_lazy_fe_package_keeps_every_name_and_frf_the_function():
+    """lumpdyn/fe/__init__.py loads on use; importing the submodule fe.frf must not rebind fe.frf."""
+    import lumpdyn.fe
+    import lumpdyn.fe.frf  # noqa: F401  (the submodule of the same name)
+    from lumpdyn.fe import frf
+
+    assert callable(frf) and lumpdyn.fe.frf is frf and frf.__module__ == "lumpdyn.fe.frf"
+    for name in lumpdyn.fe.__all__:
+        assert getattr(lumpdyn.fe, name) is not None and name in dir(lumpdyn.fe)
+
+
 def test_no_review_test_files():
     """Review tests live in the topic files they check (issue 12, item 18)."""
     tests = Path(__file__).resolve().parent

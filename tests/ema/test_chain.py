@@ -44,7 +44,7 @@ def test_identified_body_modes_pair_with_the_model(tmp_path, capsys):
     dofs = sorted({d for row in outs + [inp] for d in row})
     f = np.arange(0.5, 10.0 + 1e-9, 0.05)
     undamped = built.model.replace(dmp=built.model.dmp * [1, 1, 1, 1, 0])  # the 3 % below stands for the damping
-    H = frf(undamped, f, inputs=list(inp), outputs=dofs, kind="accelerance", method="modal", modal_damping=0.03).H
+    H = frf(undamped, f, inputs=list(inp), outputs=dofs, kind="accelerance", method="modal", modal_damping=0.03).frf
     col = {d: k for k, d in enumerate(dofs)}
     Hs = np.zeros((len(SENSORS), 1, f.size), dtype=complex)
     for i, row in enumerate(outs):

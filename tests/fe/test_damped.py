@@ -64,11 +64,11 @@ def test_sdof_receptance_closed_form_and_kinds():
     w = 2 * np.pi * f
     exact = 1.0 / (k - m * w**2 + 1j * c * w)
     for method in ("direct", "modal"):
-        h = frf(model, f, inputs=[(1, 3)], outputs=[(1, 3)], method=method).H[0, 0]
+        h = frf(model, f, inputs=[(1, 3)], outputs=[(1, 3)], method=method).frf[0, 0]
         np.testing.assert_allclose(h, exact, rtol=1e-10)
-    acc = frf(model, f, [(1, 3)], [(1, 3)], kind="accelerance").H[0, 0]
+    acc = frf(model, f, [(1, 3)], [(1, 3)], kind="accelerance").frf[0, 0]
     np.testing.assert_allclose(acc, -(w**2) * exact, rtol=1e-10, atol=1e-14)
-    mob = frf(model, f, [(1, 3)], [(1, 3)], kind="mobility").H[0, 0]
+    mob = frf(model, f, [(1, 3)], [(1, 3)], kind="mobility").frf[0, 0]
     np.testing.assert_allclose(mob, 1j * w * exact, rtol=1e-10, atol=1e-14)
 
 
@@ -78,21 +78,21 @@ def test_frf_peaks_at_modal_frequencies_and_methods_agree():
     f = np.linspace(1.0, 12.0, 22001)
     d = frf(model, f, inputs=[(2, 3)], outputs=[(1, 3), (2, 3)])
     mo = frf(model, f, inputs=[(2, 3)], outputs=[(1, 3), (2, 3)], method="modal")
-    np.testing.assert_allclose(mo.H, d.H, rtol=1e-9, atol=1e-15)
-    mag = np.abs(d.H[1, 0])
+    np.testing.assert_allclose(mo.frf, d.frf, rtol=1e-9, atol=1e-15)
+    mag = np.abs(d.frf[1, 0])
     peaks = [i for i in range(1, f.size - 1) if mag[i] > mag[i - 1] and mag[i] > mag[i + 1]]
     assert len(peaks) == 2
     np.testing.assert_allclose(f[peaks], modes.frequencies_hz, rtol=2e-3)
     # reciprocity: H12 = H21
-    h21 = frf(model, f[:50], inputs=[(1, 3)], outputs=[(2, 3)]).H[0, 0]
-    np.testing.assert_allclose(h21, d.H[0, 0, :50], rtol=1e-10)
+    h21 = frf(model, f[:50], inputs=[(1, 3)], outputs=[(2, 3)]).frf[0, 0]
+    np.testing.assert_allclose(h21, d.frf[0, 0, :50], rtol=1e-10)
 
 
 def test_undamped_modal_frf_with_modal_damping():
     model = _chain(1.0, 1.0, 1000.0, 1000.0, 0.0, 0.0)
     f = np.array([0.0, 1.0, 2.0])
-    h0 = frf(model, f, [(2, 3)], [(2, 3)], method="modal").H[0, 0]
-    hd = frf(model, f, [(2, 3)], [(2, 3)], method="direct").H[0, 0]
+    h0 = frf(model, f, [(2, 3)], [(2, 3)], method="modal").frf[0, 0]
+    hd = frf(model, f, [(2, 3)], [(2, 3)], method="direct").frf[0, 0]
     np.testing.assert_allclose(h0, hd, rtol=1e-10)
     assert h0[0].real == pytest.approx(2.0 / 1000.0, rel=1e-12)  # static flexibility k1 and k2 in series
     with pytest.raises(InputError, match="unknown FRF kind"):

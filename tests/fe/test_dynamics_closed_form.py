@@ -184,11 +184,11 @@ def test_frf_direct_equals_modal_on_rayleigh_damped_beam():
     f_top = 3 * solve_modal(m, 6).frequencies_hz[5]
     f = np.linspace(5.0, f_top, 300)
     ins, outs = [(9, 2), (5, 3)], [(9, 2), (3, 3), (4, 6)]
-    hd = frf(m, f, ins, outs, method="direct").H
-    hm = frf(m, f, ins, outs, method="modal").H
+    hd = frf(m, f, ins, outs, method="direct").frf
+    hm = frf(m, f, ins, outs, method="modal").frf
     np.testing.assert_allclose(hm, hd, rtol=0, atol=1e-6 * np.abs(hd).max())
     # reciprocity of the direct solve: H[a, b] = H[b, a]
-    np.testing.assert_allclose(hd[2, 0], frf(m, f, [(4, 6)], [(9, 2)]).H[0, 0], rtol=1e-9)
+    np.testing.assert_allclose(hd[2, 0], frf(m, f, [(4, 6)], [(9, 2)]).frf[0, 0], rtol=1e-9)
 
 
 def _massless_drive(c=0.0):
@@ -207,7 +207,7 @@ def test_frf_with_the_force_on_a_massless_dof(c, method):
     m, k1, k2 = 2.0, 1000.0, 400.0
     f = np.array([0.0, 0.5, 1.0, 2.0, 5.0, 7.0])
     model = _massless_drive(c)
-    got = frf(model, f, inputs=[(2, 3)], outputs=[(1, 3), (2, 3)], method=method).H[:, 0, :]
+    got = frf(model, f, inputs=[(2, 3)], outputs=[(1, 3), (2, 3)], method=method).frf[:, 0, :]
     for j, w in enumerate(2 * np.pi * f):
         Z = np.array([[k1 + k2 - m * w * w, -k2], [-k2, k2 + 1j * w * c]])
         np.testing.assert_allclose(got[:, j], np.linalg.solve(Z, [0.0, 1.0]), rtol=1e-10)
@@ -217,7 +217,7 @@ def test_truncated_damped_modal_frf_keeps_conjugate_pairs():
     """Mass-spring with a heavily damped massless node: poles -0.95 (real) and -0.19 +- 26.4i.
     Keeping the one oscillatory mode (n_modes=1) must keep both conjugates: H(0) is then real."""
     model = _massless_drive(300.0)
-    h = frf(model, [0.0], [(1, 3)], [(1, 3)], method="modal", n_modes=1).H[0, 0, 0]
+    h = frf(model, [0.0, 1.0], [(1, 3)], [(1, 3)], method="modal", n_modes=1).frf[0, 0, 0]
     assert abs(h.imag) <= 1e-12 * abs(h)
 
 

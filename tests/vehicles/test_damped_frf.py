@@ -58,7 +58,7 @@ def test_road_input_equals_prescribed_contact_motion(car):
     free = m.replace(bcs=m.bcs[~((m.bcs[:, 0] == contact) & (m.bcs[:, 1] == 3))])
     pts = rows(out)
     dofs = sorted({d for r in pts for d in r}) + [(contact, 3)]
-    H = fe_frf(free, F, [(contact, 3)], dofs, kind="accelerance", method="direct").H[:, 0, :]
+    H = fe_frf(free, F, [(contact, 3)], dofs, kind="accelerance", method="direct").frf[:, 0, :]
     expected = np.array([sum(w * H[dofs.index(d)] for d, w in r.items()) for r in pts]) / H[-1]
     got = road_frf(built, F, pts, out, corners=[corner], method="direct").H[:, 0, :]
     np.testing.assert_allclose(got, expected, rtol=RTOL, atol=RTOL * 1e-2 * np.abs(expected).max())

@@ -1,4 +1,8 @@
-"""The FRF data object every part of :mod:`lumpdyn.ema` passes around."""
+"""The data objects every part of :mod:`lumpdyn.ema` passes around.
+
+:class:`FRFData` (also :class:`lumpdyn.fe.FRFData`, the FE solver's result) is defined in
+:mod:`lumpdyn.fe.frfdata` and re-exported here; :class:`TimeData` and :func:`combine_frf` live here.
+"""
 
 from __future__ import annotations
 
@@ -6,8 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lumpdyn.fe.frfdata import FRF_KINDS, FRFData  # the one FRF class and kinds list, shared with lumpdyn.fe
 from lumpdyn.errors import InputError
-from lumpdyn.fe.frf import KINDS as FRF_KINDS  # one list of FRF kinds, the kernel's
 
 
 class DataWarning(UserWarning):
@@ -15,74 +19,6 @@ class DataWarning(UserWarning):
 
     The same messages are kept in the result's ``meta["warnings"]``.
     """
-
-
-@dataclass(frozen=True)
-class FRFData:
-    """A set of FRFs on one frequency axis.
-
-    Attributes
-    ----------
-    frequency_hz : ndarray (n_f,)
-        Frequency lines [Hz], strictly increasing (need not be evenly spaced).
-    frf : complex ndarray (n_out, n_ref, n_f)
-        FRF values in SI units: m/N (receptance), m/s/N (mobility) or m/s^2/N (accelerance).
-    outputs : tuple of str
-        Response DOF labels as in the source file, e.g. ``"3+Z"``.
-    references : tuple of str
-        Reference (input) DOF labels, e.g. ``"10+Z"``.
-    kind : str
-        One of ``receptance``, ``mobility``, ``accelerance``.
-    coherence : ndarray (n_out, n_ref, n_f) or None
-        Ordinary coherence per FRF when known.
-    meta : dict
-        Provenance: ``source`` (the file), and from the readers ``warnings`` (one line each,
-        e.g. datasets that were skipped) and counts of what was skipped.
-    """
-
-    frequency_hz: np.ndarray
-    frf: np.ndarray
-    outputs: tuple
-    references: tuple
-    kind: str = "accelerance"
-    coherence: np.ndarray | None = None
-    meta: dict = field(default_factory=dict)
-
-    def __post_init__(self):
-        f = np.asarray(self.frequency_hz, dtype=float)
-        h = np.asarray(self.frf, dtype=complex)
-        if h.ndim != 3:
-            raise InputError(f"FRF array must be (n_out, n_ref, n_f), got shape {h.shape}")
-        if f.ndim != 1 or f.size != h.shape[2]:
-            raise InputError(f"frequency axis has {f.size} lines but the FRFs have {h.shape[2]}")
-        if f.size < 2 or np.any(np.diff(f) <= 0) or not np.all(np.isfinite(f)):
-            raise InputError("frequency axis must be finite and strictly increasing")
-        if not np.all(np.isfinite(h)):
-            raise InputError("FRF values contain NaN or infinity")
-        if len(self.outputs) != h.shape[0] or len(self.references) != h.shape[1]:
-            raise InputError(
-                f"labels do not match the FRF array: {len(self.outputs)} outputs, "
-                f"{len(self.references)} references for shape {h.shape}"
-            )
-        if self.kind not in FRF_KINDS:
-            raise InputError(f"unknown FRF kind {self.kind!r}; expected one of {', '.join(FRF_KINDS)}")
-        object.__setattr__(self, "frequency_hz", f)
-        object.__setattr__(self, "frf", h)
-        object.__setattr__(self, "outputs", tuple(str(o) for o in self.outputs))
-        object.__setattr__(self, "references", tuple(str(r) for r in self.references))
-        if self.coherence is not None:
-            c = np.asarray(self.coherence, dtype=float)
-            if c.shape != h.shape:
-                raise InputError(f"coherence shape {c.shape} differs from FRF shape {h.shape}")
-            object.__setattr__(self, "coherence", c)
-
-    @property
-    def n_outputs(self) -> int:
-        return self.frf.shape[0]
-
-    @property
-    def n_references(self) -> int:
-        return self.frf.shape[1]
 
 
 QUANTITIES = ("displacement", "velocity", "acceleration", "force", "voltage", "unknown")

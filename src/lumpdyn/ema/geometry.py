@@ -10,51 +10,14 @@ unit vectors, so :meth:`Geometry.direction` turns any DOF label into a global di
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from lumpdyn._files import package_data
+from lumpdyn.fe.frfdata import DIRECTIONS, dof_label, parse_dof  # the one DOF label codec (re-exported)
 from lumpdyn.ema._textio import CsvTable
 from lumpdyn.errors import DataFileError, InputError
-
-_DOF_RE = re.compile(r"^\s*(?P<point>.*?)\s*(?:(?P<sign>[+-])\s*(?P<dir>R?[XYZ]))?\s*$", re.IGNORECASE)
-DIRECTIONS = ("X", "Y", "Z", "RX", "RY", "RZ")
-
-
-def parse_dof(label: str) -> tuple[str, int]:
-    """Split a DOF label into its point and signed direction code.
-
-    Parameters
-    ----------
-    label : str
-        ``"3+Z"``, ``"10-RX"``, ``"1:10+Z"`` or a bare point (scalar DOF).
-
-    Returns
-    -------
-    point : str
-        The point part, as written (``"1:10"`` keeps its component prefix).
-    direction : int
-        UFF direction code: +-1..3 translations X, Y, Z; +-4..6 rotations; 0 scalar.
-    """
-    m = _DOF_RE.match(str(label))
-    if m is None or not m.group("point"):
-        raise InputError(f"cannot read DOF label {label!r}; expected e.g. '3+Z'")
-    if m.group("dir") is None:
-        return m.group("point"), 0
-    code = DIRECTIONS.index(m.group("dir").upper()) + 1
-    return m.group("point"), code if m.group("sign") == "+" else -code
-
-
-def dof_label(point, direction: int) -> str:
-    """Inverse of :func:`parse_dof`: ``dof_label(3, -3) == "3-Z"``."""
-    direction = int(direction)
-    if direction == 0:
-        return str(point)
-    if not 1 <= abs(direction) <= 6:
-        raise InputError(f"direction code must be 0 or +-1..6, got {direction}")
-    return f"{point}{'+' if direction > 0 else '-'}{DIRECTIONS[abs(direction) - 1]}"
 
 
 def frame_from_points(origin, x_point, xz_point) -> np.ndarray:

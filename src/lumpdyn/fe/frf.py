@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from lumpdyn.fe.frfdata import FRF_KINDS as KINDS  # the one list of FRF kinds
+from lumpdyn.fe.frfdata import FRFData, dof_label, frequency_lines
 from lumpdyn.errors import InputError
-from lumpdyn.fe.results import FRFResult
 from lumpdyn.fe.solvers import TWO_PI, _system
 from lumpdyn.fe.system import condense
 
-KINDS = ("receptance", "mobility", "accelerance")
 _CHUNK_BYTES = 128 * 2**20
 
 
@@ -35,14 +35,14 @@ def frf(
     method: str = "direct",
     n_modes: int | None = None,
     modal_damping: float = 0.0,
-) -> FRFResult:
+) -> FRFData:
     """FRFs ``H[out, in](f)`` of a model.
 
     Parameters
     ----------
     model : Model or System
     frequencies_hz : array_like (nf,)
-        Frequency lines [Hz], non-negative.
+        Frequency lines [Hz]: at least two, non-negative, strictly increasing.
     inputs, outputs : sequences of (node, dof)
         Force input DOFs and response DOFs (dof 1..6).
     kind : {"receptance", "mobility", "accelerance"}
@@ -58,7 +58,10 @@ def frf(
 
     Returns
     -------
-    FRFResult
+    FRFData
+        ``frf[o, i, :]`` is output ``o`` per unit force at input ``i``; outputs and references are
+        labelled ``"NODE+DIR"`` (node 3 DOF 3 -> ``"3+Z"``, DOF 4 -> ``"3+RX"``), the labels
+        :mod:`lumpdyn.ema` reads; ``output_dofs`` and ``reference_dofs`` give the pairs back.
     """
     if kind not in KINDS:
         raise InputError(f"unknown FRF kind {kind!r}; expected one of {', '.join(KINDS)}")
@@ -68,9 +71,7 @@ def frf(
         raise InputError("modal_damping applies to the modal method only")
     if not 0.0 <= modal_damping < 1.0:
         raise InputError(f"modal_damping must be in [0, 1), got {modal_damping}")
-    f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
-    if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f < 0):
-        raise InputError("frequencies must be a 1-D array of finite, non-negative values [Hz]")
+    f = frequency_lines(np.atleast_1d(frequencies_hz), "frequencies", non_negative=True)
     system = _system(model)
     in_pairs, Ti = _selectors(system, inputs, "inputs")
     out_pairs, To = _selectors(system, outputs, "outputs")
@@ -93,7 +94,8 @@ def frf(
         H = H * (1j * w)
     elif kind == "accelerance":
         H = H * (-(w**2))
-    return FRFResult(frequency_hz=f, H=H, outputs=tuple(out_pairs), inputs=tuple(in_pairs), kind=kind)
+    return FRFData(f, H, tuple(dof_label(n, d) for n, d in out_pairs),
+                   tuple(dof_label(n, d) for n, d in in_pairs), kind=kind)
 
 
 def _direct(cond, w, Fa):

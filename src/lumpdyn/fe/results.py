@@ -1,4 +1,8 @@
-"""Result objects: plain immutable holders of numpy arrays, no solver state."""
+"""Result objects: plain immutable holders of numpy arrays, no solver state.
+
+The FRF solver returns :class:`lumpdyn.fe.FRFData` (defined in :mod:`lumpdyn.fe.frfdata`, shared with
+:mod:`lumpdyn.ema`).
+"""
 
 from __future__ import annotations
 
@@ -99,21 +103,3 @@ class ComplexModalResult:
     def n_modes(self) -> int:
         return self.eigenvalues.size
 
-
-@dataclass(frozen=True)
-class FRFResult:
-    """Frequency response functions.
-
-    Attributes
-    ----------
-    frequency_hz : (nf,)
-    H : (n_out, n_in, nf) complex, in m/N (receptance), m/s/N (mobility) or m/s^2/N (accelerance)
-    outputs, inputs : tuples of (node, dof)
-    kind : "receptance" | "mobility" | "accelerance"
-    """
-
-    frequency_hz: np.ndarray
-    H: np.ndarray
-    outputs: tuple
-    inputs: tuple
-    kind: str

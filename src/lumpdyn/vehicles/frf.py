@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lumpdyn.fe.frfdata import frequency_lines
 from lumpdyn.errors import InputError
 from lumpdyn.fe import frf as fe_frf
 from lumpdyn.vehicles.geometry import CORNERS, corner_nodes
@@ -79,10 +80,7 @@ def _weights(rows: list[dict]) -> tuple[list, np.ndarray]:
 
 
 def _frequencies(frequencies_hz) -> np.ndarray:
-    f = np.atleast_1d(np.asarray(frequencies_hz, float))
-    if f.ndim != 1 or f.size < 2 or not np.all(np.isfinite(f)) or np.any(f < 0) or np.any(np.diff(f) <= 0):
-        raise InputError("frequency lines must be at least two finite, non-negative, increasing values [Hz]")
-    return f
+    return frequency_lines(np.atleast_1d(frequencies_hz), "frequency lines", non_negative=True)
 
 
 def force_frf(built: BuiltVehicle, frequencies_hz, out_rows, in_rows, out_names, in_names,
@@ -106,7 +104,7 @@ def force_frf(built: BuiltVehicle, frequencies_hz, out_rows, in_rows, out_names,
     f = _frequencies(frequencies_hz)
     out_dofs, Wo = _weights(out_rows)
     in_dofs, Wi = _weights(in_rows)
-    H = fe_frf(built.model, f, in_dofs, out_dofs, kind=kind, method=method).H  # (n_od, n_id, nf)
+    H = fe_frf(built.model, f, in_dofs, out_dofs, kind=kind, method=method).frf  # (n_od, n_id, nf)
     return PointFRF(f, np.einsum("oa,abf,ib->oif", Wo, H, Wi), tuple(out_names), tuple(in_names), kind)
 
 
@@ -160,7 +158,7 @@ def road_frf(built: BuiltVehicle, frequencies_hz, out_rows, out_names, corners=R
     couplings = [tyre_coupling(built, c) for c in corners]
     out_dofs, Wo = _weights(out_rows)
     in_dofs = [(w, 3) for w, _, _ in couplings]
-    H = fe_frf(built.model, f, in_dofs, out_dofs, kind="receptance", method=method).H
+    H = fe_frf(built.model, f, in_dofs, out_dofs, kind="receptance", method=method).frf
     w = 2.0 * np.pi * f
     tyre = np.array([k + 1j * w * c for _, k, c in couplings])  # (n_in, nf) dynamic stiffness
     T = np.einsum("oa,aif,if->oif", Wo, H, tyre)
