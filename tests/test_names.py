@@ -127,7 +127,7 @@ def test_one_frf_class_for_model_and_test():
 
 
 def test_lazy_fe_package_keeps_every_name_and_frf_the_function():
-    """lumpdyn/fe/__init__.py loads on use; importing the submodule fe.frf must not rebind fe.frf."""
+    """lumpdyn.fe loads on use (lumpdyn._lazy); importing the submodule fe.frf must not rebind fe.frf."""
     import lumpdyn.fe
     import lumpdyn.fe.frf  # noqa: F401  (the submodule of the same name)
     from lumpdyn.fe import frf

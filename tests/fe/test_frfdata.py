@@ -1,5 +1,6 @@
 """The kernel's FRF is the one FRF class, FRFData, labelled as EMA labels DOFs; against closed forms."""
 
+import ast
 import subprocess
 import sys
 
@@ -66,7 +67,8 @@ def test_frequency_lines_are_checked_before_the_solve():
 
 def test_frfdata_imports_without_the_kernel_or_scipy():
     """``lumpdyn.ema.data`` (read by ``ema identify``) imports FRFData: that must cost numpy only."""
-    code = ("import sys, lumpdyn.fe.frfdata, lumpdyn.fe.modes; "
-            "print(sorted(m for m in sys.modules if m.startswith(('scipy', 'lumpdyn.'))))")
+    code = "import sys, lumpdyn.ema.data; print(sorted(m for m in sys.modules if m.startswith(('scipy', 'lumpdyn.'))))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "['lumpdyn.errors', 'lumpdyn.fe', 'lumpdyn.fe.frfdata', 'lumpdyn.fe.modes']"
+    loaded = set(ast.literal_eval(out))
+    assert loaded <= {"lumpdyn._lazy", "lumpdyn.errors", "lumpdyn.ema", "lumpdyn.ema.data", "lumpdyn.fe",
+                      "lumpdyn.fe.frfdata"}, loaded
