@@ -11,10 +11,11 @@ __all__ = lazy_exports(__name__, {
     "diagnostics": ("find_mechanisms", "kinetic_energy_fractions", "strain_energy_by_element",
                     "strain_energy_fractions"),
     "frf": ("frf",),
+    "frfdata": ("FRFData",),
     "io": ("load_model", "save_model"),
     "model": ("DOF_NAMES", "Model", "summary"),
     "modes": ("mac",),
-    "results": ("ComplexModalResult", "FRFResult", "ModalResult", "StaticResult"),
+    "results": ("ComplexModalResult", "ModalResult", "StaticResult"),
     "solvers": ("solve_complex", "solve_modal", "solve_static"),
     "system": ("System", "build_system", "condense"),
 })
