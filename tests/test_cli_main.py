@@ -25,6 +25,35 @@ def test_help_imports_no_numerical_library():
     assert "solve" in p.stdout and "modal" in p.stdout and "ema" in p.stdout
 
 
+def _loaded_after(argv, modules):
+    """Which of ``modules`` the command ``argv`` loads, run in a fresh interpreter."""
+    code = ("import sys, contextlib, io\nfrom lumpdyn.cli.main import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    try:\n        main({list(map(str, argv))!r})\n    except SystemExit:\n        pass\n"
+            f"print([m for m in {tuple(modules)!r} if m in sys.modules])")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-800:]
+    return eval(p.stdout.strip().splitlines()[-1])
+
+
+def test_ema_help_imports_no_numerical_library():
+    for argv in (["ema", "--help"], ["ema", "identify", "--help"], ["ema", "frf", "--help"]):
+        assert _loaded_after(argv, HEAVY) == [], argv
+
+
+def test_ema_identify_runs_without_scipy_or_matplotlib(tmp_path):
+    """The identification path is numpy only: scipy's and matplotlib's imports are most of a
+    process's start (issue 10's whole-process speed)."""
+    from lumpdyn.ema.synthetic import car_like
+    from lumpdyn.ema.uff import write_uff58
+
+    data, _ = car_like("full", noise=0.01, seed=0)
+    path = tmp_path / "full.uff"
+    write_uff58(path, data)
+    assert _loaded_after(["ema", "identify", path, "--order", "40", "--json"],
+                         ("scipy", "matplotlib", "lumpdyn.vehicles")) == []
+
+
 def test_every_command_listed_in_help_still_runs_its_own_help():
     p = _run("--help")
     commands = [line.split()[0] for line in p.stdout.splitlines() if line.startswith("    ") and line.split()]

@@ -71,4 +71,4 @@ def test_frfdata_imports_without_the_kernel_or_scipy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     loaded = set(ast.literal_eval(out))
     assert loaded <= {"lumpdyn._lazy", "lumpdyn.errors", "lumpdyn.ema", "lumpdyn.ema.data", "lumpdyn.fe",
-                      "lumpdyn.fe.frfdata"}, loaded
+                      "lumpdyn.fe.frfdata", "lumpdyn.fe.kinds"}, loaded

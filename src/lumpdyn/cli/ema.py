@@ -7,7 +7,7 @@ import warnings
 
 from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float,
                                 positive_float, print_json, requires)
-from lumpdyn.ema.data import FRF_KINDS
+from lumpdyn.fe.kinds import FRF_KINDS
 from lumpdyn.errors import InputError
 
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from lumpdyn.cli.common import Outputs, input_file, non_negative_float, positive_int, print_json
 from lumpdyn.errors import InputError
+from lumpdyn.fe.kinds import FRF_KINDS
 
 ESTIMATORS = ("H1", "H2", "Hv")
-FRF_KINDS = ("receptance", "mobility", "accelerance")  # as lumpdyn.ema.data.FRF_KINDS (not imported: help stays fast)
 TIME_SUFFIXES = (".uff", ".unv", ".csv")
 OUT_SUFFIXES = (".uff", ".unv", ".csv")
 OVERLAP_PCT = 50.0  #: default of --overlap [%]

@@ -9,13 +9,13 @@ import argparse
 
 from lumpdyn.cli.common import atomic_write_text, print_json
 from lumpdyn.errors import InputError
+from lumpdyn.fe.kinds import FRF_KINDS as KINDS
 
 #: one-line help of each command this module registers (lumpdyn --help reads it without importing)
 COMMAND_HELP = {
     "frf": "model FRFs at the shaker-test points (force at point 9/10, or road input), CSV or UFF 58",
 }
 
-KINDS = ("receptance", "mobility", "accelerance")
 FORCE_INPUTS = ("9", "10")
 ROADS = ("FL", "FR", "RL", "RR", "ALL")
 DEFAULT_OUTPUTS = "1-8"

@@ -19,9 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lumpdyn.errors import InputError
-
-#: the FRF kinds, displacement, velocity and acceleration per unit force (in this order)
-FRF_KINDS = ("receptance", "mobility", "accelerance")
+from lumpdyn.fe.kinds import FRF_KINDS  # re-exported: the one list of kinds
 
 _DOF_RE = re.compile(r"^\s*(?P<point>.*?)\s*(?:(?P<sign>[+-])\s*(?P<dir>R?[XYZ]))?\s*$", re.IGNORECASE)
 DIRECTIONS = ("X", "Y", "Z", "RX", "RY", "RZ")
