@@ -1,5 +1,6 @@
 """Library style: lumpdyn.ema exports its API, the model-test link is a library call, no CLI words in the library."""
 
+import ast
 import json
 import re
 import subprocess
@@ -42,13 +43,96 @@ def test_model_correlates_with_its_own_modes_from_python():
     assert not any(q.frequency_mismatch for q in pairs)
 
 
+#: a CLI option (``--resume``) or a "(CLI: ...)" aside in a message
+CLI_WORDS = re.compile(r"\(CLI: |(?<![\w-])--[a-z][a-z-]+")
+#: every library package (all but the command line)
+LIBRARY = ("fe", "springs", "vehicles", "studies", "ema", "updating", "report")
+
+
+def _messages(source: str):
+    """``(line, text)`` of every message in ``source``: the string parts (f-string literals and
+    implicitly joined continuation lines included) of each call of an exception or warning class
+    (``raise InputError(...)``, ``return InputError(...)``), ``warn(...)`` and a report's ``note(...)``."""
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.Call):
+            continue
+        f = node.func
+        name = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", "")
+        if name in ("warn", "note") or re.search(r"(Error|Warning|Exception)$", name):
+            parts = [n.value for a in [*node.args, *(k.value for k in node.keywords)] for n in ast.walk(a)
+                     if isinstance(n, ast.Constant) and isinstance(n.value, str)]  # fmt: skip
+            yield node.lineno, "".join(parts)
+
+
+def _offenders(source: str) -> list:
+    return [f"line {line}: {text[:70]}" for line, text in _messages(source) if CLI_WORDS.search(text)]
+
+
+def test_the_message_scan_catches_cli_words():
+    """The scan below finds the messages session 2 left (one per form) and passes the rewording."""
+    old = (
+        "def f(d, workers, name, rows):\n"
+        "    if d:\n"
+        "        raise InputError(f\"--out {d}: the folder already holds sweep results; use --resume or another folder\")\n"
+        "    if workers < 1:\n"
+        "        raise InputError(f\"workers = {workers}: at least 1 \"\n"
+        "                         \"(give --workers N)\")\n"
+        "    if rows:\n"
+        "        warnings.warn(f\"{rows} rows; give kind= (CLI: --kind)\", stacklevel=2)\n"
+        "    return InputError(f\"unknown parameter {name!r}; `lumpdyn sweep --list-parameters` lists them\")\n"
+    )
+    assert sorted(o.split(":")[0] for o in _offenders(old)) == ["line 3", "line 5", "line 8", "line 9"]
+    new = ('raise InputError(f"results folder {d}: it already holds sweep results; resume them (resume=True) or "\n'
+           '                 "choose an empty folder")\n'
+           'raise InputError(f"band {lo:g}--{hi:g} Hz, a value of -1, x-axis")\n')  # fmt: skip
+    assert _offenders(new) == []
+
+
 def test_library_messages_name_no_cli_option():
-    pattern = re.compile(r"""(?:raise \w+\(|warn\()\s*f?["'][^"']*(?:\(CLI: |--[a-z][a-z-]+)""")
+    """No library module names a CLI option in an error, warning or note (issue 12, item 16); the
+    command line rewords what it must (``lumpdyn.cli.common.option_words``, or its own checks)."""
     offenders = []
-    # the kernel, springs, ema and vehicle layers (studies, updating and report still name options in
-    # some messages: NOTES.md lists them for the next session)
-    paths = [*SRC.glob("fe/*.py"), *SRC.glob("springs/*.py"), *SRC.glob("ema/*.py"), *SRC.glob("vehicles/*.py")]
-    for path in paths:
-        text = path.read_text(encoding="utf-8")
-        offenders += [f"{path.relative_to(SRC)}: {m.group(0)[:60]}" for m in pattern.finditer(text)]
+    for pkg in LIBRARY:
+        for path in sorted((SRC / pkg).rglob("*.py")):
+            offenders += [f"{path.relative_to(SRC)} {o}" for o in _offenders(path.read_text(encoding="utf-8"))]
+    every = {p.relative_to(SRC).parts[0] for p in SRC.rglob("*.py") if p.parent != SRC} - {"data", "cli"}
+    assert every <= set(LIBRARY), f"packages the scan misses: {every - set(LIBRARY)}"
     assert not offenders, offenders
+
+
+#: a two-point sweep (the parameter table inline)
+SPEC = '[base]\narb = "none"\n[sweep]\nmode = "product"\nparameter = [{name = "spring_front_n_per_m", values = [1800.0, 2000.0]}]\n'
+
+
+def test_cli_messages_still_name_the_options(tmp_path):
+    """The library's words become the options' on the command line (run as subprocesses)."""
+    spec = tmp_path / "spec.toml"
+    spec.write_text(SPEC)
+    bad_spec = tmp_path / "bad.toml"
+    bad_spec.write_text(SPEC.replace("spring_front_n_per_m", "spring_middle_n_per_m"))
+    held = tmp_path / "held"
+    held.mkdir()
+    (held / "chunk-000000.parquet").write_bytes(b"")
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    html = tmp_path / "r.html"
+    cases = [
+        (("sweep", spec, "--out", held), [f"--out {held}: it already holds sweep results; use --resume"]),
+        (("sweep", spec, "--out", tmp_path / "o", "--workers", "0"), ["--workers"]),
+        (("sweep", bad_spec, "--out", tmp_path / "o"), ["spring_middle_n_per_m", "`lumpdyn sweep --list-parameters`"]),
+        (("modal", "--set", "no_such_n_per_m=1"), ["no_such_n_per_m", "`lumpdyn sweep --list-parameters`"]),
+        (("modal", "--sensors", "test9"), ["--sensors test9: neither test1 nor test3"]),
+        (("study", "dh", "--steps", "1", "--out", tmp_path / "dh"), ["--steps must be at least 2"]),
+        (("plan", "--sensors", "2"), ["--sensors 2: need between"]),
+        (("plan", "--band", "9", "2"), ["--band 9 2: need LO < HI"]),
+        (("plan", "--modes", "wobble"), ["--modes: 'wobble' is not a mode"]),
+        (("report", "--sweep", empty, "--out", html), [f"--sweep {empty}: no *.parquet"]),
+        (("report", "--study", tmp_path / "none", "--out", html), [f"--study {tmp_path / 'none'}: no such directory"]),
+    ]  # fmt: skip
+    runs = [subprocess.Popen([sys.executable, "-m", "lumpdyn.cli.main", *map(str, argv)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True) for argv, _ in cases]  # fmt: skip
+    for (argv, words), p in zip(cases, runs):
+        out, err = p.communicate(timeout=120)
+        assert p.returncode == 2 and not out, (argv, err)
+        assert err.count("\n") == 1 and all(w in err for w in words), (argv, err)
+    assert not (tmp_path / "o").exists() and not (tmp_path / "dh").exists() and not html.exists()

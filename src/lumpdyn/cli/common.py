@@ -272,6 +272,30 @@ def requires(args, option: str, needs: str, given: bool | None = None) -> None:
         raise InputError(f"{option} means nothing without {needs}")
 
 
+class option_words:
+    """Library errors in the command line's words: ``with option_words(("sweep folder", "--sweep")):``
+    re-raises a :class:`InputError` from inside with the first occurrence of each library phrase
+    replaced by the option that gave the value (the library names its arguments and concepts,
+    never CLI options; issue 12, item 16).  Errors without those phrases pass unchanged."""
+
+    def __init__(self, *pairs: tuple[str, str]) -> None:
+        self.pairs = pairs
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb) -> bool:
+        if exc is None or not isinstance(exc, InputError):
+            return False
+        text = str(exc)
+        worded = text
+        for library, option in self.pairs:
+            worded = worded.replace(library, option, 1)
+        if worded != text:
+            raise type(exc)(worded) from None
+        return False
+
+
 # ---------------------------------------------------------------------------------- tables
 
 

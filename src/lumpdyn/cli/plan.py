@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import print_json
+from lumpdyn.cli.common import option_words, print_json
 from lumpdyn.errors import InputError
 
 
@@ -43,19 +43,24 @@ def register(subparsers) -> None:
 def run(args) -> int:
     import numpy as np
 
-    from lumpdyn.cli.update import built_from_args
+    from lumpdyn.cli.update import WORDS, built_from_args
     from lumpdyn.ema.geometry import read_points_csv, thesis_points
     from lumpdyn.updating.modes import SENSOR_SETS, place
     from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
     from lumpdyn.vehicles.analysis import analyse
 
+    if args.band and not args.band[0] < args.band[1]:
+        raise InputError(f"--band {args.band[0]:g} {args.band[1]:g}: need LO < HI")
     built = built_from_args(args)
     vm = analyse(built)
     if args.modes:
         wanted = [w.strip() for w in args.modes.split(",") if w.strip()]
     else:  # bar torsion modes barely move the plate and the wheels: only on request
         wanted = [lab for lab in vm.labels if "torsion" not in lab]
-    idx = select_modes(vm.labels, vm.frequencies_hz, args.band, wanted)
+    words = (*WORDS, ("target mode ", "--modes: "), ("number of sensors ", "--sensors "),
+             ("(by label or band)", "with --modes or --band"))
+    with option_words(*words):
+        idx = select_modes(vm.labels, vm.frequencies_hz, args.band, wanted)
     labels = [vm.labels[i] for i in idx]
     shapes = vm.modes.shapes[:, :, idx]
     model = vm.system.model
@@ -76,8 +81,9 @@ def run(args) -> int:
     n_sensors = max(8, len(labels)) if args.sensors is None else args.sensors
     if n_sensors < 1:
         raise InputError(f"--sensors must be at least 1, got {n_sensors}")
-    res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
-               vm.frequencies_hz[idx], n_sensors)  # fmt: skip
+    with option_words(*words):
+        res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
+                   vm.frequencies_hz[idx], n_sensors)  # fmt: skip
     if args.json:
         print_json({"config": built.config.to_dict(), **res.to_dict()})
         return 0

@@ -49,7 +49,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from lumpdyn.cli.common import Outputs, input_file
+    from lumpdyn.cli.common import Outputs, input_file, option_words
     from lumpdyn.cli.vehicle import config_from_args, damping_from_args
     from lumpdyn.errors import InputError
     from lumpdyn.report.build import build_report, check_folders
@@ -62,7 +62,9 @@ def run(args) -> int:
         input_file(args.points, "--points", (".csv",))
         if not args.ema:
             raise InputError("--points places a test's sensors; give --ema as well")
-    check_folders(sweep=args.sweep, study=args.study)
+    words = (("sweep folder", "--sweep"), ("study folder", "--study"), ("EMA test", "--ema"))
+    with option_words(*words):
+        check_folders(sweep=args.sweep, study=args.study)
     out = outs.file(args.out, "--out", (".html", ".htm"))
     if not out.parent.is_dir():
         raise InputError(f"--out {args.out}: folder {out.parent} does not exist")
@@ -75,8 +77,10 @@ def run(args) -> int:
         from lumpdyn.vehicles.damped import with_damping
 
         built = with_damping(built, damping)
-    report = build_report(built, args.modes, ema=args.ema, ema_options={"max_order": args.order, "band_hz": args.band},
-                          ema_points=args.points, sweep=args.sweep, study=args.study, png=png is not None)  # fmt: skip
+    with option_words(*words):
+        report = build_report(built, args.modes, ema=args.ema, ema_options={"max_order": args.order,
+                              "band_hz": args.band}, ema_points=args.points, sweep=args.sweep, study=args.study,
+                              png=png is not None)  # fmt: skip
     for name, data in report.pngs.items():
         outs.add(Path(png) / name, data, "--png")
     outs.add(out, report.html, "--out")

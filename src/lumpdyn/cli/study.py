@@ -96,6 +96,8 @@ def run_study(args) -> int:
     from lumpdyn._progress import progress
     from lumpdyn.studies import catalogue
 
+    if getattr(args, "steps", None) is not None and args.steps < 2:
+        raise InputError(f"--steps must be at least 2, got {args.steps}")
     cfg = _config(args)
     outs = Outputs()
     out = outs.directory(args.out, "--out")

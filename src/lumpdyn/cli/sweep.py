@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import print_json
+from lumpdyn.cli.common import option_words, positive_int, print_json
 from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError
 
@@ -36,7 +36,7 @@ def register(subparsers) -> None:
                    help="fast: structure once, low-rank updates, batched eigen-solves (default); "
                    "naive: build and solve every configuration")  # fmt: skip
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=None, metavar="N",
+    where.add_argument("--workers", type=positive_int, default=None, metavar="N",
                        help="start a local Dask cluster of N worker processes (one BLAS thread each)")  # fmt: skip
     where.add_argument("--scheduler", default=None, metavar="ADDRESS",
                        help="run on an existing Dask cluster, e.g. tcp://HOST:8786")  # fmt: skip
@@ -89,12 +89,16 @@ def run_sweep(args) -> int:
         raise InputError("--out DIR is required")
     if _model_options_given(args):
         raise InputError("model options go in the spec's [base] table (on the command line: --list-parameters only)")
-    prepared = prepare(read_spec(args.spec), args.method)
+    words = (("results folder", "--out"), ("resume them (resume=True)", "use --resume"),
+             ("Dask scheduler", "--scheduler"), ("workers = ", "--workers "),
+             ("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters` lists them"))
+    with option_words(*words):
+        prepared = prepare(read_spec(args.spec), args.method)
     if prepared.evaluator.note:
         import warnings
 
         warnings.warn(prepared.evaluator.note, stacklevel=1)
-    with progress(prepared.values.shape[0], "sweep", quiet=args.json, unit="config") as bar:
+    with option_words(*words), progress(prepared.values.shape[0], "sweep", quiet=args.json, unit="config") as bar:
         summary = run(prepared, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
                       on_progress=bar.update)  # fmt: skip
     if args.json:

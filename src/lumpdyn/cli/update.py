@@ -16,6 +16,7 @@ from lumpdyn.cli.common import (
     fraction,
     input_file,
     non_negative_float,
+    option_words,
     positive_float,
     positive_int,
     print_json,
@@ -26,6 +27,12 @@ from lumpdyn.errors import DataFileError, InputError
 COMMAND_HELP = {
     "update": "update model parameters against measured modes (bounded least squares)",
 }
+
+#: the updating and parameter layers' words for what the command line calls an option (see
+#: :class:`lumpdyn.cli.common.option_words`); ``plan`` and ``modal`` use them too
+WORDS = (("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters` lists them"),
+         ("(rig_point)", "(--rig-point)"), ("sensor set ", "--sensors "),
+         ("a regularisation weight (regularisation > 0)", "--regularisation ALPHA > 0"))
 
 CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
 
@@ -116,8 +123,9 @@ def built_from_args(args):
     from lumpdyn.updating.rig import attach
 
     base, rig_point, rig, values = model_setup(args)
-    built = with_values(base, values)
-    return attach(built, rig_point, rig) if rig_point else built
+    with option_words(*WORDS):
+        built = with_values(base, values)
+        return attach(built, rig_point, rig) if rig_point else built
 
 
 def config_text(built, values: dict, rig_point=None, comment: str = "") -> str:
@@ -208,17 +216,18 @@ def run(args) -> int:
     bounds = _parse_bounds(args.bounds)
     measured = read_modes(input_file(args.measured, "MEASURED"))
     base, rig_point, rig, values = model_setup(args)
-    base = with_values(base, values)
-    n_modes = args.modes or default_mode_count(base)
-    ev = Evaluator(base, n_modes, rig_point, rig)
-    sensors = _sensors(base, measured, args.sensors)
     from lumpdyn._progress import progress
 
-    with progress(None, "updating", quiet=args.json, unit="solve") as bar:
-        ev.on_solve = lambda: bar.update(1)
-        res = update(ev, measured, sensors, names, bounds, labels_of=lambda s: analyse(s.built, n_modes).labels,
-                     min_mac=args.min_mac, mac_weight=args.mac_weight, regularisation=args.regularisation,
-                     frequency_std=args.frequency_std / 100.0)  # fmt: skip
+    with option_words(*WORDS):
+        base = with_values(base, values)
+        n_modes = args.modes or default_mode_count(base)
+        ev = Evaluator(base, n_modes, rig_point, rig)
+        sensors = _sensors(base, measured, args.sensors)
+        with progress(None, "updating", quiet=args.json, unit="solve") as bar:
+            ev.on_solve = lambda: bar.update(1)
+            res = update(ev, measured, sensors, names, bounds, labels_of=lambda s: analyse(s.built, n_modes).labels,
+                         min_mac=args.min_mac, mac_weight=args.mac_weight, regularisation=args.regularisation,
+                         frequency_std=args.frequency_std / 100.0)  # fmt: skip
     model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
     warnings = inertia_checks(model_values)
     out = {"measured": str(args.measured), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),

@@ -236,9 +236,12 @@ def run_modal(args) -> int:
     cfg = built.config
     rows = vm.rows()
     if args.sensors:
+        from lumpdyn.cli.common import option_words
+        from lumpdyn.cli.update import WORDS
         from lumpdyn.updating.modes import layout, model_modes
 
-        rows = model_modes(vm, layout(built, args.sensors))["modes"]
+        with option_words(*WORDS):
+            rows = model_modes(vm, layout(built, args.sensors))["modes"]
     ref = vm.reference()
     rows = _with_reference(rows, ref)
     if args.json:

@@ -27,14 +27,14 @@ class Report:
     sections: tuple = ()
 
 
-def _folder(path, option: str) -> None:
+def _folder(path, what: str) -> None:
     p = Path(path)
     if not p.exists():
-        raise InputError(f"{option} {path}: no such directory")
+        raise InputError(f"{what} {path}: no such directory")
     if not p.is_dir():
-        raise InputError(f"{option} {path}: not a directory")
+        raise InputError(f"{what} {path}: not a directory")
     if not os.access(p, os.R_OK | os.X_OK):
-        raise InputError(f"{option} {path}: cannot be read (permission denied)")
+        raise InputError(f"{what} {path}: cannot be read (permission denied)")
 
 
 def check_folders(sweep=None, study=None) -> None:
@@ -46,9 +46,9 @@ def check_folders(sweep=None, study=None) -> None:
     InputError
     """
     if sweep is not None:
-        _folder(sweep, "--sweep")
+        _folder(sweep, "sweep folder")
     if study is not None:
-        _folder(study, "--study")
+        _folder(study, "study folder")
 
 
 def _png_bytes(fig) -> bytes:

@@ -65,7 +65,7 @@ def read_result_json(path) -> TestModes:
     try:
         m = read_modes(path)
     except DataFileError as exc:
-        raise DataFileError(f"--ema {exc}") from None
+        raise DataFileError(f"EMA test {exc}") from None
     raw = json.loads(Path(path).read_text(encoding="utf-8"))
     modes = raw["modes"]
     extra = {"mpc": [], "mpd_deg": [], "flags": [], "description": []}
@@ -95,7 +95,7 @@ def identify_files(paths, options=None) -> TestModes:
         warnings.simplefilter("ignore", AcquisitionWarning)
         res = identify(sets if len(sets) > 1 else sets[0], **opts)
     if len(res) == 0:
-        raise InputError(f"--ema: {res.message or 'no physical pole found'}")
+        raise InputError(f"EMA test: {res.message or 'no physical pole found'}")
     frf = sets[0] if len(sets) == 1 else combine_frf(sets)
     extra = {"mpc": list(res.mpc), "mpd_deg": list(res.mpd_deg), "flags": [",".join(fl) for fl in res.flags],
              "description": [""] * len(res)}  # fmt: skip
@@ -109,7 +109,7 @@ def load(paths, options=None) -> TestModes:
     paths = [str(p) for p in paths]
     if any(p.lower().endswith(".json") for p in paths):
         if len(paths) != 1:
-            raise InputError("--ema: give one RESULT.json, or FRF files, not both")
+            raise InputError("EMA test: give one RESULT.json, or FRF files, not both")
         return read_result_json(paths[0])
     return identify_files(paths, options)
 
@@ -126,7 +126,7 @@ def sensor_layout(test: TestModes, geo=None):
         idx = [geo.index(parse_dof(lab)[0]) for lab in test.outputs]
         dirs = geo.directions(test.outputs)
     except (InputError, KeyError) as exc:
-        raise InputError(f"--ema: a shape point is not in the test geometry ({exc})") from None
+        raise InputError(f"EMA test: a shape point is not in the test geometry ({exc})") from None
     used = sorted(set(idx))
     pos = {r: k for k, r in enumerate(used)}
     groups = list(geo.meta.get("group", ["chassis"] * geo.n_points))
@@ -176,12 +176,12 @@ def model_at_sensors(vm, test: TestModes, geo=None) -> np.ndarray:
 
     geo = geo or thesis_points()
     if any(abs(parse_dof(lab)[1]) > 3 for lab in test.outputs):
-        raise InputError("--ema: rotational DOFs cannot be correlated with the model")
+        raise InputError("EMA test: rotational DOFs cannot be correlated with the model")
     try:
         points = [geo.point_ids[geo.index(parse_dof(lab)[0])] for lab in test.outputs]
         dirs = geo.directions(test.outputs)
     except (InputError, KeyError) as exc:
-        raise InputError(f"--ema: a shape point is not in the test geometry ({exc})") from None
+        raise InputError(f"EMA test: a shape point is not in the test geometry ({exc})") from None
     lay = place(vm.built, geo, points)
     return SensorLayout(tuple(test.outputs), lay.xyz, dirs, lay.carriers).response(vm.system.model, vm.modes.shapes)
 

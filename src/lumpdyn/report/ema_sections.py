@@ -184,8 +184,8 @@ def sections(test, vm, pngs=None, geometry=None) -> list:
             if res.lsfd is not None:
                 pngs["ema_frf_synthesis.png"] = png_frf(res, frf)
     else:
-        s.note("The stabilization diagram and the FRF synthesis need the FRF files: give them to --ema instead "
-               "of the identification JSON.")  # fmt: skip
+        s.note("The stabilization diagram and the FRF synthesis need the FRF files: build the report from them "
+               "instead of the identification JSON.")  # fmt: skip
     if test.shapes is None:
         s.note("The file gives no mode shapes: no shapes to draw and no MAC; the modes are paired with the model "
                "by their labels.")  # fmt: skip
@@ -204,7 +204,7 @@ def sections(test, vm, pngs=None, geometry=None) -> list:
     s.figure(viewer(xyz, [{"name": "test geometry", "color": "tab:blue", "width": 1.4, "dash": False, "rows": edges}],
                     modes, amp, masses=masses, height=460),
              "Identified shapes on the test geometry (" + ("thesis Tables 5.2.2 and 5.3.3.1" if geometry is None
-             else "the --points file") + ", test coordinates; complex shapes animated with their phase)")  # fmt: skip
+             else "the sensor points file") + ", test coordinates; complex shapes animated with their phase)")  # fmt: skip
     if pngs is not None:
         for k, (title, _, uk) in enumerate(modes):
             pngs[f"ema_shape_{k + 1:02d}.png"] = png_shape(xyz, edges, uk, f"identified mode {title}")

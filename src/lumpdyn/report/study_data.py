@@ -123,7 +123,7 @@ def read_study(directory) -> list:
     tables = [_split(n, _read_csv(d / f"{n}.csv"), str(d / f"{n}.csv")) for n in STUDY_FILES
               if (d / f"{n}.csv").is_file()]  # fmt: skip
     if not tables:
-        raise InputError(f"--study {directory}: holds none of {', '.join(n + '.csv' for n in STUDY_FILES)}")
+        raise InputError(f"study folder {directory}: holds none of {', '.join(n + '.csv' for n in STUDY_FILES)}")
     return tables
 
 
@@ -141,17 +141,18 @@ def read_sweep(directory) -> ResultTable:
     d = Path(directory)
     files = sorted(p for p in d.rglob("*.parquet") if p.is_file())
     if not files:
-        raise InputError(f"--sweep {directory}: no *.parquet result files in it")
+        raise InputError(f"sweep folder {directory}: no *.parquet result files in it")
     chunks = []
     for p in files:
         try:
             chunks.append(pq.read_table(p))
         except (OSError, pa.ArrowException) as exc:
-            raise DataFileError(f"--sweep {p}: not a readable Parquet file ({exc})") from None
+            raise DataFileError(f"sweep folder {directory}: {p.relative_to(d)} is not a readable Parquet file ({exc})") from None
     names = set(chunks[0].column_names)
     for p, c in zip(files, chunks):
         if set(c.column_names) != names:
-            raise DataFileError(f"--sweep {p}: its columns differ from {files[0].name}'s")
+            raise DataFileError(f"sweep folder {directory}: the columns of {p.relative_to(d)} differ from "
+                                f"{files[0].relative_to(d)}'s")  # fmt: skip
     table = pa.concat_tables([c.select(chunks[0].column_names) for c in chunks])
     cols = {n: table.column(n).to_numpy(zero_copy_only=False) for n in table.column_names}
     if "config_id" in cols:
@@ -163,7 +164,7 @@ def read_sweep(directory) -> ResultTable:
         try:
             manifest = json.loads((d / "manifest.json").read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise DataFileError(f"--sweep {d / 'manifest.json'}: not readable JSON ({exc})") from None
+            raise DataFileError(f"sweep folder {directory}: manifest.json is not readable JSON ({exc})") from None
     names = manifest.get("parameters") if isinstance(manifest, dict) else None
     meta = {k: manifest[k] for k in ("mode", "config", "n_configs") if isinstance(manifest, dict) and k in manifest}
     return _split("sweep", cols, str(d), names if isinstance(names, list) else None, meta)

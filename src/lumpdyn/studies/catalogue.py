@@ -271,7 +271,7 @@ def dh_values(data=None, steps: int = DH_STEPS, low: float | None = None, high: 
     a = lo if low is None else float(low)
     b = hi if high is None else float(high)
     if int(steps) < 2:
-        raise InputError(f"--steps must be at least 2, got {steps}")
+        raise InputError(f"steps = {steps}: a dh study needs at least 2 values")
     if not (np.isfinite(a) and np.isfinite(b)) or a >= b:
         raise InputError(f"dh range [{a:g}, {b:g}) m is empty")
     if high is None:

@@ -44,7 +44,7 @@ def run_dask(evaluator, chunks: dict, on_result, workers: int | None = None, sch
     cluster = None
     if scheduler is None:
         if workers is None or workers < 1:
-            raise InputError(f"--workers must be at least 1, got {workers}")
+            raise InputError(f"workers = {workers!r}: a local Dask cluster needs at least 1 worker process")
         cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=50)  # fmt: skip
         client = Client(cluster)
@@ -52,7 +52,7 @@ def run_dask(evaluator, chunks: dict, on_result, workers: int | None = None, sch
         try:
             client = Client(scheduler, timeout=timeout_s)
         except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+            raise InputError(f"Dask scheduler {scheduler}: cannot connect ({exc})") from None
     try:
         ev = client.scatter(evaluator, broadcast=True)
         futures = [client.submit(_task, ev, cid, chunks[cid], pure=False) for cid in sorted(chunks)]

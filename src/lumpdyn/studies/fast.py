@@ -87,7 +87,7 @@ class Evaluator:
         known = {p.name: p for p in list_parameters(self.built)}
         for name in self.names:
             if name not in known:
-                raise InputError(f"unknown parameter {name!r}; `lumpdyn sweep --list-parameters` lists them")
+                raise InputError(f"unknown parameter {name!r}; list_parameters(built) lists them")
         self.nominal = np.array([known[n].nominal for n in self.names], dtype=float)
         k = default_mode_count(self.built) if self.n_modes is None else int(self.n_modes)
         if self.damped:
@@ -109,9 +109,10 @@ class Evaluator:
         if self.method == "fast":
             slow = [n for n in self.names if not self._low_rank_cells(n)]
             if self.damped:
-                self.note = "--method fast solves undamped modes only: a damped sweep builds and solves every configuration (naive)"
+                self.note = ("the fast method solves undamped modes only: a damped sweep builds and solves every "
+                             "configuration (naive)")  # fmt: skip
             elif slow:
-                self.note = (f"--method fast cannot vary {', '.join(slow)} (not a stiffness or mass cell): "
+                self.note = (f"the fast method cannot vary {', '.join(slow)} (not a stiffness or mass cell): "
                              "every configuration is built and solved (naive)")  # fmt: skip
             else:
                 self._split()

@@ -8,7 +8,7 @@ Layout of ``DIR``::
     sobol.json             Sobol' indices (sobol sweeps, written at the end)
 
 Each chunk file is written to a temporary name beside it and renamed into place, so a run
-killed at any moment (SIGKILL included) leaves whole chunks only; ``--resume`` solves the
+killed at any moment (SIGKILL included) leaves whole chunks only; ``resume=True`` solves the
 chunks whose file is missing.  A chunk is written at most once: :meth:`ResultStore.write` skips
 a chunk whose file exists (a duplicate result of a re-run task).
 """
@@ -49,17 +49,18 @@ class ResultStore:
         self.directory = Path(directory)
         d = self.directory
         if d.exists() and not d.is_dir():
-            raise InputError(f"--out {d}: exists and is not a folder")
+            raise InputError(f"results folder {d}: exists and is not a folder")
         held = d.is_dir() and any(CHUNK_RE.match(p.name) for p in d.iterdir())
         if held and not resume:
-            raise InputError(f"--out {d}: the folder already holds sweep results; use --resume or another folder")
+            raise InputError(f"results folder {d}: it already holds sweep results; resume them (resume=True) or "
+                             "choose an empty folder")
         if held or (resume and (d / MANIFEST).exists()):
             try:
                 old = json.loads((d / MANIFEST).read_text())
             except (OSError, ValueError):
-                raise InputError(f"--out {d}: cannot resume, {MANIFEST} is missing or unreadable") from None
+                raise InputError(f"results folder {d}: cannot resume, {MANIFEST} is missing or unreadable") from None
             if old.get("spec_digest") != manifest["spec_digest"]:
-                raise InputError(f"--out {d}: cannot resume, the results come from a different spec")
+                raise InputError(f"results folder {d}: cannot resume, the results come from a different spec")
         if resume and d.is_dir():  # a run killed while writing leaves a temporary file behind
             for p in d.glob(".chunk-*.tmp"):
                 p.unlink(missing_ok=True)

@@ -69,7 +69,7 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
     known = {p.name: p for p in list_parameters(built)}
     for name in spec.names:
         if name not in known:
-            raise InputError(f"parameter {name}: unknown; `lumpdyn sweep --list-parameters` lists them")
+            raise InputError(f"parameter {name}: unknown; list_parameters(built) lists them")
     nominal = {n: known[n].nominal for n in spec.names}
     P = points(spec, nominal)
     check_values(spec, P, {n: known[n].kind for n in spec.names})

@@ -214,8 +214,8 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
     problem.active_rows = active
     sigma = _sigma(measured, frequency_std)[rows]
     if len(names) > rows.size and regularisation <= 0:
-        raise InputError(f"{len(names)} parameters but {rows.size} paired modes: give --regularisation "
-                         "or fewer parameters")  # fmt: skip
+        raise InputError(f"{len(names)} parameters but {rows.size} paired modes: give a regularisation weight "
+                         "(regularisation > 0) or fewer parameters")  # fmt: skip
     # relative units: the start value, or for a start of 0 the largest bound (the range allowed)
     scale = np.array([abs(start[n]) if start[n] != 0 else (max(abs(a), abs(b)) or 1.0)
                       for n, a, b in zip(names, lo, hi)])  # fmt: skip
@@ -319,7 +319,7 @@ def _sigma(measured, frequency_std: float) -> np.ndarray:
     if measured.frequency_std_hz is not None:
         return np.asarray(measured.frequency_std_hz, float)
     if not frequency_std > 0:
-        raise InputError(f"--frequency-std must be positive, got {frequency_std!r}")
+        raise InputError(f"frequency_std = {frequency_std!r}: the relative frequency uncertainty must be positive")
     return frequency_std * measured.frequency_hz
 
 

@@ -69,12 +69,12 @@ def _geometry(sensors):
         return geo, list(SENSOR_SETS[key])
     path = Path(str(sensors))
     if not path.is_file():
-        raise InputError(f"--sensors {sensors}: neither {' nor '.join(SENSOR_SETS)} nor a points CSV file")
+        raise InputError(f"sensor set {sensors}: neither {' nor '.join(SENSOR_SETS)} nor a points CSV file")
     geo = read_points_csv(path)
     groups = geo.meta.get("group", ("",) * geo.n_points)
     points = [p for p, g in zip(geo.point_ids, groups) if g.lower() != "load cell"]
     if not points:
-        raise InputError(f"--sensors {sensors}: the file lists no sensor point")
+        raise InputError(f"sensor set {sensors}: the file lists no sensor point")
     return geo, points
 
 

@@ -73,12 +73,12 @@ def select_modes(labels, frequencies_hz, band=None, wanted=None) -> np.ndarray:
     if band is not None:
         lo, hi = (float(b) for b in band)
         if not lo < hi:
-            raise InputError(f"--band {lo:g} {hi:g}: need LO < HI")
+            raise InputError(f"band {lo:g} {hi:g} Hz: need low < high")
         keep &= (f >= lo) & (f <= hi)
     if wanted:
         unknown = [w for w in wanted if w not in labels]
         if unknown:
-            raise InputError(f"--modes: {unknown[0]!r} is not a mode of the model ({', '.join(labels)})")
+            raise InputError(f"target mode {unknown[0]!r} is not a mode of the model ({', '.join(labels)})")
         keep &= np.array([lab in wanted for lab in labels])
     idx = np.flatnonzero(keep)
     if idx.size == 0:
@@ -122,13 +122,14 @@ def effective_independence(phi, n: int) -> np.ndarray:
     Phi = np.asarray(phi, float)
     p, k = Phi.shape
     if not k <= n <= p:
-        raise InputError(f"--sensors {n}: need between {k} (the number of target modes) and {p} (the candidates)")
+        raise InputError(f"number of sensors {n}: need between {k} (the number of target modes) and {p} "
+                         "(the candidates)")  # fmt: skip
     keep = np.arange(p)
     rank = np.linalg.matrix_rank(Phi, tol=1e-9 * np.linalg.norm(Phi, 2))
     if rank < k:
         raise InputError(f"the candidate sensors see only {rank} independent motions but there are {k} target "
                          "modes (vertical sensors on a rigid chassis and four wheels see at most 7); choose fewer "
-                         "with --modes or --band")  # fmt: skip
+                         "target modes (by label or band)")  # fmt: skip
     while keep.size > n:
         F = Phi[keep]
         E = np.einsum("ij,jk,ik->i", F, np.linalg.pinv(F.T @ F), F)

@@ -78,7 +78,7 @@ class Evaluator:
         if name in self.rig_values:
             return float(self.rig_values[name])
         if name in self._rig_names:
-            raise InputError(f"parameter {name} needs the test rig attached at shaker point 9 or 10 (--rig-point)")
+            raise InputError(f"parameter {name} needs the test rig attached at shaker point 9 or 10 (rig_point)")
         if name in self.base.values:
             return float(self.base.values[name])
         from lumpdyn.vehicles.parameters import data_paths
@@ -91,7 +91,7 @@ class Evaluator:
     def _built(self, values: dict):
         rig = {k: v for k, v in values.items() if k in self._rig_names}
         if rig and not self.rig_point:
-            raise InputError(f"parameter {next(iter(rig))} needs the test rig attached at shaker point 9 or 10 (--rig-point)")
+            raise InputError(f"parameter {next(iter(rig))} needs the test rig attached at shaker point 9 or 10 (rig_point)")
         built = with_values(self.base, {k: v for k, v in values.items() if k not in self._rig_names})
         if self.rig_point:
             from lumpdyn.updating.rig import attach

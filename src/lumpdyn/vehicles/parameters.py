@@ -163,7 +163,7 @@ def _check(name: str, value, kind: str) -> float:
 def _unknown(built, name: str) -> InputError:
     if name in NAMED:
         return InputError(f"parameter {name} does not exist in the {built.config.key} configuration")
-    return InputError(f"unknown parameter {name!r}; `lumpdyn sweep --list-parameters` lists them")
+    return InputError(f"unknown parameter {name!r}; list_parameters(built) lists them")
 
 
 def _with_data(built, changes: dict):
