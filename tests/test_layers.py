@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-SRC = Path(__file__).resolve().parents[1] / "src" / "lumpdyn"
+from ._imports import SRC, imports
 
 #: package -> lumpdyn packages it may import (DESIGN.md, "Layers, bottom to top")
 ALLOWED = {
@@ -28,23 +28,19 @@ NUMERICAL_ONLY = {"fe": {"numpy", "scipy"}}
 PLOTTING = {"matplotlib", "plotly"}
 
 
-def _imports(path: Path):
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for a in node.names:
-                yield a.name, node.lineno
-        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            yield node.module, node.lineno
-            if node.module == "lumpdyn":
-                for a in node.names:
-                    yield f"lumpdyn.{a.name}", node.lineno
-
-
 def _modules():
     for pkg in ALLOWED:
         for path in sorted((SRC / pkg).rglob("*.py")):
             yield pkg, path
+
+
+def test_the_import_collector_sees_every_form(tmp_path):
+    src = tmp_path / "m.py"
+    src.write_text("import numpy.linalg\nfrom lumpdyn import vehicles\nfrom .x import y\n"
+                   "def f():\n    from lumpdyn.report.build import build_report\n")
+    assert set(imports(src)) == {("numpy.linalg", 1), ("lumpdyn", 2), ("lumpdyn.vehicles", 2),
+                                 ("lumpdyn.report.build", 5), ("lumpdyn.report.build.build_report", 5)}
+    assert {name for name, _ in imports(src, top_level_only=True)} == {"numpy.linalg", "lumpdyn", "lumpdyn.vehicles"}
 
 
 def test_every_package_is_in_the_table():
@@ -58,7 +54,7 @@ def test_imports_only_go_down(pkg, path):
     rel = str(path.relative_to(SRC))
     known = KNOWN.get(rel, set())
     seen = set()
-    for name, line in _imports(path):
+    for name, line in sorted(set(imports(path)), key=lambda x: (x[1], x[0])):
         if name in known:
             seen.add(name)
             continue
@@ -90,7 +86,7 @@ def test_no_library_module_sets_the_matplotlib_backend():
 def test_root_modules_are_shared_helpers_below_every_layer(path):
     """Modules at the package root are the shared layer: listed in SHARED, importing no layer package."""
     assert path.stem in SHARED, f"{path.name} at the package root is not in SHARED"
-    bad = [f"line {line}: {name}" for name, line in _imports(path)
+    bad = [f"line {line}: {name}" for name, line in imports(path)
            if name.startswith("lumpdyn.") and name.split(".")[1] not in SHARED]
     assert not bad, f"{path.name} imports a layer package: " + "; ".join(bad)
 

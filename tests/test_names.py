@@ -3,21 +3,12 @@
 import ast
 from pathlib import Path
 
-SRC = Path(__file__).resolve().parents[1] / "src" / "lumpdyn"
+from ._imports import SRC, imports
 
 
 def _imports(path: Path, top_level_only: bool = False) -> set:
-    """Modules ``path`` imports: all of them, or those at module level only (lazy imports inside
-    functions are not cycles at load time)."""
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    out = set()
-    for node in (tree.body if top_level_only else ast.walk(tree)):
-        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            out.add(node.module)
-            out.update(f"{node.module}.{a.name}" for a in node.names)
-        elif isinstance(node, ast.Import):
-            out.update(a.name for a in node.names)
-    return out
+    """Modules (and names) ``path`` imports, as a set."""
+    return {name for name, _ in imports(path, top_level_only)}
 
 
 def test_row_builder_and_losi5ive_import_each_other_in_one_direction_only():
@@ -86,7 +77,7 @@ def test_one_material_class():
 
 
 def test_number_checks_live_in_one_module():
-    """The finite/positive number checks of vehicles, studies and springs are ``lumpdyn._checks``."""
+    """The finite/positive number checks of vehicles, studies, springs and the text readers are ``lumpdyn._checks``."""
     import pytest
 
     from lumpdyn._checks import finite_number
@@ -100,10 +91,21 @@ def test_number_checks_live_in_one_module():
     assert finite_number("2", "x", strict=False) == 2.0
     with pytest.raises(DataFileError):
         finite_number(None, "x", error=DataFileError)
-    for rel in ("vehicles/data.py", "vehicles/dampers.py", "vehicles/parameters.py", "studies/spec.py", "springs/theory.py"):
+    # a text file's cell: the file, the row or line, the column and what was found
+    with pytest.raises(DataFileError, match=r"^p.csv: row 4, column 'x_m': 'abc' is not a number$"):
+        finite_number("abc", "p.csv: row 4", column="x_m", strict=False, error=DataFileError)
+    with pytest.raises(DataFileError, match=r"^t.csv line 7, column 'reading_m': 'nan' is not a finite number$"):
+        finite_number("nan", "t.csv line 7", column="reading_m", strict=False, error=DataFileError)
+    for rel in ("vehicles/data.py", "vehicles/dampers.py", "vehicles/parameters.py", "studies/spec.py", "springs/theory.py",
+                "springs/tension.py", "ema/geometry.py"):
         text = (SRC / rel).read_text(encoding="utf-8")
         assert "lumpdyn._checks" in text, rel
         assert "is not a finite number\")" not in text.replace("'", '"'), rel
+    # no private number parser beside it (the twins of session 2: geometry._num, tension._parse_float)
+    parsers = {f"{rel}:{node.name}" for rel in ("ema/geometry.py", "springs/tension.py", "ema/_textio.py")
+               for node in ast.walk(ast.parse((SRC / rel).read_text(encoding="utf-8")))
+               if isinstance(node, ast.FunctionDef) and node.name in ("_num", "_parse_float", "_float", "_number")}
+    assert not parsers, parsers
 
 
 def test_one_list_of_frf_kinds():
@@ -117,3 +119,16 @@ def test_no_review_test_files():
     """Review tests live in the topic files they check (issue 12, item 18)."""
     tests = Path(__file__).resolve().parent
     assert not sorted(p.name for p in tests.rglob("test_review_*.py"))
+
+
+def test_builder_parameters_are_the_named_rates():
+    """``losi5ive.PARAMETERS`` is derived from ``parameters.RATES`` (no second list of the names)."""
+    from lumpdyn.vehicles.losi5ive import PARAMETERS, build
+    from lumpdyn.vehicles.parameters import NAMED, RATES
+
+    assert PARAMETERS == tuple(RATES) and list(NAMED)[: len(RATES)] == list(RATES)
+    assert set(PARAMETERS) <= set(build().values)
+    body = ast.parse((SRC / "vehicles" / "losi5ive.py").read_text(encoding="utf-8")).body
+    literal = [node.lineno for node in body if isinstance(node, ast.Assign) for e in ast.walk(node.value)
+               if isinstance(e, ast.Constant) and e.value == "spring_front_n_per_m"]
+    assert not literal, f"vehicles/losi5ive.py lists the parameter names itself (line {literal})"

@@ -10,37 +10,47 @@ from lumpdyn.errors import InputError
 
 
 def finite_number(value, label: str, *, positive: bool = False, non_negative: bool = False,
-                  strict: bool = True, error: type = InputError) -> float:
+                  strict: bool = True, error: type = InputError, column: str | None = None) -> float:
     """``value`` as a float, or ``error`` naming ``label`` and what is wrong.
 
     Parameters
     ----------
     value : object
-        The value to check.
+        The value to check (a cell's text, with ``strict=False``).
     label : str
-        What the value is, as the message should name it (e.g. ``"vehicle data: chassis.mass_kg"``).
+        What the value is, as the message should name it (e.g. ``"vehicle data: chassis.mass_kg"``);
+        for a cell of a text file, where it is (``"points.csv: row 4"``, ``"t.csv line 7"``).
     positive, non_negative : bool
         Also require ``value > 0`` / ``value >= 0``.
     strict : bool
         True: only int and float (not bool) count as numbers; False: anything ``float()`` accepts.
     error : type
         The :class:`lumpdyn.errors.LumpdynError` subclass to raise.
+    column : str, optional
+        The column of a text file's cell: the message then reads
+        ``"points.csv: row 4, column 'x_m': 'abc' is not a number"``.
+
+    Examples
+    --------
+    >>> finite_number("0.25", "points.csv: row 4", column="x_m", strict=False)
+    0.25
     """
+    subject = f"{label} =" if column is None else f"{label}, column {column!r}:"
     if strict:
         if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-            raise error(f"{label} = {value!r} is not a number")
+            raise error(f"{subject} {value!r} is not a number")
         v = float(value)
     else:
         try:
             v = float(value)
         except (TypeError, ValueError):
-            raise error(f"{label} = {value!r} is not a number") from None
+            raise error(f"{subject} {value!r} is not a number") from None
     if not math.isfinite(v):
-        raise error(f"{label} = {value!r} is not a finite number")
+        raise error(f"{subject} {value!r} is not a finite number")
     if positive and v <= 0:
-        raise error(f"{label} = {v:g} must be positive")
+        raise error(f"{subject} {v:g} must be positive")
     if non_negative and v < 0:
-        raise error(f"{label} = {v:g} must not be negative")
+        raise error(f"{subject} {v:g} must not be negative")
     return v
 
 

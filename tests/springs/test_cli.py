@@ -100,7 +100,7 @@ def test_bad_csv_exit_2(capsys, tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("load,weight_kg,reading_m\nnone,0,0.3\na,1,0.29\nb,2,oops\nc,3,0.27\n")
     assert main(["springs", "fit", str(bad)]) == 2
-    assert "line 4: reading_m 'oops' is not a number" in capsys.readouterr().err
+    assert f"{bad} line 4, column 'reading_m': 'oops' is not a number" in capsys.readouterr().err
     few = tmp_path / "few.csv"
     few.write_text("load,weight_kg,reading_m\nnone,0,0.3\na,1,0.29\n")
     assert main(["springs", "fit", str(few)]) == 2

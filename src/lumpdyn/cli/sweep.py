@@ -90,7 +90,7 @@ def run_sweep(args) -> int:
     if _model_options_given(args):
         raise InputError("model options go in the spec's [base] table (on the command line: --list-parameters only)")
     words = (("results folder", "--out"), ("resume them (resume=True)", "use --resume"),
-             ("Dask scheduler", "--scheduler"), ("workers = ", "--workers "),
+             ("Dask scheduler", "--scheduler"),
              ("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters` lists them"))
     with option_words(*words):
         prepared = prepare(read_spec(args.spec), args.method)

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lumpdyn._checks import finite_number
 from lumpdyn._files import package_data
 from lumpdyn.ema._textio import CsvTable
 from lumpdyn.errors import DataFileError, InputError
@@ -215,16 +216,6 @@ class Geometry:
         return np.array(pairs, dtype=int).reshape(-1, 2)
 
 
-def _num(value: str, path, row: int, column: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise DataFileError(f"{path}: row {row}, column {column!r}: {value!r} is not a number") from None
-    if not np.isfinite(v):
-        raise DataFileError(f"{path}: row {row}, column {column!r}: {value!r} is not finite")
-    return v
-
-
 def read_points_csv(path) -> Geometry:
     """Read measurement points from CSV.
 
@@ -251,7 +242,8 @@ def read_points_csv(path) -> Geometry:
         if not r["point"].strip():
             raise DataFileError(f"{path}: row {k} has an empty point id")
         ids.append(r["point"].strip())
-        xyz.append([_num(r[c], path, k, c) for c in need[1:]])
+        xyz.append([finite_number(r[c], f"{path}: row {k}", column=c, strict=False, error=DataFileError)
+                    for c in need[1:]])  # fmt: skip
     rows = [r for _, r in rows]
     extra = {c: tuple((r.get(c) or "").strip() for r in rows) for c in rows[0] if c not in need}
     try:

@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lumpdyn._checks import finite_number
 from lumpdyn.errors import DataFileError, InputError
 
 KINDS = ("tension", "compression")
@@ -184,21 +185,11 @@ def fit(readings: Readings) -> LineFit:
     return result
 
 
-def _parse_float(text: str, where: str, column: str) -> float:
-    try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise DataFileError(f"{where}: {column} {text!r} is not a number") from None
-    if not math.isfinite(v):
-        raise DataFileError(f"{where}: {column} {text!r} is not a finite number")
-    return v
-
-
 def _cell_float(cells: list, col: dict, name: str, where: str) -> float:
     k = col[name]
     if k >= len(cells) or cells[k] == "":
         raise DataFileError(f"{where}: missing {name}")
-    return _parse_float(cells[k], where, name)
+    return finite_number(cells[k], where, column=name, strict=False, error=DataFileError)
 
 
 def parse_readings(text: str, source: str = "<memory>", kind: str = "tension", springs_in_parallel: int = 1,

@@ -29,19 +29,13 @@ from lumpdyn.vehicles.geometry import (
     strut_angles,
     strut_components,
 )
-from lumpdyn.vehicles.parameters import cell_values, mass_and_geometry_cells, with_parameters
+from lumpdyn.vehicles.parameters import RATES, cell_values, mass_and_geometry_cells, with_parameters
 from lumpdyn.vehicles.rows import Cell, RowBuilder
 
-#: stiffness and damping parameter names (values in SI units); every name a sweep may vary,
+#: stiffness and damping parameter names (values in SI units; the keys of
+#: :data:`lumpdyn.vehicles.parameters.RATES`, which holds their units); every name a sweep may vary,
 #: masses and geometry included, is listed by :func:`lumpdyn.vehicles.parameters.list_parameters`
-PARAMETERS = (
-    "spring_front_n_per_m",
-    "spring_rear_n_per_m",
-    "tyre_n_per_m",
-    "strut_front_n_s_per_m",
-    "strut_rear_n_s_per_m",
-    "tyre_n_s_per_m",
-)
+PARAMETERS = tuple(RATES)
 
 
 @dataclass(frozen=True)

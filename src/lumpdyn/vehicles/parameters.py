@@ -30,14 +30,21 @@ from lumpdyn.errors import InputError
 from lumpdyn.vehicles.geometry import BARYCENTRE, BODY, CORNERS, corner_nodes
 from lumpdyn.vehicles.rows import Cell
 
-#: name -> (unit, kind, description) of the named parameters
-NAMED = {
+#: name -> (unit, kind, description) of the spring, tyre and strut rates, the named parameters the
+#: configuration itself sets (:data:`lumpdyn.vehicles.losi5ive.PARAMETERS`)
+RATES = {
     "spring_front_n_per_m": ("N/m", "stiffness", "front spring stiffness along the strut"),
     "spring_rear_n_per_m": ("N/m", "stiffness", "rear spring stiffness along the strut"),
     "tyre_n_per_m": ("N/m", "stiffness", "tyre vertical stiffness"),
     "strut_front_n_s_per_m": ("N s/m", "damping", "front damper coefficient along the strut"),
     "strut_rear_n_s_per_m": ("N s/m", "damping", "rear damper coefficient along the strut"),
     "tyre_n_s_per_m": ("N s/m", "damping", "tyre vertical damping coefficient"),
+}
+
+#: name -> (unit, kind, description) of the named parameters: the rates, masses, inertias, barycentre
+#: and shaker rig
+NAMED = {
+    **RATES,
     "chassis_mass_kg": ("kg", "mass", "sprung mass of the chassis"),
     "chassis_ixx_kg_m2": ("kg m^2", "mass", "chassis roll inertia about its barycentre"),
     "chassis_iyy_kg_m2": ("kg m^2", "mass", "chassis pitch inertia about its barycentre"),
@@ -248,4 +255,4 @@ def _axial_struts(built, rod: np.ndarray, values: dict) -> None:
                 rod[cell.row, 11] = c / k if k > 0 else 0.0
 
 
-__all__ = ["NAMED", "ParameterInfo", "cell_values", "data_paths", "list_parameters", "with_parameters"]
+__all__ = ["NAMED", "RATES", "ParameterInfo", "cell_values", "data_paths", "list_parameters", "with_parameters"]
