@@ -13,6 +13,8 @@ The conventions (README, "Command-line conventions"):
   product has been made, each atomically.
 - Renamed options stay as deprecated aliases (:func:`add_alias`), warned on use.
 - Options that mean nothing together are refused (:func:`requires`).
+- Messages name options: the library's errors name its arguments and concepts, and the
+  command checks its options itself or rewords those errors with :class:`option_words`.
 
 This module imports nothing heavy at module level: ``lumpdyn --help`` must stay fast.
 """
