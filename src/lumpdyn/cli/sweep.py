@@ -11,9 +11,6 @@ from lumpdyn.cli.common import option_words, positive_int, print_json
 from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError
 
-COMMAND_HELP = {"sweep": "parametric sweep (grid, zip, Monte-Carlo, Sobol') of the Losi 5ive-T model from a TOML spec"}
-
-
 #: one-line help of each command this module registers (lumpdyn --help reads it without importing)
 COMMAND_HELP = {
     "sweep": "parametric sweep (product, zip, Monte-Carlo, Sobol') of the Losi 5ive-T model from a TOML spec",

@@ -37,9 +37,6 @@ WORDS = (("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters
 CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
 
 
-#: the help line ``lumpdyn --help`` shows without importing this module
-COMMAND_HELP = {"update": "update model parameters against measured modes (bounded least squares)"}
-
 def add_parameter_options(p) -> None:
     """``--set``, ``--config`` and ``--rig-point`` on a model command's parser."""
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
