@@ -136,3 +136,32 @@ def test_cli_messages_still_name_the_options(tmp_path):
         assert p.returncode == 2 and not out, (argv, err)
         assert err.count("\n") == 1 and all(w in err for w in words), (argv, err)
     assert not (tmp_path / "o").exists() and not (tmp_path / "dh").exists() and not html.exists()
+
+
+def test_plotting_functions_return_a_figure_and_draw_on_a_given_ax():
+    """Library plots (issue 12, item 16): a Figure back, drawn on ``ax=`` when one is given."""
+    from matplotlib.figure import Figure
+
+    from lumpdyn.ema.correlate import correlate, plot_mac
+    from lumpdyn.ema.plscf import plscf
+    from lumpdyn.ema.stabilization import plot_stabilization, stabilization
+    from lumpdyn.ema.synthetic import car_like
+    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.vehicles.config import VehicleConfig
+    from lumpdyn.vehicles.losi5ive import build
+    from lumpdyn.vehicles.plot import mode_figure, model_figure
+
+    data, truth = car_like("body", noise=0.0, seed=0)
+    diagram = stabilization(plscf(data, None, 20))
+    vm = analyse(build(VehicleConfig()))
+    phi = np.eye(3)
+    flat = [lambda ax=None: plot_stabilization(diagram, data, ax=ax),
+            lambda ax=None: plot_mac(correlate(np.array([1.0, 2.0, 3.0]), phi, np.array([1.0, 2.0, 3.0]), phi), ax=ax)]
+    solid = [lambda ax=None: model_figure(vm.system.model, ax=ax), lambda ax=None: mode_figure(vm, 0, ax=ax)]
+    for draw, kw in [(d, {}) for d in flat] + [(d, {"projection": "3d"}) for d in solid]:
+        alone = draw()
+        assert isinstance(alone, Figure) and alone.axes
+        host = Figure()
+        ax = host.add_subplot(**kw)
+        assert draw(ax) is host
+        assert ax.has_data(), draw

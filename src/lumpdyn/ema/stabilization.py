@@ -170,7 +170,7 @@ _STYLE = {"o": ("o", "0.6"), "f": ("$f$", "tab:orange"), "d": ("$d$", "tab:blue"
 
 
 def plot_stabilization(diagram: StabilizationDiagram, frf: FRFData, path=None, *, background="sum",
-                       selected_hz=(), title=None):
+                       selected_hz=(), title=None, ax=None):
     """Draw the diagram over the sum FRF or the mode indicator function.
 
     Parameters
@@ -187,6 +187,8 @@ def plot_stabilization(diagram: StabilizationDiagram, frf: FRFData, path=None, *
         Frequencies [Hz] of selected modes, drawn as vertical lines.
     title : str, optional
         Figure title.
+    ax : matplotlib Axes, optional
+        Where to draw (the background curve goes on a twin axis of it); a new figure by default.
 
     Returns
     -------
@@ -197,9 +199,12 @@ def plot_stabilization(diagram: StabilizationDiagram, frf: FRFData, path=None, *
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(10, 6), dpi=100)
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(111)
+    if ax is None:
+        fig = Figure(figsize=(10, 6), dpi=100)
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot(111)
+    else:
+        fig = ax.figure
     pt = diagram.poles
     for letter in LETTERS:
         sel = diagram.status == letter
@@ -223,7 +228,8 @@ def plot_stabilization(diagram: StabilizationDiagram, frf: FRFData, path=None, *
             ax2.semilogy(fb, row, lw=0.8)
         ax2.set_ylabel("CMIF (singular values of H)")
     ax.set_title(title or f"stabilization diagram, {pt.band_hz[0]:g}-{pt.band_hz[1]:g} Hz")
-    fig.subplots_adjust(bottom=0.17)
+    if len(fig.axes) == 2:  # its own figure: room for the legend below
+        fig.subplots_adjust(bottom=0.17)
     if path is not None:
         from lumpdyn._files import write_atomic
 

@@ -109,11 +109,20 @@ def _frame(ax, xyz: np.ndarray) -> None:
     ax.view_init(elev=22, azim=-125)
 
 
-def model_figure(model, title: str = "") -> Figure:
-    """Wireframe of the undeformed model."""
+def _axes3d(ax):
+    """``ax`` (a 3-D Axes) and its figure, or a new figure's 3-D axes."""
+    if ax is not None:
+        if getattr(ax, "name", "") != "3d":
+            raise InputError("ax must be a 3-D Axes (add_subplot(projection='3d'))")
+        return ax.figure, ax
     fig = Figure(figsize=(8, 5.5))
     FigureCanvasAgg(fig)
-    ax = fig.add_subplot(projection="3d")
+    return fig, fig.add_subplot(projection="3d")
+
+
+def model_figure(model, title: str = "", ax=None) -> Figure:
+    """Wireframe of the undeformed model (drawn on the 3-D ``ax`` if given); returns the Figure."""
+    fig, ax = _axes3d(ax)
     xyz = model.geo[:, 1:4]
     _draw(ax, model, xyz, 1.0, grey=False)
     _frame(ax, xyz)
@@ -147,7 +156,7 @@ def drawn_shape(vm, k: int, shapes=None) -> np.ndarray:
     return u / peak if peak > 0 else u
 
 
-def mode_figure(vm, k: int, amplitude: float | None = None) -> Figure:
+def mode_figure(vm, k: int, amplitude: float | None = None, ax=None) -> Figure:
     """Undeformed (grey) and deformed (coloured) wireframe of mode ``k`` (0-based), equal axes.
 
     Parameters
@@ -157,15 +166,19 @@ def mode_figure(vm, k: int, amplitude: float | None = None) -> Figure:
         Mode index.
     amplitude : float, optional
         Largest drawn displacement [m]; default :data:`AMPLITUDE_SHARE` of the car length.
+    ax : 3-D matplotlib Axes, optional
+        Where to draw; a new figure by default.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     u = drawn_shape(vm, k)
     model = vm.system.model
     xyz = model.geo[:, 1:4]
     amp = AMPLITUDE_SHARE * vm.built.data.length if amplitude is None else float(amplitude)
     moved = xyz + amp * u
-    fig = Figure(figsize=(8, 5.5))
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(projection="3d")
+    fig, ax = _axes3d(ax)
     _draw(ax, model, xyz, 0.6, grey=True)
     _draw(ax, model, moved, 1.0, grey=False)
     _masses(ax, model, moved)
