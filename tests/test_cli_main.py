@@ -41,6 +41,24 @@ def test_ema_help_imports_no_numerical_library():
         assert _loaded_after(argv, HEAVY) == [], argv
 
 
+def test_every_command_help_imports_no_scipy_or_matplotlib():
+    """A command's --help needs at most numpy (the vehicle data for the tyre list), never the solvers."""
+    from lumpdyn.cli import main as cli_main
+
+    names = [c for n in cli_main.COMMANDS for c in cli_main._command_help(n)]
+    code = ("import sys, contextlib, io\nfrom lumpdyn.cli.main import main\nbad = {}\n"
+            f"for argv in {[[c, '--help'] for c in names] + [['ema', 'correlate', '--help'], ['springs', 'fit', '--help']]!r}:\n"
+            "    with contextlib.redirect_stdout(io.StringIO()):\n"
+            "        try:\n            main(argv)\n        except SystemExit:\n            pass\n"
+            "    heavy = [m for m in ('scipy', 'matplotlib') if m in sys.modules]\n"
+            "    if heavy:\n        bad[' '.join(argv)] = heavy\n"
+            "        break\n"
+            "print(bad)")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-800:]
+    assert p.stdout.strip().splitlines()[-1] == "{}", p.stdout[-800:]
+
+
 def test_ema_identify_runs_without_scipy_or_matplotlib(tmp_path):
     """The identification path is numpy only: scipy's and matplotlib's imports are most of a
     process's start (issue 10's whole-process speed)."""

@@ -3,6 +3,8 @@
 import ast
 from pathlib import Path
 
+import pytest
+
 from ._imports import SRC, imports
 
 
@@ -137,6 +139,19 @@ def test_lazy_fe_package_keeps_every_name_and_frf_the_function():
     assert callable(frf) and lumpdyn.fe.frf is frf and frf.__module__ == "lumpdyn.fe.frf"
     for name in lumpdyn.fe.__all__:
         assert getattr(lumpdyn.fe, name) is not None and name in dir(lumpdyn.fe)
+
+
+@pytest.mark.parametrize("package", ["lumpdyn.fe", "lumpdyn.ema", "lumpdyn.springs", "lumpdyn.vehicles"])
+def test_every_lazy_package_name_loads(package):
+    """Each lazily exported name resolves to what its submodule defines, and dir() lists it."""
+    import importlib
+
+    pkg = importlib.import_module(package)
+    for name in pkg.__all__:
+        value = getattr(pkg, name)
+        assert value is not None and name in dir(pkg), name
+        module = pkg._lazy_owner[name]
+        assert getattr(importlib.import_module(module), name) is value, name
 
 
 def test_no_review_test_files():

@@ -39,6 +39,8 @@ class _LazyPackage(types.ModuleType):
 
 def lazy_exports(package: str, where: dict[str, tuple[str, ...]]) -> list[str]:
     """Make ``package`` lazy over ``{submodule: (name, ...)}``; returns its ``__all__``."""
+    if any(isinstance(names, str) for names in where.values()):
+        raise TypeError(f"{package}: give each submodule's names as a tuple, not a string")
     module = sys.modules[package]
     module._lazy_owner = {name: f"{package}.{sub}" for sub, names in where.items() for name in names}
     module.__class__ = _LazyPackage

@@ -118,7 +118,7 @@ def add_model_options(p, data=None) -> None:
 
 def add_damping_option(p) -> None:
     """``--damping NAME=VALUE`` (repeatable): override the data file's ASSUMED damping [N s/m]."""
-    from lumpdyn.vehicles.damped import DAMPING_PARAMETERS
+    from lumpdyn.vehicles.parameters import DAMPING_PARAMETERS
 
     p.add_argument("--damping", action="append", default=[], metavar="NAME=VALUE",
                    help="override an ASSUMED damping coefficient [N s/m], repeatable; NAME is one of "

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.errors import InputError
-from lumpdyn.fe import Model, solve_static
+from lumpdyn.fe import Model
 
 DEFAULT_NODES_PER_COIL = 16  #: thesis section 2.2's choice
 DEFAULT_FORCE_N = 20.0  #: force of the thesis's convergence study [N]
@@ -204,6 +204,8 @@ def axial_stiffness(model, layout) -> float:
     force = float(loads[row, 2].sum())
     if force == 0.0:
         raise InputError("the coil model carries no axial load; build it with a non-zero force")
+    from lumpdyn.fe.solvers import solve_static  # here: the coil's constants import without scipy
+
     uz = solve_static(model).displacement(layout.bottom_node, 3)
     return force / uz
 

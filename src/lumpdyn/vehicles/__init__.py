@@ -4,20 +4,11 @@ One way through: :func:`build` (data file -> typed config -> :class:`lumpdyn.fe.
 :func:`analyse` (solve, name the modes).  :func:`modal` does both.  See ``docs/vehicle.md``.
 """
 
-from lumpdyn.vehicles.analysis import VehicleModes, analyse, modal
-from lumpdyn.vehicles.config import VehicleConfig
-from lumpdyn.vehicles.losi5ive import BuiltVehicle, build, parametric
-from lumpdyn.vehicles.parameters import ParameterInfo, list_parameters, with_parameters
+from lumpdyn._lazy import lazy_exports
 
-__all__ = [
-    "BuiltVehicle",
-    "ParameterInfo",
-    "VehicleConfig",
-    "VehicleModes",
-    "analyse",
-    "build",
-    "list_parameters",
-    "modal",
-    "parametric",
-    "with_parameters",
-]
+__all__ = lazy_exports(__name__, {
+    "analysis": ("VehicleModes", "analyse", "modal"),
+    "config": ("VehicleConfig",),
+    "losi5ive": ("BuiltVehicle", "build", "parametric"),
+    "parameters": ("ParameterInfo", "list_parameters", "with_parameters"),
+})

@@ -18,10 +18,9 @@ from lumpdyn.fe import mac, solve_complex
 from lumpdyn.fe.results import ComplexModalResult
 from lumpdyn.vehicles.analysis import VehicleModes, analyse
 from lumpdyn.vehicles.losi5ive import BuiltVehicle
-from lumpdyn.vehicles.parameters import RATES
+from lumpdyn.vehicles.parameters import DAMPING_PARAMETERS  # re-exported: the names of the damping rates
 
 #: the damping parameters of :data:`lumpdyn.vehicles.losi5ive.PARAMETERS` [N s/m]
-DAMPING_PARAMETERS = tuple(name for name, (_, kind, _) in RATES.items() if kind == "damping")
 #: a complex mode pairs with a real mode only at this mass-weighted MAC or above (convention)
 PAIR_MAC = 0.5
 
