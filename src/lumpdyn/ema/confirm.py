@@ -17,7 +17,7 @@ from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.lsfd import _basis
-from lumpdyn.ema.nls import _lines, _project, _refined, refine
+from lumpdyn.ema.nls import _inverse_gram, _lines, _project, _refined, refine
 from lumpdyn.ema.select import Selection, candidates, select_auto
 from lumpdyn.ema.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
@@ -129,16 +129,15 @@ def _gains(f, rhs, lam, kind, residuals, wt):
     ratio = wt / wt[:, :1]
     if np.allclose(ratio, ratio[:1], rtol=1e-9):  # one weight profile for all FRFs: one QR
         u, sc = wt[:, 0], ratio[0]
-        x, rinv, misfit = _least_squares(a * u[:, None], rhs * u[:, None])  # x (n_col, n_frf)
-        blocks = np.linalg.inv((rinv @ rinv.T)[k[:, :, None], k[:, None, :]])  # (n, 2, 2)
+        x, rr, misfit = _least_squares(a * u[:, None], rhs * u[:, None])  # x (n_col, n_frf)
+        blocks = np.linalg.inv(rr[k[:, :, None], k[:, None, :]])  # (n, 2, 2)
         need = np.einsum("nac,nab,nbc->n", x[k] * sc, blocks, x[k] * sc)
         return need, misfit * sc
     aw = wt.T[:, :, None] * a[None, :, :]  # (n_frf, 2 n_f, n_col)
     yw = (rhs * wt).T[:, :, None]
-    x, rinv, misfit = _least_squares(aw, yw)
+    x, rr, misfit = _least_squares(aw, yw)
     x = x[:, :, 0]  # (n_frf, n_col)
-    c = np.matmul(rinv, rinv.transpose(0, 2, 1))
-    blocks = np.linalg.inv(c[:, k[:, :, None], k[:, None, :]])  # (n_frf, n, 2, 2)
+    blocks = np.linalg.inv(rr[:, k[:, :, None], k[:, None, :]])  # (n_frf, n, 2, 2)
     xk = x[:, k]  # (n_frf, n, 2)
     need = np.einsum("cna,cnab,cnb->n", xk, blocks, xk)
     return need, misfit[:, :, 0].T
@@ -146,10 +145,10 @@ def _gains(f, rhs, lam, kind, residuals, wt):
 
 def _least_squares(a, y):
     """``min |a x - y|`` (``a`` (..., m, n), ``y`` (..., m, k)) by the corrected semi-normal
-    equations (:func:`lumpdyn.ema.nls._refined`): ``x``, ``R^-1`` and the misfit ``y - a x``."""
-    rinv = np.linalg.inv(np.linalg.qr(a, mode="r"))
-    x, misfit = _refined(a, y, np.matmul(rinv, np.swapaxes(rinv, -1, -2)))
-    return x, rinv, misfit
+    equations (:func:`lumpdyn.ema.nls._refined`): ``x``, ``(a^T a)^-1`` and the misfit ``y - a x``."""
+    rr = _inverse_gram(a, degenerate=None)
+    x, misfit = _refined(a, y, rr)
+    return x, rr, misfit
 
 
 def _row_weights(noise: Noise | None, shape, shared: bool = False):

@@ -74,10 +74,8 @@ def _project(f, rhs, lam, kind, residuals, rw=None):
         a = a * rw[:, None]
     scale = np.linalg.norm(a, axis=0)
     a = a / np.where(scale > 0, scale, 1.0)
-    r = np.linalg.qr(a, mode="r")
-    if np.all(np.abs(np.diag(r)) > 1e-14):
-        rinv = np.linalg.inv(r)
-        rr = rinv @ rinv.T  # (a^T a)^-1
+    rr = _inverse_gram(a)
+    if rr is not None:
 
         def project(v):
             return v - a @ (rr @ (a.T @ v))
@@ -92,6 +90,35 @@ def _project(f, rhs, lam, kind, residuals, rw=None):
 
         misfit = rhs - a @ x
     return misfit, project, x / np.where(scale > 0, scale, 1.0)[:, None]
+
+
+#: largest condition number of a (column-scaled) basis whose Gram matrix is factorised directly;
+#: above it, a QR of the basis itself (the Gram matrix squares the condition number) [-]
+GRAM_CONDITION = 1e5
+
+
+def _inverse_gram(a, degenerate: float | None = 1e-14):
+    """``(a^T a)^-1`` of a basis ``a`` (..., m, n) with unit columns, for :func:`_refined`.
+
+    From the Cholesky factor of the Gram matrix (one matrix product: several times cheaper than a
+    QR of the tall basis) where the basis is well conditioned (:data:`GRAM_CONDITION`, bounded
+    by ``||L||_F ||L^-1||_F``; its error is then below ``GRAM_CONDITION^2`` times the rounding, and
+    the refinement step of :func:`_refined` corrects the solution), else from the ``R`` of a QR
+    of ``a``.  None when ``R`` has a pivot below ``degenerate`` (a degenerate basis; None: no test,
+    :class:`numpy.linalg.LinAlgError` when ``R`` is singular)."""
+    at = np.swapaxes(a, -1, -2)
+    try:
+        linv = np.linalg.inv(np.linalg.cholesky(np.matmul(at, a)))
+        bound = np.sqrt(a.shape[-1]) * np.linalg.norm(linv, axis=(-2, -1))  # ||L||_F = sqrt(n)
+        if np.all(bound < GRAM_CONDITION):
+            return np.matmul(np.swapaxes(linv, -1, -2), linv)
+    except np.linalg.LinAlgError:
+        pass
+    r = np.linalg.qr(a, mode="r")
+    if degenerate is not None and not np.all(np.abs(np.diagonal(r, axis1=-2, axis2=-1)) > degenerate):
+        return None
+    rinv = np.linalg.inv(r)
+    return np.matmul(rinv, np.swapaxes(rinv, -1, -2))
 
 
 def _refined(a, y, rr):
@@ -110,16 +137,16 @@ def _misfit(f, rhs, fn, zeta, kind, residuals, rw=None):
     return _project(f, rhs, _poles(fn, zeta), kind, residuals, rw)[0]
 
 
-def _jacobian(f, rhs, fn, zeta, kind, residuals, w, rw=None):
+def _jacobian(f, rhs, fn, zeta, kind, residuals, w, rw=None, projected=None):
     """Variable-projection Jacobian (Kaufman's form) of the weighted misfit wrt ``ln f_n, ln zeta``.
 
     The derivative of FRF ``c``'s model wrt parameter ``t`` of pole ``r`` is
     ``P_r z + Q_r conj(z)`` with ``P_r = kappa / (jw - lambda_r)^2``, ``Q_r`` its conjugate-pole twin and
     ``z = R_rc dlambda_r/dt``: in stacked real form ``Re z u_r + Im z v_r`` with ``u_r`` = P + Q and
     ``v_r`` = i (P - Q).  So only the ``2 n`` columns ``u, v`` are projected, and the Jacobian is
-    assembled from them."""
+    assembled from them.  ``projected``: :func:`_project`'s result at these poles, where known."""
     lam = _poles(fn, zeta)
-    _, project, coef = _project(f, rhs, lam, kind, residuals, rw)
+    _, project, coef = _project(f, rhs, lam, kind, residuals, rw) if projected is None else projected
     n = lam.size
     res = coef[:n] + 1j * coef[n : 2 * n]  # (n, n_frf): residue of every pole in every FRF
     jw = 2j * np.pi * f[:, None]
@@ -214,11 +241,16 @@ def _refine(frf, poles, band_hz, noise, residuals, max_shift, max_nfev, line_wei
             raise InputError(f"line_weight must have {f.size} values (one per line of the band)")
         rhs = rhs * rw[:, None]
 
+    last = {}  # the projection of the latest misfit: the Jacobian is taken where the misfit was
+
     def fun(x):
-        return (_misfit(f, rhs, np.exp(x[:n]), np.exp(x[n:]), frf.kind, residuals, rw) * w).ravel()
+        last["x"], last["p"] = x.copy(), _project(f, rhs, _poles(np.exp(x[:n]), np.exp(x[n:])), frf.kind,
+                                                   residuals, rw)
+        return (last["p"][0] * w).ravel()
 
     def jac(x):
-        return _jacobian(f, rhs, np.exp(x[:n]), np.exp(x[n:]), frf.kind, residuals, w, rw)
+        known = last["p"] if np.array_equal(last.get("x"), x) else None
+        return _jacobian(f, rhs, np.exp(x[:n]), np.exp(x[n:]), frf.kind, residuals, w, rw, known)
 
     x0 = np.r_[np.log(fn0), np.log(z0)]
     df = np.log1p(np.maximum(max_shift * 2 * z0, 2 * float(np.median(np.diff(f))) / fn0))
