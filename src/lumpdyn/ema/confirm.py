@@ -16,7 +16,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.lsfd import _basis
+from lumpdyn.ema.lsfd import _real_basis
 from lumpdyn.ema.nls import _inverse_gram, _lines, _project, _refined, refine
 from lumpdyn.ema.select import Selection, candidates, select_auto
 from lumpdyn.ema.stabilization import StabilizationDiagram
@@ -120,8 +120,7 @@ def _gains(f, rhs, lam, kind, residuals, wt):
     Each FRF is fitted with its own row weights ``wt[:, c]`` (2 n_f, n_frf), the inverse noise
     standard deviation of each real component (maximum likelihood for Gaussian noise): one
     batched QR of the weighted bases."""
-    b = _basis(f, lam, kind, residuals)
-    a = np.concatenate([b.real, b.imag])
+    a = _real_basis(f, lam, kind, residuals)
     scale = np.linalg.norm(a, axis=0)
     a = a / np.where(scale > 0, scale, 1.0)
     n = lam.size
@@ -319,7 +318,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         zone = np.maximum(zeta * fn, 2 * df_line)
         return (fn < band[0] + zone) | (fn > band[1] - zone)
 
-    def settle(lam, origin):
+    def settle(lam, origin, watch=None):  # watch: stop once that pole is out (rounds only drop poles)
         for _ in range(max_rounds):
             if lam.size == 0:
                 break
@@ -335,7 +334,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
             keep[keep] = confirm(frf, lam[keep], band, residuals=residuals, noise=noise)[0]
             keep &= ~_duplicates(frf, lam, band, residuals, keep, duplicate_mac)
             lam, origin = lam[keep], origin[keep]
-            if keep.all():
+            if keep.all() or (watch is not None and watch not in origin):
                 break
         return lam, origin
 
@@ -347,7 +346,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         new = recall(frf, lam, noise, band, residuals=residuals)
         if new is None:
             break
-        trial = settle(np.r_[lam, new], np.r_[origin, -2 - k])
+        trial = settle(np.r_[lam, new], np.r_[origin, -2 - k], watch=-2 - k)
         if -2 - k not in trial[1]:
             break
         lam, origin = trial

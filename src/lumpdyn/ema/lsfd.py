@@ -69,6 +69,37 @@ def _basis(frequency_hz, poles, kind, residuals):
     return np.concatenate(cols, axis=1) * jw ** _POWER[kind]
 
 
+def _real_basis(frequency_hz, poles, kind, residuals):
+    """:func:`_basis` in stacked real form (2 n_f, n_col): real parts over imaginary parts, formed in
+    real arithmetic (``1 / (j w - lambda) = (s - j (w - w_d)) / (s^2 + (w - w_d)^2)``, ``s = -Re lambda``)."""
+    w = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
+    lam = np.asarray(poles, dtype=complex)
+    n_f, n = w.size, lam.size
+    s, wd = -lam.real, lam.imag
+    q1, q2 = w[:, None] - wd, w[:, None] + wd
+    s2 = s * s
+    r1, r2 = 1.0 / (s2 + q1 * q1), 1.0 / (s2 + q2 * q2)
+    out = np.empty((2 * n_f, 2 * n + 2 * residuals))
+    re, im = out[:n_f], out[n_f:]
+    np.multiply(s, r1 + r2, out=re[:, :n])  # a + b
+    np.negative(q1 * r1 + q2 * r2, out=im[:, :n])
+    np.subtract(q1 * r1, q2 * r2, out=re[:, n : 2 * n])  # j (a - b)
+    np.multiply(s, r1 - r2, out=im[:, n : 2 * n])
+    if residuals:
+        re[:, 2 * n] = -1.0 / (w * w)
+        im[:, 2 * n] = 0.0
+        re[:, 2 * n + 1] = 1.0
+        im[:, 2 * n + 1] = 0.0
+    power = _POWER[kind]
+    if power == 2:  # (j w)^2 = -w^2
+        out *= np.tile(-(w * w), 2)[:, None]
+    elif power == 1:  # (x + j y) j w = -w y + j w x
+        x = re.copy()
+        re[:] = -w[:, None] * im
+        im[:] = w[:, None] * x
+    return out
+
+
 def lsfd(frf: FRFData, poles, band_hz=None, *, residuals: bool = True) -> LSFDResult:
     """Residues, residuals and shapes of the given poles by linear least squares.
 

@@ -20,7 +20,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.lsfd import _POWER, _basis
+from lumpdyn.ema.lsfd import _POWER, _real_basis
 from lumpdyn.ema.plscf import band_slice
 from lumpdyn.errors import InputError
 
@@ -68,8 +68,7 @@ def _project(f, rhs, lam, kind, residuals, rw=None):
 
     ``project(b)`` is ``b`` less its least-squares fit by the basis (the misfit's projector);
     ``rw`` (2 n_f,): weights of the rows, already applied to ``rhs``."""
-    b = _basis(f, lam, kind, residuals)
-    a = np.concatenate([b.real, b.imag])
+    a = _real_basis(f, lam, kind, residuals)
     if rw is not None:
         a = a * rw[:, None]
     scale = np.linalg.norm(a, axis=0)
