@@ -69,15 +69,28 @@ def _split_gaps(values, members, tol):
     return np.split(members, cut)
 
 
+def _median(x):
+    """``np.median`` of a 1-D array without its generic overhead (same values: the middle element,
+    or the mean of the two middle ones)."""
+    v = np.sort(x)
+    n = v.size
+    return v[n // 2] if n % 2 else (v[n // 2 - 1] + v[n // 2]) / 2
+
+
+def _distinct(orders):
+    """Number of distinct model orders in ``orders`` (non-negative integers)."""
+    return int(np.count_nonzero(np.bincount(orders)))
+
+
 def _split_multiplicity(diagram, members, depth=0):
     """Split a cluster that holds several poles of one order into that many clusters by frequency."""
     orders = diagram.order[members]
-    _, counts = np.unique(orders, return_counts=True)
-    k = int(np.round(np.median(counts)))
+    counts = np.bincount(orders)
+    k = int(np.round(_median(counts[counts > 0])))
     if k <= 1 or depth > 2:
         # keep one pole per order: the one nearest the cluster median frequency
         lf = np.log(diagram.frequency_hz[members])
-        dev = np.abs(lf - np.median(lf))
+        dev = np.abs(lf - _median(lf))
         srt = np.lexsort((dev, orders))
         first = np.r_[True, np.diff(orders[srt]) != 0]
         return [members[srt[first]]]
@@ -87,7 +100,7 @@ def _split_multiplicity(diagram, members, depth=0):
         lab = np.argmin(np.abs(lf[:, None] - centres[None, :]), axis=1)
         n = np.bincount(lab, minlength=k)
         new = np.where(n > 0, np.bincount(lab, weights=lf, minlength=k) / np.maximum(n, 1), centres)
-        if np.allclose(new, centres):
+        if np.all(np.abs(new - centres) <= 1e-8 + 1e-5 * np.abs(centres)):  # np.allclose
             break
         centres = new
     return [g for c in range(k) if np.any(lab == c)
@@ -124,11 +137,11 @@ def _summarise(diagram, groups, message=""):
     for g in groups:
         lf, lz = np.log(pt.frequency_hz[g]), np.log(pt.damping_ratio[g])
         tol = diagram.tolerances
-        dist = ((lf - np.median(lf)) / tol["frequency"]) ** 2 + ((lz - np.median(lz)) / tol["damping"]) ** 2
+        dist = ((lf - _median(lf)) / tol["frequency"]) ** 2 + ((lz - _median(lz)) / tol["damping"]) ** 2
         idx.append(int(g[np.argmin(dist)]))
-        sup.append(np.unique(pt.order[g]).size / n_orders)
+        sup.append(_distinct(pt.order[g]) / n_orders)
         spr.append(float(np.std(pt.frequency_hz[g]) / np.mean(pt.frequency_hz[g])))
-        sca.append(float(np.median(np.abs(pt.pole[g] - pt.pole[idx[-1]]))))
+        sca.append(float(_median(np.abs(pt.pole[g] - pt.pole[idx[-1]]))))
     idx = np.asarray(idx, dtype=int)
     srt = np.argsort(pt.frequency_hz[idx]) if idx.size else idx
     idx = idx[srt]
@@ -287,10 +300,10 @@ def candidates(diagram: StabilizationDiagram, *, reach: float = 0.5, min_orders=
         rel = np.maximum(np.minimum(z[srt][1:], z[srt][:-1]), 0.5 / max(pt.info.get("n_lines", 2), 2))
         cut = np.flatnonzero(np.diff(np.log(f[srt])) > 0.25 * rel) + 1
         for grp in np.split(srt, cut):
-            if np.unique(pt.order[grp]).size < need:
+            if _distinct(pt.order[grp]) < need:
                 continue
             for sub in _split_gaps(z, grp, np.log(1.4)):
-                if np.unique(pt.order[sub]).size >= need:
+                if _distinct(pt.order[sub]) >= need:
                     groups.extend(g for g in _split_multiplicity(diagram, sub) if g.size >= need)
     sel = _summarise(diagram, groups, "" if groups else
                      f"no physical pole found in {pt.band_hz[0]:g}-{pt.band_hz[1]:g} Hz: no pole stays "
