@@ -97,18 +97,21 @@ GRAM_CONDITION = 1e5
 
 
 def _inverse_gram(a, degenerate: float | None = 1e-14):
-    """``(a^T a)^-1`` of a basis ``a`` (..., m, n) with unit columns, for :func:`_refined`.
+    """``(a^T a)^-1`` of a basis ``a`` (..., m, n) (columns of comparable norms), for :func:`_refined`.
 
-    From the Cholesky factor of the Gram matrix (one matrix product: several times cheaper than a
-    QR of the tall basis) where the basis is well conditioned (:data:`GRAM_CONDITION`, bounded
-    by ``||L||_F ||L^-1||_F``; its error is then below ``GRAM_CONDITION^2`` times the rounding, and
-    the refinement step of :func:`_refined` corrects the solution), else from the ``R`` of a QR
-    of ``a``.  None when ``R`` has a pivot below ``degenerate`` (a degenerate basis; None: no test,
+    From the Cholesky factor ``L`` of the Gram matrix (one matrix product: several times cheaper
+    than a QR of the tall basis) where the basis is well conditioned: ``||L||_F ||L^-1||_F``, a
+    bound on its condition number, below :data:`GRAM_CONDITION`, so the error is below
+    ``GRAM_CONDITION^2`` times the rounding and the refinement step of :func:`_refined` corrects
+    the solution.  Else from the ``R`` of a QR of ``a``.  None when ``R`` has a pivot below
+    ``degenerate`` (a degenerate basis; ``degenerate=None``: no test,
     :class:`numpy.linalg.LinAlgError` when ``R`` is singular)."""
     at = np.swapaxes(a, -1, -2)
     try:
-        linv = np.linalg.inv(np.linalg.cholesky(np.matmul(at, a)))
-        bound = np.sqrt(a.shape[-1]) * np.linalg.norm(linv, axis=(-2, -1))  # ||L||_F = sqrt(n)
+        gram = np.matmul(at, a)
+        linv = np.linalg.inv(np.linalg.cholesky(gram))
+        # cond(a) <= ||L||_F ||L^-1||_F, ||L||_F^2 = trace(a^T a)
+        bound = np.sqrt(np.trace(gram, axis1=-2, axis2=-1)) * np.linalg.norm(linv, axis=(-2, -1))
         if np.all(bound < GRAM_CONDITION):
             return np.matmul(np.swapaxes(linv, -1, -2), linv)
     except np.linalg.LinAlgError:
