@@ -76,3 +76,35 @@ def test_bad_input_is_one_line_exit_2(cli, argv, words, tmp_path):
     code, out, err = cli("modal", *[str(bad) if a == "BADKEY" else a for a in argv])
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and words in err
+
+
+def _mac(a, b):
+    return abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real)
+
+
+def test_damped_sensors_give_complex_shapes_that_tend_to_the_real_ones(cli, tmp_path):
+    """``modal --damped --sensors``: complex modes in the identify form.  With the dampers a
+    thousand times weaker the complex shapes at the sensors become the real ones (MAC -> 1, phase
+    spread -> 0) and the frequencies the undamped ones; with the assumed damping the shapes are
+    complex (non-proportional damping)."""
+    real = cli.json("modal", "--sensors", "test3")["modes"]
+    light = [f"--damping={n}={v}" for n, v in
+             (("strut_front_n_s_per_m", 0.1285), ("strut_rear_n_s_per_m", 0.1285), ("tyre_n_s_per_m", 0.01068))]
+    weak = cli.json("modal", "--damped", "--sensors", "test3", *light)["modes"]
+    full = cli.json("modal", "--damped", "--sensors", "test3")["modes"]
+    by_label = {m["label"]: m for m in real}
+    vec = lambda m: np.array([complex(*v) for v in m["shape"].values()])
+    for m in weak:
+        r = by_label[m["label"]]
+        assert list(m["shape"]) == list(r["shape"])
+        assert abs(m["frequency_hz"] - r["frequency_hz"]) / r["frequency_hz"] < 1e-4
+        assert 0 < m["damping_ratio"] < 2e-3 and _mac(vec(m), vec(r)) > 0.9999
+        assert max(abs(complex(*v)) for v in m["shape"].values()) == pytest.approx(1.0)
+    assert any(np.ptp(np.angle(vec(m)[np.abs(vec(m)) > 0.1])) > 0.05 for m in full)  # complex shapes
+    assert {"damped_frequency_hz", "mac"} <= set(full[0])
+    # the damped model's modes read where a test's are read
+    path = tmp_path / "damped.json"
+    path.write_text(json.dumps({"modes": weak}))
+    cor = cli.json("ema", "correlate", path)
+    body = [p for p in cor["pairs"] if p["experimental_mode"] <= 3]
+    assert len(body) == 3 and all(p["mac"] > 0.999 and abs(p["frequency_error_pct"]) < 0.01 for p in body)

@@ -50,7 +50,7 @@ def register(subparsers) -> None:
     add_parameter_options(p)
     p.add_argument("--sensors", default=None, metavar="test1|test3|CSV",
                    help="add each mode's shape at these sensor points (Tables 5.2.2, 5.3.3.1, or a points CSV), "
-                   "in the form `ema identify --json` writes")  # fmt: skip
+                   "in the form `ema identify --json` writes; with --damped the complex shapes (default none)")  # fmt: skip
     p.add_argument("--damped", action="store_true",
                    help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
                    "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
@@ -227,8 +227,6 @@ def run_modal(args) -> int:
     damping = damping_from_args(args)
     if damping and not args.damped:
         raise InputError("--damping changes the damped analysis only; add --damped")
-    if args.damped and args.sensors:
-        raise InputError("--sensors gives real-mode shapes; it cannot be combined with --damped yet")
     if args.damped:
         return _run_damped(args, built, damping)
     vm = analyse(built, args.modes)
@@ -307,11 +305,19 @@ def _run_damped(args, built, damping) -> int:
 
     built = with_damping(built, damping)
     dm = analyse_damped(built, args.modes)
+    rows = dm.rows()
+    if args.sensors:  # complex shapes at the sensors, in the form `ema identify --json` writes
+        from lumpdyn.cli.common import option_words
+        from lumpdyn.cli.update import WORDS
+        from lumpdyn.updating.modes import damped_model_modes, layout
+
+        with option_words(*WORDS):
+            rows = damped_model_modes(dm, layout(built, args.sensors))["modes"]
     plots = _write_plots(dm.real, args.plot) if args.plot else []
     values = damping_values(built)
     if args.json:
         print_json({"config": built.config.to_dict(), "counts": built.model.summary(),
-                    "damping_n_s_per_m": values, "modes": dm.rows(), "unpaired_real_modes": list(dm.missing)})  # fmt: skip
+                    "damping_n_s_per_m": values, "modes": rows, "unpaired_real_modes": list(dm.missing)})  # fmt: skip
         return 0
     cfg = built.config
     print(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, arb {cfg.arb}; springs front {cfg.front}, "
@@ -320,7 +326,7 @@ def _run_damped(args, built, damping) -> int:
     print(f"damping ({given}): strut front {values['strut_front_n_s_per_m']:.4g} N s/m, rear "
           f"{values['strut_rear_n_s_per_m']:.4g} N s/m, tyre {values['tyre_n_s_per_m']:.4g} N s/m")  # fmt: skip
     print(f"{'mode':>4}  {'f [Hz]':>8}  {'f_d [Hz]':>8}  {'zeta [%]':>8}  {'label':<24}  {'MAC':>5}")
-    for k, row in enumerate(dm.rows()):
+    for k, row in enumerate(rows):
         print(f"{k + 1:>4}  {row['frequency_hz']:8.3f}  {row['damped_frequency_hz']:8.3f}  "
               f"{100 * row['damping_ratio']:8.2f}  {row['label']:<24}  {row['mac']:5.3f}")  # fmt: skip
     print("f = |lambda| / 2 pi, f_d = Im(lambda) / 2 pi; labels from the real modes, paired by mass-weighted MAC")

@@ -133,18 +133,44 @@ def model_modes(vm, sensors: SensorLayout, damping_ratios=None) -> dict:
     """
     phi = sensors.response(vm.system.model, vm.modes.shapes)
     zeta = np.zeros(phi.shape[1]) if damping_ratios is None else np.asarray(damping_ratios, float)
+    return {"modes": _rows(vm.frequencies_hz, zeta, vm.labels, phi, sensors.labels)}
+
+
+def damped_model_modes(dm, sensors: SensorLayout) -> dict:
+    """Complex modes of a :class:`~lumpdyn.vehicles.damped.DampedModes` in the shared mode form.
+
+    ``frequency_hz`` is ``|lambda| / 2 pi`` and ``damping_ratio`` ``-Re lambda / |lambda|``, as
+    ``ema identify`` reports them; each complex shape at the sensors is scaled so that its largest
+    component is ``1 + 0j``.  Each mode also carries ``damped_frequency_hz`` and ``mac`` (with the
+    real mode whose name it takes).
+
+    Returns
+    -------
+    dict
+        ``{"modes": [{"frequency_hz", "damping_ratio", "label", "shape", "damped_frequency_hz", "mac"}]}``
+    """
+    m = dm.modes
+    phi = sensors.response(dm.real.system.model, m.shapes)
+    rows = _rows(m.frequencies_hz, m.damping_ratios, dm.labels, phi, sensors.labels)
+    for row, extra in zip(rows, dm.rows()):
+        row.update(damped_frequency_hz=extra["damped_frequency_hz"], mac=extra["mac"])
+    return {"modes": rows}
+
+
+def _rows(frequencies_hz, damping_ratios, labels, phi, sensor_labels) -> list[dict]:
+    """Mode dicts of the shared form; shapes (p, k) scaled to a largest component of ``1 + 0j``."""
     modes = []
     for k in range(phi.shape[1]):
         col = phi[:, k]
         peak = col[np.argmax(np.abs(col))] if np.any(col) else 1.0
         col = col / peak
         modes.append({
-            "frequency_hz": float(vm.frequencies_hz[k]),
-            "damping_ratio": float(zeta[k]),
-            "label": vm.labels[k],
-            "shape": {lab: [float(np.real(v)), float(np.imag(v))] for lab, v in zip(sensors.labels, col)},
+            "frequency_hz": float(frequencies_hz[k]),
+            "damping_ratio": float(damping_ratios[k]),
+            "label": labels[k],
+            "shape": {lab: [float(np.real(v)), float(np.imag(v))] for lab, v in zip(sensor_labels, col)},
         })  # fmt: skip
-    return {"modes": modes}
+    return modes
 
 
 @dataclass(frozen=True)
@@ -227,4 +253,5 @@ def _is_number(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
-__all__ = ["SENSOR_SETS", "MeasuredModes", "SensorLayout", "layout", "model_modes", "place", "read_modes"]
+__all__ = ["SENSOR_SETS", "MeasuredModes", "SensorLayout", "damped_model_modes", "layout", "model_modes", "place",
+           "read_modes"]
