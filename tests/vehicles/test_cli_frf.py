@@ -84,6 +84,21 @@ def test_road_frf_writes_transmissibilities(run, tmp_path):
     assert (tmp_path / "r.uff").stat().st_size > 0
 
 
+def test_road_frf_csv_reads_as_the_uff_does(run, tmp_path):
+    """A CSV whose ``# kind: transmissibility`` says it holds road-input FRFs is read in accelerance
+    form, as UFF 58 acceleration over base acceleration is (one rule, ema.data.kind_read_as): both
+    files of one model FRF give the same modes (UFF 58 keeps about 12 digits, the CSV 17)."""
+    found = []
+    for suffix in (".uff", ".csv"):
+        path = tmp_path / f"fl{suffix}"
+        assert run("frf", "--road", "FL", "--out", path)[0] == 0
+        rc, out, err = run("ema", "identify", path, "--order", "60", "--method", "clusters", "--json")
+        assert rc == 0, err
+        found.append([(m["frequency_hz"], m["damping_ratio"]) for m in json.loads(out)["modes"]])
+    assert len(found[0]) == len(found[1]) >= 2
+    np.testing.assert_allclose(found[0], found[1], rtol=1e-3)
+
+
 def test_road_frf_identified_by_ema_identify(run, tmp_path):
     """Road-input transmissibilities (UFF 58, acceleration over base acceleration) go through ema identify."""
     path = tmp_path / "road.uff"

@@ -9,7 +9,7 @@ import argparse
 
 from lumpdyn.cli.common import atomic_write_text, print_json
 from lumpdyn.errors import InputError
-from lumpdyn.fe.kinds import FRF_KINDS as KINDS
+from lumpdyn.fe.kinds import FRF_KINDS as KINDS, TRANSMISSIBILITY
 
 #: one-line help of each command this module registers (lumpdyn --help reads it without importing)
 COMMAND_HELP = {
@@ -149,7 +149,7 @@ def run(args) -> int:
         print_json(doc)
         return 0
     d = doc["damping_n_s_per_m"]
-    unit = {"receptance": "m/N", "mobility": "m/s/N", "accelerance": "m/s^2/N", "transmissibility": "-"}[res.kind]
+    unit = {"receptance": "m/N", "mobility": "m/s/N", "accelerance": "m/s^2/N", TRANSMISSIBILITY: "-"}[res.kind]
     print(f"Losi 5ive-T {built.config.key}; damping (ASSUMED) strut front {d['strut_front_n_s_per_m']:.4g}, "
           f"rear {d['strut_rear_n_s_per_m']:.4g}, tyre {d['tyre_n_s_per_m']:.4g} N s/m")  # fmt: skip
     print(f"{res.kind} [{unit}], {f.size} lines {f[0]:g}-{f[-1]:g} Hz, inputs {', '.join(res.inputs)}; "
@@ -179,7 +179,7 @@ def _write(path: str, ext: str, res, built) -> None:
     from lumpdyn.ema.uff import write_uff58
 
     outs = [f"{o}+Z" for o in res.outputs]
-    if res.kind != "transmissibility":
+    if res.kind != TRANSMISSIBILITY:
         data = FRFData(res.frequency_hz, res.H, outs, [f"{r}+Z" for r in res.inputs], kind=res.kind)
         if ext == "csv":
             write_frf_csv(path, data)
@@ -202,7 +202,7 @@ def _write_road(path, ext, res, built, outs) -> None:
             for k, r in enumerate(refs):
                 names += [f"re({o}/{r})", f"im({o}/{r})"]
                 cols += [res.H[i, k].real, res.H[i, k].imag]
-        head = ("# kind: transmissibility\n# response acceleration per road acceleration at the contact patch "
+        head = (f"# kind: {TRANSMISSIBILITY}\n# response acceleration per road acceleration at the contact patch "
                 f"(dimensionless); inputs: {', '.join(f'{c} = node {r}' for c, r in zip(res.inputs, refs))}\n")
         body = "\n".join(",".join(f"{v:.17g}" for v in row) for row in np.column_stack(cols))
         atomic_write_text(path, head + ",".join(names) + "\n" + body + "\n")

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lumpdyn.fe.frfdata import FRF_KINDS, FRFData  # the one FRF class and kinds list, shared with lumpdyn.fe
+from lumpdyn.fe.kinds import TRANSMISSIBILITY
 from lumpdyn.errors import InputError
 
 
@@ -22,6 +23,17 @@ class DataWarning(UserWarning):
 
 
 QUANTITIES = ("displacement", "velocity", "acceleration", "force", "voltage", "unknown")
+
+
+def kind_read_as(kind: str | None) -> str | None:
+    """The FRF kind a file's FRFs are identified as: its own, or ``accelerance`` for a transmissibility.
+
+    With ``z = x - x_b``, ``M z'' + C z' + K z = -M r a_b``, so ``x'' / a_b = 1 + (j w)^2 z / a_b``: the
+    accelerance form of a receptance to the inertial load, plus 1 (which the lower residual takes).
+    The poles and shape ratios are the same, so a transmissibility is identified as an accelerance
+    (its residues scale with the base's mass instead of a force).  One rule for every reader.
+    """
+    return "accelerance" if kind == TRANSMISSIBILITY else kind
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,8 @@ File formats
 ------------
 FRF CSV
     Optional comment lines first, one of them ``# kind: accelerance`` (or ``mobility``,
-    ``receptance``); then a header ``frequency_hz, re(OUT/REF), im(OUT/REF), ...`` with
+    ``receptance``, or ``transmissibility`` for road input, read in accelerance form:
+    :func:`lumpdyn.ema.data.kind_read_as`); then a header ``frequency_hz, re(OUT/REF), im(OUT/REF), ...`` with
     optional ``coh(OUT/REF)`` columns, values in SI (m/s^2/N, m/s/N, m/N).
 FRF NPZ
     Arrays ``frequency_hz`` (n_f,), ``frf`` (n_out, n_ref, n_f), ``outputs``, ``references``
@@ -32,7 +33,7 @@ import numpy as np
 from lumpdyn._files import package_data, write_atomic
 from lumpdyn.ema._textio import CsvTable, read_text
 from lumpdyn.ema._units import STANDARD_GRAVITY, UNITS, unit_key  # noqa: F401 (STANDARD_GRAVITY re-exported)
-from lumpdyn.ema.data import FRF_KINDS, FRFData, TimeData
+from lumpdyn.ema.data import FRF_KINDS, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as
 from lumpdyn.errors import DataFileError, InputError
 
 _VOLT = {"v": 1.0, "mv": 1e-3}
@@ -214,10 +215,10 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
         raise DataFileError(f"{path}: '# kind:' lines disagree ({', '.join(found)})")
     if found and kind and found[0] != kind:
         raise DataFileError(f"{path}: file says kind {found[0]!r} but {kind!r} was asked for")
-    kind = kind or (found[0] if found else None)
+    kind = kind_read_as(kind or (found[0] if found else None))
     if kind not in FRF_KINDS:
         raise DataFileError(f"{path}: FRF kind unknown ({kind!r}); add a '# kind: accelerance' line "
-                            f"or give the FRF kind, one of {', '.join(FRF_KINDS)}")
+                            f"or give the FRF kind, one of {', '.join(FRF_KINDS)} (or {TRANSMISSIBILITY})")
     table.require_data()
     header = table.header
     if header[0] != "frequency_hz":

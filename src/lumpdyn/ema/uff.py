@@ -25,7 +25,7 @@ from lumpdyn.ema._uffio import (
     write_sets,
 )
 from lumpdyn.ema._units import lookup_unit
-from lumpdyn.ema.data import FRF_KINDS, FRFData, TimeData
+from lumpdyn.ema.data import FRF_KINDS, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as
 from lumpdyn.ema.geometry import GLOBAL, CoordinateSystem, Geometry, frame_from_points
 from lumpdyn.ema.uff55 import UFFModes, read_uff_modes, write_uff55
 from lumpdyn.errors import DataFileError, InputError
@@ -68,12 +68,8 @@ def _frf_kind_and_scale(d, path) -> tuple[str | None, float]:
     num = num or unit_of(num_lab, path, d, "ordinate")  # unit_of raises for the unknown label
     den = den or unit_of(den_lab, path, d, "denominator")
     (num_q, num_s), (den_q, den_s) = _quantity(d, path, "ordinate", num), _quantity(d, path, "orddenom", den)
-    if den_q in _KIND_OF and num_q == den_q:
-        # a transmissibility: the response to a base motion of the same quantity (road input). With
-        # z = x - x_b, M z'' + C z' + K z = -M r a_b, so x''/a_b = 1 + (j w)^2 z/a_b: the accelerance form
-        # of a receptance to the inertial load, plus 1 (taken by the lower residual). The same poles and
-        # shape ratios, so it is identified as an accelerance (the residues scale with the base's mass).
-        return "accelerance", num_s / den_s
+    if den_q in _KIND_OF and num_q == den_q:  # a response to a base motion of the same quantity
+        return kind_read_as(TRANSMISSIBILITY), num_s / den_s
     if den_q not in (None, "force") or num_q not in (None, *_KIND_OF):
         raise DataFileError(f"{path}: dataset {d['_index']} is {num_q or 'unknown'} over {den_q or 'unknown'}, "
                             "not a response (displacement, velocity, acceleration) over a force or over the "

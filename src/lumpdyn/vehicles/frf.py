@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.fe.frfdata import frequency_lines
+from lumpdyn.fe.kinds import TRANSMISSIBILITY
 from lumpdyn.errors import InputError
 from lumpdyn.fe import frf as fe_frf
 from lumpdyn.vehicles.geometry import CORNERS, corner_nodes
@@ -162,7 +163,7 @@ def road_frf(built: BuiltVehicle, frequencies_hz, out_rows, out_names, corners=R
     w = 2.0 * np.pi * f
     tyre = np.array([k + 1j * w * c for _, k, c in couplings])  # (n_in, nf) dynamic stiffness
     T = np.einsum("oa,aif,if->oif", Wo, H, tyre)
-    return PointFRF(f, T, tuple(out_names), tuple(corners), "transmissibility")
+    return PointFRF(f, T, tuple(out_names), tuple(corners), TRANSMISSIBILITY)
 
 
 __all__ = ["ROAD_INPUTS", "PointFRF", "force_frf", "point_rows", "road_frf", "tyre_coupling"]
