@@ -80,9 +80,8 @@ def sweep_dir(tmp_path_factory, nominal_vm):
     cols = {"config_id": np.arange(n), "spring_front_n_per_m": k_front, "tyre_n_per_m": k_tyre}
     cols.update({f"{lab.replace(' ', '_')}_frequency_hz": f[:, j] for j, lab in enumerate(labels)})
     table = pa.table(cols)
-    (d / "chunks").mkdir()
-    pq.write_table(table.slice(0, 30), d / "chunks" / "chunk-0000.parquet")
-    pq.write_table(table.slice(30), d / "chunks" / "chunk-0001.parquet")
+    pq.write_table(table.slice(0, 30), d / "chunk-000000.parquet")
+    pq.write_table(table.slice(30), d / "chunk-000001.parquet")
     sobol = {"parameters": ["spring_front_n_per_m", "tyre_n_per_m"],
              "outputs": {f"{lab.replace(' ', '_')}_frequency_hz": {"S1": [0.6, 0.3], "S1_conf": [0.05, 0.04],
                                                                   "ST": [0.65, 0.35], "ST_conf": [0.06, 0.05]}

@@ -91,14 +91,14 @@ def test_sweep_chunks_read_once_each(sweep_dir):
 
     t = read_sweep(sweep_dir)
     assert t.n_rows == 60 and set(t.parameters) == {"spring_front_n_per_m", "tyre_n_per_m"}
-    dup = pq.read_table(sweep_dir / "chunks" / "chunk-0000.parquet").slice(0, 5)
-    pq.write_table(dup, sweep_dir / "chunks" / "zz-rerun.parquet")  # a chunk written twice
+    dup = pq.read_table(sweep_dir / "chunk-000000.parquet").slice(0, 5)
+    pq.write_table(dup, sweep_dir / "zz-rerun.parquet")  # a chunk written twice
     try:
         again = read_sweep(sweep_dir)
         assert again.n_rows == 60
         np.testing.assert_array_equal(again.frequencies["roll"], t.frequencies["roll"])
     finally:
-        (sweep_dir / "chunks" / "zz-rerun.parquet").unlink()
+        (sweep_dir / "zz-rerun.parquet").unlink()
     spec = curves(t, "tyre_n_per_m")
     assert not spec["grid"]  # a random sample: points and binned medians
     med = [s for p in spec["panels"] for s in p["series"] if "median" in s["name"]]
@@ -201,3 +201,16 @@ def test_bad_inputs_get_one_line_and_no_file(tmp_path, capsys):
     missing = tmp_path / "no" / "such" / "r.html"
     _one_line_exit_2(capsys, ["report", "--out", missing], missing, "--out", "does not exist")
     assert not (tmp_path / "no").exists()
+
+
+def test_a_folder_above_a_sweep_is_not_searched(sweep_dir, tmp_path):
+    """A sweep folder is the folder of its chunks: pointing at a folder above it (say /tmp) is an
+    error that says what a results folder holds, not a walk through every file below it."""
+    import shutil
+
+    from lumpdyn.errors import InputError
+
+    shutil.copytree(sweep_dir, tmp_path / "runs" / "a")
+    with pytest.raises(InputError, match="manifest.json and chunk-"):
+        read_sweep(tmp_path / "runs")
+    assert read_sweep(tmp_path / "runs" / "a").n_rows == 60

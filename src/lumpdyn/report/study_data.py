@@ -128,7 +128,9 @@ def read_study(directory) -> list:
 
 
 def read_sweep(directory) -> ResultTable:
-    """All Parquet chunks below ``directory`` as one table, by ``config_id`` (each id once).
+    """All Parquet chunks of the sweep folder ``directory`` as one table, by ``config_id`` (each id
+    once).  The chunks are the folder's own ``*.parquet`` files (``lumpdyn sweep --out`` writes
+    ``chunk-NNNNNN.parquet`` and ``manifest.json`` there); sub-folders are not searched.
 
     Raises
     ------
@@ -139,9 +141,10 @@ def read_sweep(directory) -> ResultTable:
     import pyarrow.parquet as pq
 
     d = Path(directory)
-    files = sorted(p for p in d.rglob("*.parquet") if p.is_file())
+    files = sorted(p for p in d.glob("*.parquet") if p.is_file())
     if not files:
-        raise InputError(f"sweep folder {directory}: no *.parquet result files in it")
+        raise InputError(f"sweep folder {directory}: no *.parquet result files in it (a sweep's results "
+                         "folder holds manifest.json and chunk-*.parquet)")
     chunks = []
     for p in files:
         try:
