@@ -135,3 +135,38 @@ def test_every_command_module_states_its_help_once():
                     and any(getattr(t, "id", None) == "COMMAND_HELP" for t in n.targets)]
         assert len(assigned) == 1, f"cli/{name}.py assigns COMMAND_HELP {len(assigned)} times"
         assert cli_main._command_help(name) == ast.literal_eval(assigned[0].value), name
+
+
+def _all_parsers():
+    """Every command's and sub-command's parser, each registered in full."""
+    import argparse
+
+    from lumpdyn.cli import main as cli_main
+
+    def subs(parser):
+        return [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+
+    for name in cli_main.COMMANDS:
+        for cmd in cli_main._command_help(name):
+            top = subs(cli_main.build_parser([cmd]))[0].choices[cmd]
+            if not subs(top):
+                yield top
+                continue
+            for word in subs(top)[0].choices:
+                yield subs(subs(cli_main.build_parser([cmd, word]))[0].choices[cmd])[0].choices[word]
+
+
+def test_every_option_states_its_default():
+    """Issue 12, item 12: every option has help text that says its default (or that it has none);
+    flags, required options and the hidden deprecated aliases aside."""
+    import argparse
+
+    silent = []
+    for parser in _all_parsers():
+        for a in parser._actions:
+            if (not a.option_strings or a.nargs == 0 or a.required or a.help == argparse.SUPPRESS
+                    or isinstance(a, argparse._HelpAction)):
+                continue
+            if not a.help or "default" not in a.help.lower():
+                silent.append(f"{parser.prog} {a.option_strings[0]}")
+    assert not silent, silent

@@ -58,7 +58,7 @@ def register(sub) -> None:
     i.add_argument("--png", metavar="FILE.png", help="write the stabilization diagram (default none)")
     add_alias(i, "--stabilization", "--png")
     i.add_argument("--background", choices=("sum", "mif"), default="sum",
-                   help="curve under the diagram: sum of FRFs or mode indicator function")
+                   help="curve under the diagram: sum of FRFs or mode indicator function (default sum)")
     i.add_argument("--uff", metavar="FILE.uff", help="write the identified modes as UFF 55 (default none)")
     add_alias(i, "--uff55", "--uff")
     i.add_argument("--complex", action="store_true", help="with --uff: complex modes instead of normal modes")

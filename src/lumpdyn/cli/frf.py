@@ -37,9 +37,10 @@ def register(sub) -> None:
     add_model_options(p)
     add_damping_option(p)
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--input", choices=FORCE_INPUTS, help="vertical force at load-cell point 9 or 10")
+    src.add_argument("--input", choices=FORCE_INPUTS, help="vertical force at load-cell point 9 or 10 (no default: give --input or --road)")
     src.add_argument("--road", type=str.upper, metavar="{" + ",".join(ROADS) + "}",
-                     help="vertical road input at a contact patch (all: one input per corner; case-insensitive)")  # fmt: skip
+                     help="vertical road input at a contact patch (all: one input per corner; case-insensitive; "
+                     "no default: give --input or --road)")  # fmt: skip
     p.add_argument("--outputs", default=DEFAULT_OUTPUTS, metavar="POINTS",
                    help="response points, e.g. 1-8, 1-8,11-14, all (default 1-8)")  # fmt: skip
     p.add_argument("--band", nargs=2, type=float, default=(0.5, 40.0), metavar=("LO", "HI"),
@@ -49,7 +50,7 @@ def register(sub) -> None:
                    help="force input: receptance, mobility or accelerance (default); not with --road")  # fmt: skip
     p.add_argument("--method", choices=("modal", "direct"), default="modal",
                    help="all complex modes superposed (default, exact) or a direct solve per line")  # fmt: skip
-    p.add_argument("--out", metavar="FILE", help="write FILE.csv or FILE.uff (UFF 58)")
+    p.add_argument("--out", metavar="FILE", help="write FILE.csv or FILE.uff (UFF 58) (default none: a summary only)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 

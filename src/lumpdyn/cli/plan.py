@@ -27,12 +27,13 @@ def register(subparsers) -> None:
     )  # fmt: skip
     add_model_options(p)
     add_parameter_options(p)
-    p.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"), help="target modes in this band [Hz]")
+    p.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"), help="target modes in this band [Hz] (default none: see --modes)")
     p.add_argument("--modes", default=None, metavar="LABELS",
                    help="target modes by label, comma-separated (default: the sprung and hop modes; bar torsion "
                    "modes only when named)")
     p.add_argument("--candidates", default=None, metavar="POINTS.csv",
-                   help="candidate shaker points (columns point,x_m,y_m,z_m[,group], test frame of Table 5.2.2)")
+                   help="candidate shaker points (columns point,x_m,y_m,z_m[,group], test frame of Table 5.2.2) "
+                   "(default the load-cell points 9 and 10)")
     p.add_argument("--sensors", type=int, default=None, metavar="N",
                    help="accelerometers to place among the thesis's sensor points 1-8, 11-14 (default: 8, the "
                    "thesis's channels, or the number of target modes if larger)")

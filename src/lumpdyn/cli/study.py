@@ -52,7 +52,7 @@ def register(subparsers) -> None:
         s.set_defaults(**{dest: _UNSET for dest in SWEPT[name]})
         for action in s._actions:  # the options this study varies: parsed only to be refused in one line
             if action.dest in SWEPT[name]:
-                action.help = "not accepted: this study varies it"
+                action.help = "not accepted: this study varies it (no default)"
         if name == "dh":
             s.add_argument("--dh-min", type=finite_float, default=None, metavar="METRES",
                            help="lowest dh [m] (default 0: the ring nut in its highest position)")  # fmt: skip

@@ -28,15 +28,17 @@ def register(subparsers) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("spec", nargs="?", default=None, metavar="SPEC", help="the sweep spec (TOML)")
-    p.add_argument("--out", default=None, metavar="DIR", help="results folder (new or empty; see --resume)")
+    p.add_argument("--out", default=None, metavar="DIR", help="results folder (new or empty; see --resume); no default: "
+                   "needed to run a spec")
     p.add_argument("--method", default="fast", choices=("fast", "naive"),
                    help="fast: structure once, low-rank updates, batched eigen-solves (default); "
                    "naive: build and solve every configuration")  # fmt: skip
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=positive_int, default=None, metavar="N",
-                       help="start a local Dask cluster of N worker processes (one BLAS thread each)")  # fmt: skip
+                       help="start a local Dask cluster of N worker processes (one BLAS thread each) (default none: "
+                       "serial, in this process)")  # fmt: skip
     where.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                       help="run on an existing Dask cluster, e.g. tcp://HOST:8786")  # fmt: skip
+                       help="run on an existing Dask cluster, e.g. tcp://HOST:8786 (default none)")  # fmt: skip
     p.add_argument("--resume", action="store_true", help="solve only the chunks missing in --out")
     p.add_argument("--list-parameters", action="store_true",
                    help="print every parameter name with its unit and nominal value (for the model options given)")  # fmt: skip

@@ -42,12 +42,13 @@ def add_parameter_options(p) -> None:
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="set a model parameter for this run [SI], repeatable; names: `lumpdyn sweep "
                    "--list-parameters` (e.g. spring_front_n_per_m, chassis_iyy_kg_m2, geometry.track_m), "
-                   "and with --rig-point rig_stiffness_n_per_m, rig_mass_kg, rig_ground_n_per_m")  # fmt: skip
+                   "and with --rig-point rig_stiffness_n_per_m, rig_mass_kg, rig_ground_n_per_m (default none)")  # fmt: skip
     p.add_argument("--config", default=None, metavar="TOML",
                    help="configuration file written by `lumpdyn update --out` ([model] options, [set] values); "
-                   "its [model] replaces the model options, --set values apply after its [set]")  # fmt: skip
+                   "its [model] replaces the model options, --set values apply after its [set] (default none)")  # fmt: skip
     p.add_argument("--rig-point", default=None, choices=("9", "10"),
-                   help="attach the shaker rig (stinger + moving mass, data/rig.toml) at point 9 or 10")
+                   help="attach the shaker rig (stinger + moving mass, data/rig.toml) at point 9 or 10 "
+                   "(default none: the free car)")
 
 
 def parse_set(items) -> dict:
@@ -182,7 +183,8 @@ def register(subparsers) -> None:
                    help="Tikhonov weight on the relative change of the parameters (default 0)")
     p.add_argument("--frequency-std", type=positive_float, default=1.0, metavar="PCT",
                    help="frequency uncertainty [%%] where MEASURED gives no frequency_std_hz (default 1)")
-    p.add_argument("--out", default=None, metavar="DIR", help="write updated.toml (for --config) and update.json")
+    p.add_argument("--out", default=None, metavar="DIR", help="write updated.toml (for --config) and update.json "
+                   "(default none)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 

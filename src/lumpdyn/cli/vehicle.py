@@ -105,13 +105,14 @@ def add_model_options(p, data=None) -> None:
                    "theoretic = eq. 2.2.1, fe = FE coil at 16 nodes per coil, measured = fit of the shipped "
                    "tension-test readings")  # fmt: skip
     p.add_argument("--tyre", default=None, metavar="NAME",
-                   help=f"tyre of Table 3.1.6, by name or short name (case-insensitive): {tyres}")  # fmt: skip
+                   help=f"tyre of Table 3.1.6, by name or short name (case-insensitive): {tyres} "
+                   f"(default the data file's nominal tyre, \"{data.nominal_tyre}\")")  # fmt: skip
     height = p.add_mutually_exclusive_group()
     height.add_argument("--dh", type=float, default=0.0, metavar="METRES",
                         help="ring-nut barycentre height change [m] (eq. 3.1.1-3.1.4); default 0")  # fmt: skip
     height.add_argument("--ride-height", choices=("nominal",), default=None,
                         help="nominal: the dh that brings the barycentre to its Blue-spring height "
-                        "(static sag under gravity)")  # fmt: skip
+                        "(static sag under gravity); default none (--dh applies)")  # fmt: skip
     p.add_argument("--strut", default="decomposed", type=str.lower, metavar="{" + ",".join(STRUT) + "}",
                    help="strut stiffness along the strut, or decomposed as eq. 3.2.7-3.2.9 (default)")  # fmt: skip
 
@@ -122,7 +123,7 @@ def add_damping_option(p) -> None:
 
     p.add_argument("--damping", action="append", default=[], metavar="NAME=VALUE",
                    help="override an ASSUMED damping coefficient [N s/m], repeatable; NAME is one of "
-                   + ", ".join(DAMPING_PARAMETERS))  # fmt: skip
+                   + ", ".join(DAMPING_PARAMETERS) + " (default the data file's values)")  # fmt: skip
 
 
 def damping_from_args(args) -> dict:
