@@ -38,8 +38,9 @@ def test_frf_uff_round_trip_through_ema_identify(run, tmp_path):
     path = tmp_path / "m.uff"
     rc, out, err = run("frf", "--input", "10", "--out", path, "--json")
     assert rc == 0 and not err and json.loads(out)["kind"] == "accelerance"
-    # the model's roll is 97 % damped (real poles nearby): no modal model of complex pairs holds these
-    # FRFs, and the NLS refinement of the default selection goes astray on them (issue 10, docs/ema.md)
+    # with a damping range that leaves the 97 % roll out, no modal model of the poles in range holds
+    # these FRFs and the default selection's refinement goes astray; the diagram's clusters do not
+    # (the next test admits the roll and runs the default selection)
     rc, out, err = run("ema", "identify", path, "--damping-max", "70", "--method", "clusters", "--json")
     assert rc == 0
     ident = json.loads(out)["modes"]
@@ -82,6 +83,22 @@ def test_road_frf_writes_transmissibilities(run, tmp_path):
     np.testing.assert_allclose(re0.sum(axis=1), 1.0, atol=1e-8)
     assert run("frf", "--road", "FL", "--band", "1", "5", "--df", "1", "--out", tmp_path / "r.uff")[0] == 0
     assert (tmp_path / "r.uff").stat().st_size > 0
+
+
+def test_frf_uff_every_damped_mode_back_with_the_default_selection(run, tmp_path):
+    """With a damping range that holds every pole of the model (roll 97 %), the default confirmed
+    selection returns exactly the seven complex modes of ``modal --damped``: frequencies |lambda|/2pi
+    within 0.1 %, damping ratios within 1 % relative."""
+    path = tmp_path / "m.uff"
+    assert run("frf", "--input", "10", "--out", path)[0] == 0
+    rc, out, err = run("ema", "identify", path, "--damping-max", "99", "--json")
+    assert rc == 0, err
+    ident = json.loads(out)["modes"]
+    rows = analyse_damped(build()).rows()
+    assert len(ident) == len(rows) == 7
+    for m, row in zip(ident, rows):
+        assert m["frequency_hz"] == pytest.approx(row["frequency_hz"], rel=1e-3), (m, row)
+        assert m["damping_ratio"] == pytest.approx(row["damping_ratio"], rel=1e-2), (m, row)
 
 
 def test_road_frf_csv_reads_as_the_uff_does(run, tmp_path):
