@@ -1,6 +1,7 @@
 """``lumpdyn ema identify``: JSON out, diagram PNG, summed files, one-line errors with exit 2."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -103,17 +104,23 @@ def test_damping_max_keeps_a_very_damped_mode(tmp_path, capsys):
                              body.participation.real, noise=0.002, seed=3, references=data.references)
     path = tmp_path / "damped.npz"
     write_frf_npz(path, d)
-    found = {}
+    found, errs = {}, {}
     for extra in ((), ("--damping-max", 60)):
         code, out, err = run(capsys, path, "--order", 60, "--json", *extra)
         assert code == 0, err
-        found[extra] = json.loads(out)["modes"]
+        found[extra], errs[extra] = json.loads(out)["modes"], err
     pitch = truth.frequency_hz[1]
     near = [m for m in found[("--damping-max", 60)] if abs(m["frequency_hz"] - pitch) < 0.02 * pitch]
     assert len(near) == 1 and abs(near[0]["damping_ratio"] - 0.40) < 0.04
     assert len(found[("--damping-max", 60)]) == 3
     assert not [m for m in found[()] if abs(m["frequency_hz"] - pitch) < 0.1 * pitch]
     assert len(found[()]) == 2
+    # the default run says where the mode it left out recurs, and which option admits it
+    said = [w for w in errs[()].splitlines() if "more damped" in w]
+    assert len(said) == 1 and "--damping-max" in said[0], errs[()]
+    near = [float(v) for v in re.findall(r"([\d.]+) Hz \(", said[0])]
+    assert len(near) == 1 and abs(near[0] - pitch) < 0.03 * pitch
+    assert "more damped" not in errs[("--damping-max", 60)]
 
 
 def test_disagreeing_files_warn_on_stderr(tmp_path, capsys):

@@ -32,6 +32,7 @@ def test_every_mode_within_target_or_twice_the_noise_limit(name):
         res = identify(acq[0] if len(acq) == 1 else list(acq), case.band_hz, case.order)
     t = case.truth
     assert len(res) == t.frequency_hz.size, (res.frequency_hz, res.message)  # none missed, none extra
+    assert not [w for w in res.warnings if "more damped" in w]  # noise poles are not reported as modes
     lim, lim_mac = _limit(case, data)
     fe = np.abs(res.frequency_hz - t.frequency_hz) / t.frequency_hz
     fe_lim = np.abs(lim.frequency_hz - t.frequency_hz) / t.frequency_hz

@@ -94,6 +94,7 @@ def test_noise_alone_gives_an_honest_empty_result(tmp_path, capsys):
     noise = FRFData(f, h, tuple(f"{i}+Z" for i in range(1, 9)), ("10+Z",))
     res = identify(noise, None, 150)
     assert len(res) == 0 and res.message.startswith("no physical pole found")
+    assert not [w for w in res.warnings if "more damped" in w]  # heavily damped noise poles scatter
     path = tmp_path / "noise.npz"
     write_frf_npz(path, noise)
     assert main(["ema", "identify", str(path), "--order", "150"]) == 2

@@ -1,6 +1,7 @@
 """``lumpdyn frf`` and ``lumpdyn modal --damped``: outputs, the EMA round trip, one-line errors."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -99,6 +100,21 @@ def test_frf_uff_every_damped_mode_back_with_the_default_selection(run, tmp_path
     for m, row in zip(ident, rows):
         assert m["frequency_hz"] == pytest.approx(row["frequency_hz"], rel=1e-3), (m, row)
         assert m["damping_ratio"] == pytest.approx(row["damping_ratio"], rel=1e-2), (m, row)
+
+
+def test_modes_beyond_the_damping_range_are_pointed_out(run, tmp_path):
+    """The default damping range (25 %) leaves out the model's 32-97 % damped body modes: the
+    command says where they recur and which option admits them; with it, no such warning."""
+    path = tmp_path / "m.uff"
+    assert run("frf", "--input", "10", "--out", path)[0] == 0
+    rc, out, err = run("ema", "identify", path)
+    lines = [w for w in err.splitlines() if "more damped" in w]
+    assert rc == 0 and len(lines) == 1 and "--damping-max" in lines[0] and "damping_range" not in lines[0]
+    near = [float(v) for v in re.findall(r"([\d.]+) Hz \(", lines[0])]
+    body = [r["frequency_hz"] for r in analyse_damped(build()).rows()[:3]]  # 32, 58 and 97 % damped
+    assert len(near) == 3 and np.allclose(near, body, rtol=0.01), (near, body)
+    rc, out, err = run("ema", "identify", path, "--damping-max", "99")
+    assert rc == 0 and "more damped" not in err
 
 
 def test_road_frf_csv_reads_as_the_uff_does(run, tmp_path):

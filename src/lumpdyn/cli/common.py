@@ -274,6 +274,14 @@ def requires(args, option: str, needs: str, given: bool | None = None) -> None:
         raise InputError(f"{option} means nothing without {needs}")
 
 
+def reword(text: str, pairs) -> str:
+    """``text`` with the first occurrence of each library phrase replaced by its CLI option
+    (``pairs``: ``(library words, option)``); see :class:`option_words`."""
+    for library, option in pairs:
+        text = text.replace(library, option, 1)
+    return text
+
+
 class option_words:
     """Library errors in the command line's words: ``with option_words(("sweep folder", "--sweep")):``
     re-raises a :class:`InputError` from inside with the first occurrence of each library phrase
@@ -290,9 +298,7 @@ class option_words:
         if exc is None or not isinstance(exc, InputError):
             return False
         text = str(exc)
-        worded = text
-        for library, option in self.pairs:
-            worded = worded.replace(library, option, 1)
+        worded = reword(text, self.pairs)
         if worded != text:
             raise type(exc)(worded) from None
         return False

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 import warnings
 
-from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float,
+from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float, reword,
                                 positive_float, print_json, requires)
 from lumpdyn.fe.kinds import FRF_KINDS
 from lumpdyn.errors import InputError
@@ -98,6 +98,8 @@ def _frequencies(text: str, option: str) -> list[float]:
     return out
 
 
+#: the identification's words for what the command line calls an option (cli.common.reword)
+WORDS = (("the upper bound of damping_range", "--damping-max"),)
 RIG_TOLERANCE_PCT = 5.0  #: default of --rig-tolerance [%]: 51.5 Hz is near a 50 Hz rig mode
 MIN_MPC = 0.5  #: default of --min-mpc
 UFF_SUFFIXES = (".uff", ".unv")
@@ -195,12 +197,14 @@ def run_identify(args) -> int:
         _make_outputs(outs, uff, synthesis, args.complex, result, _summed(sets))
     outs.commit()
     flags = [tuple(result.flags[k]) + (("low-MPC",) if result.mpc[k] < args.min_mpc else ()) for k in range(len(result))]
-    for w in result.warnings:
+    notes = [reword(w, WORDS) for w in result.warnings]
+    for w in notes:
         print(f"lumpdyn: warning: {w}", file=sys.stderr)
     if result.message:
         print(f"lumpdyn: note: {result.message}", file=sys.stderr)
     if args.json:
         doc = result.to_dict()
+        doc["warnings"] = notes
         for mode, f in zip(doc.get("modes", []), flags):
             mode["flags"] = list(f)
         doc["rig_tolerance_pct"] = args.rig_tolerance

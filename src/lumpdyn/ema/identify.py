@@ -268,7 +268,7 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
         note = f"stable poles at {dropped} Hz dropped: their modes do not stand out from the fit misfit"
         sel = _subset(sel, keep, note)
     step(1)
-    notes = []
+    notes = _beyond_damping(diagram.poles)
     capped = diagram.poles.info.get("order_capped")
     if capped:
         notes.append(f"model order {capped[0]} is more than the {diagram.poles.info['n_lines']} lines of the "
@@ -295,6 +295,41 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
                            outputs, data.references, band, int(diagram.poles.orders[-1]),
                            diagram, sel, fit, corr, err, tuple(notes), sel.message,
                            stacked.shared if stacked is not None else ())
+
+
+#: poles more damped than the damping range are reported as a likely mode when a group of them
+#: (neighbours within 10 % in frequency) recurs over this share of the model orders ...
+BEYOND_SHARE = 0.5
+#: ... and stays put: median deviations of frequency within this share of the group's half-power
+#: bandwidth ``zeta f``, and of damping within this share of its damping.  The vehicle model's
+#: 32-97 % damped body modes: 90 % of the orders, deviations 0; a 40 % pitch mode under 0.2-1 %
+#: noise: 87-90 %, 0.01-0.04; groups of noise poles that recur as often scatter by 0.25-1.1
+BEYOND_SCATTER = 0.1
+
+
+def _beyond_damping(poles) -> list[str]:
+    """A note where in-band poles more damped than the damping range recur over many orders and
+    stay put (:data:`BEYOND_SHARE`, :data:`BEYOND_SCATTER`): likely modes the range leaves out (and
+    without which the fit of the others drifts).  Empty otherwise."""
+    b = poles.info.get("beyond_damping")
+    if not b or b["frequency_hz"].size == 0:
+        return []
+    lf = np.log(b["frequency_hz"])
+    srt = np.argsort(lf)
+    found = []
+    for g in np.split(srt, np.flatnonzero(np.diff(lf[srt]) > 0.1) + 1):
+        if np.unique(b["order"][g]).size < BEYOND_SHARE * poles.orders.size:
+            continue
+        f, z = b["frequency_hz"][g], b["damping_ratio"][g]
+        fm, zm = np.median(f), np.median(z)
+        if (np.median(np.abs(f - fm)) <= BEYOND_SCATTER * zm * fm
+                and np.median(np.abs(z - zm)) <= BEYOND_SCATTER * zm):
+            found.append(f"{fm:.3g} Hz ({100 * zm:.0f} %)")
+    if not found:
+        return []
+    hi = 100 * poles.info["damping_range"][1]
+    return [f"poles more damped than the damping range's upper bound ({hi:g} %) recur over most model "
+            f"orders near {', '.join(found)}: if they are modes, raise the upper bound of damping_range"]
 
 
 def _subset(sel: Selection, keep, note: str) -> Selection:

@@ -73,7 +73,9 @@ class PoleTable:
     sampling_time_s : float
         ``dt`` of the z-domain basis [s].
     info : dict
-        ``weighting``, ``root_fallbacks`` (orders where the dense eigen-solver was used), ...
+        ``weighting``, ``root_fallbacks`` (orders where the dense eigen-solver was used),
+        ``damping_range``, ``beyond_damping`` (``order``, ``frequency_hz``, ``damping_ratio`` of the
+        in-band oscillating poles more damped than the range, which the table leaves out), ...
     """
 
     orders: np.ndarray
@@ -332,8 +334,8 @@ def plscf(frf: FRFData, band_hz=None, max_order: int = 64, *, orders=None, weigh
     limit = threadpool_limits(blas_threads) if blas_threads else contextlib.nullcontext()
     with limit:
         red = _reduced_system(theta, h, w, p_max)
-        order, pole, keep_v, fallbacks = _all_orders(red, orders, m, h.shape[0], dt, (f[0], f[-1]),
-                                                     damping_range, roots == "aberth")
+        order, pole, keep_v, fallbacks, beyond = _all_orders(red, orders, m, h.shape[0], dt, (f[0], f[-1]),
+                                                             damping_range, roots == "aberth")
     wn = np.abs(pole)
     return PoleTable(
         orders=orders, order=order, pole=pole, frequency_hz=wn / (2 * np.pi),
@@ -341,7 +343,8 @@ def plscf(frf: FRFData, band_hz=None, max_order: int = 64, *, orders=None, weigh
         band_hz=(float(f[0]), float(f[-1])), n_references=m, sampling_time_s=dt,
         info={"weighting": weighting if isinstance(weighting, str) else "explicit",
               "root_fallbacks": fallbacks, "n_lines": int(idx.size),
-              "order_capped": capped},
+              "order_capped": capped, "damping_range": tuple(float(d) for d in damping_range),
+              "beyond_damping": beyond},
     )
 
 
@@ -376,13 +379,16 @@ def _all_orders(red, orders, m, n_out, dt, band, damping_range, iterate):
     wn = np.abs(lam)
     zeta = -lam.real / wn
     fn = wn / (2 * np.pi)
-    ok = (fn >= band[0]) & (fn <= band[1]) & (zeta > damping_range[0]) & (zeta <= damping_range[1])
+    in_band = (fn >= band[0]) & (fn <= band[1])
+    ok = in_band & (zeta > damping_range[0]) & (zeta <= damping_range[1])
+    over = in_band & (zeta > damping_range[1]) & (zeta < 1)  # oscillating, more damped than the range
+    beyond = {"order": orders[order_of[over]], "frequency_hz": fn[over], "damping_ratio": zeta[over]}
     z, lam, order_of = z[ok], lam[ok], order_of[ok]
     bounds = np.searchsorted(order_of, np.arange(len(roots) + 1))
     sa = _numerator_products(alphas, red) if m == 1 and red["lag_fft"] is not None else [None] * len(roots)
     keep_v = [_pole_vectors(alphas[k], z[bounds[k] : bounds[k + 1]], red, int(orders[k]), m, n_out, sa[k])
               for k in range(len(roots))]
-    return orders[order_of], lam, keep_v, [int(orders[i]) for i in fell]
+    return orders[order_of], lam, keep_v, [int(orders[i]) for i in fell], beyond
 
 
 def _numerator_products(alphas, red):
