@@ -83,24 +83,12 @@ def test_bad_input_one_line_nothing_written(capsys, tmp_path, time_csv, argv, ne
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.fixture
-def shared_time_file():
-    """The shared MPSTD time file, beside the checkout or beside a worktree under /work/wt."""
-    from pathlib import Path
-
-    for up in Path(__file__).resolve().parents[2:5]:
-        path = up / "shared" / "data" / "external" / "MPSTD_Set001_2024_10_08_10_27_07.uff"
-        if path.is_file():
-            return path
-    pytest.skip("MPSTD_Set001_2024_10_08_10_27_07.uff not found in shared/data/external")
-
-
-def test_shared_time_file_without_force_is_refused(capsys, tmp_path, shared_time_file):
+def test_shared_time_file_without_force_is_refused(capsys, tmp_path, real_time_path):
     # four accelerations, no force channel, the label 1+Z twice: no reference is usable
     out = tmp_path / "frf.uff"
     for argv, needle in [((), "no force channel"), (("--reference", "1+Z"), "is repeated (channels 1, 4)"),
                          (("--reference", "2+Z"), "is acceleration, not a force")]:
-        rc, text, err = cli(capsys, "ema", "frf", shared_time_file, *argv, "--out", out)
+        rc, text, err = cli(capsys, "ema", "frf", real_time_path, *argv, "--out", out)
         assert rc == 2 and needle in err and err.count("\n") == 1, err
     assert list(tmp_path.iterdir()) == []
 

@@ -30,7 +30,7 @@ from lumpdyn.ema.lsfd import (
 from lumpdyn.ema.nls import refine
 from lumpdyn.ema.plscf import plscf
 from lumpdyn.ema.confirm import select_confirmed
-from lumpdyn.ema.select import Selection, flag_rig, select_auto, select_near
+from lumpdyn.ema.select import Selection, _distinct, _median, flag_rig, select_auto, select_near
 from lumpdyn.ema.shared import merge, stack
 from lumpdyn.ema.stabilization import DEFAULT_TOLERANCES, StabilizationDiagram, stabilization
 from lumpdyn.errors import InputError
@@ -318,12 +318,12 @@ def _beyond_damping(poles) -> list[str]:
     srt = np.argsort(lf)
     found = []
     for g in np.split(srt, np.flatnonzero(np.diff(lf[srt]) > 0.1) + 1):
-        if np.unique(b["order"][g]).size < BEYOND_SHARE * poles.orders.size:
+        if _distinct(b["order"][g]) < BEYOND_SHARE * poles.orders.size:
             continue
         f, z = b["frequency_hz"][g], b["damping_ratio"][g]
-        fm, zm = np.median(f), np.median(z)
-        if (np.median(np.abs(f - fm)) <= BEYOND_SCATTER * zm * fm
-                and np.median(np.abs(z - zm)) <= BEYOND_SCATTER * zm):
+        fm, zm = _median(f), _median(z)
+        if (_median(np.abs(f - fm)) <= BEYOND_SCATTER * zm * fm
+                and _median(np.abs(z - zm)) <= BEYOND_SCATTER * zm):
             found.append(f"{fm:.3g} Hz ({100 * zm:.0f} %)")
     if not found:
         return []

@@ -72,7 +72,8 @@ def _project(f, rhs, lam, kind, residuals, rw=None):
     if rw is not None:
         a = a * rw[:, None]
     scale = np.linalg.norm(a, axis=0)
-    a = a / np.where(scale > 0, scale, 1.0)
+    scale = np.where(scale > 0, scale, 1.0)
+    a = a / scale
     rr = _inverse_gram(a)
     if rr is not None:
 
@@ -88,7 +89,7 @@ def _project(f, rhs, lam, kind, residuals, rw=None):
             return v - a @ (pinv @ v)
 
         misfit = rhs - a @ x
-    return misfit, project, x / np.where(scale > 0, scale, 1.0)[:, None]
+    return misfit, project, x / scale[:, None]
 
 
 #: largest condition number of a (column-scaled) basis whose Gram matrix is factorised directly;
@@ -125,7 +126,7 @@ def _inverse_gram(a, degenerate: float | None = 1e-14):
 
 def _refined(a, y, rr):
     """Corrected semi-normal equations: ``x`` from ``(a^T a) x = a^T y`` with ``rr = (a^T a)^-1``
-    (from the ``R`` of a QR of ``a``, Q never formed), one refinement step, and the misfit
+    (:func:`_inverse_gram`: Q is never formed), one refinement step, and the misfit
     ``y - a x``; as accurate as a solve with Q for the conditions met here.  Batched over leading
     axes."""
     at = np.swapaxes(a, -1, -2)
