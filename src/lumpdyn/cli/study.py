@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import Outputs, figure_png, finite_float, format_table, fraction, positive_int, print_json
+from lumpdyn.cli.common import (Outputs, figure_png, finite_float, format_table, fraction, option_words, positive_int,
+                                print_json)
 from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError
 
@@ -101,7 +102,9 @@ def run_study(args) -> int:
     out = outs.directory(args.out, "--out")
     kw = {"threshold": args.mac_threshold}
     if args.study == "dh":
-        kw["values"] = catalogue.dh_values(steps=args.steps or catalogue.DH_STEPS, low=args.dh_min, high=args.dh_max)
+        with option_words(("steps = ", "--steps "), ("the high end", "--dh-max")):
+            kw["values"] = catalogue.dh_values(steps=args.steps or catalogue.DH_STEPS, low=args.dh_min,
+                                               high=args.dh_max)
         total = len(kw["values"])
     elif args.study == "springs":
         from lumpdyn.vehicles.data import load

@@ -28,6 +28,8 @@ from lumpdyn.vehicles.data import load
 
 #: default number of ring-nut positions of :func:`dh_study`
 DH_STEPS = 40
+#: most dh values of one study: each is a model built and solved (a few ms), and more is a typo
+MAX_DH_STEPS = 10_000
 SPRUNG = ("bounce", "bounce+pitch", "pitch", "roll")
 
 
@@ -265,15 +267,21 @@ def dh_values(data=None, steps: int = DH_STEPS, low: float | None = None, high: 
     Raises
     ------
     InputError
-        ``steps`` below 2, or ``low >= high``.
+        ``steps`` below 2 or above :data:`MAX_DH_STEPS`, ``low >= high``, or ``high`` beyond the
+        low arm's reach.
     """
     lo, hi = dh_range(data)
     a = lo if low is None else float(low)
     b = hi if high is None else float(high)
     if int(steps) < 2:
         raise InputError(f"steps = {steps}: a dh study needs at least 2 values")
+    if int(steps) > MAX_DH_STEPS:
+        raise InputError(f"steps = {steps}: a dh study solves one model per value; at most {MAX_DH_STEPS}")
     if not (np.isfinite(a) and np.isfinite(b)) or a >= b:
         raise InputError(f"dh range [{a:g}, {b:g}) m is empty")
+    if high is not None and b >= hi:  # a given high end is built itself
+        raise InputError(f"dh range [{a:g}, {b:g}] m: the high end {b:g} m cannot be reached: the low arm allows "
+                         f"dh < {hi:g} m (eq. 3.1.2)")
     if high is None:
         return np.linspace(a, b, int(steps) + 1)[:-1]  # the arm's limit itself cannot be built
     return np.linspace(a, b, int(steps))

@@ -46,6 +46,9 @@ SWEEP_KEYS = ("mode", "samples", "seed", "chunk_size", "parameter")
 PARAMETER_KEYS = ("name", "values", "range", "bounds", "steps", "distribution", "mean", "std", "relative_std")
 #: parameter kinds that must stay positive (damping may be zero, geometry may be negative)
 POSITIVE_KINDS = ("stiffness", "mass")
+#: most configurations one sweep may hold: the spec's every value is drawn into one array before any
+#: work (8 bytes per value per parameter); more is a typo or a sweep to split into several specs
+MAX_CONFIGURATIONS = 10**7
 
 
 @dataclass(frozen=True)
@@ -146,6 +149,8 @@ def _parameter(raw, i: int, mode: str) -> Parameter:
         if rng is not None:
             if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
                 _fail(where, f"range needs steps = a positive integer, got {steps!r}")
+            if steps > MAX_CONFIGURATIONS:
+                _fail(where, f"steps = {steps} is more than a sweep can hold (at most {MAX_CONFIGURATIONS:.0e})")
             if steps > 1 and rng[0] == rng[1]:
                 _fail(where, f"range {list(rng)} is empty (low = high) for {steps} steps")
             values = tuple(np.linspace(rng[0], rng[1], steps).tolist())
@@ -216,6 +221,10 @@ def parse_spec(raw: dict, source: str = "spec") -> SweepSpec:
     if mode == "zip" and len({len(p.values) for p in parsed}) > 1:
         _fail(source, "a zip sweep needs the same number of values for every parameter, got "
               + ", ".join(f"{p.name} {len(p.values)}" for p in parsed))  # fmt: skip
+    n = n_configurations(mode, parsed, samples)
+    if n > MAX_CONFIGURATIONS:
+        _fail(source, f"[sweep] the {mode} sweep has {n:.3g} configurations; at most {MAX_CONFIGURATIONS:.0e} "
+              "fit in one sweep (fewer steps or samples, or several specs)")
     seed = sweep.get("seed", 0)
     chunk = sweep.get("chunk_size", 256)
     for key, v in (("seed", seed), ("chunk_size", chunk)):
@@ -225,11 +234,20 @@ def parse_spec(raw: dict, source: str = "spec") -> SweepSpec:
                      source=source)  # fmt: skip
 
 
+def n_configurations(mode: str, parameters, samples: int | None) -> int:
+    """How many configurations a sweep of ``parameters`` runs (Sobol': ``N (D + 2)``, SALib's first order)."""
+    if mode == "product":
+        return math.prod(len(p.values) for p in parameters)
+    if mode == "zip":
+        return len(parameters[0].values)
+    return samples * (len(parameters) + 2) if mode == "sobol" else samples
+
+
 def read_spec(path) -> SweepSpec:
     """Read and check a TOML spec file; any problem is one :class:`InputError` line."""
     try:
-        with open(path, "rb") as f:
-            raw = tomllib.load(f)
+        with open(path, encoding="utf-8-sig") as f:  # a BOM (Windows editors) is no error
+            raw = tomllib.loads(f.read())
     except FileNotFoundError:
         raise InputError(f"{path}: spec file not found") from None
     except IsADirectoryError:
@@ -306,9 +324,10 @@ def check_values(spec: SweepSpec, P: np.ndarray, kinds: dict) -> None:
         bad = col <= 0 if kind in POSITIVE_KINDS else (col < 0 if kind == "damping" else np.zeros(col.size, bool))
         if np.any(bad):
             what = "positive" if kind in POSITIVE_KINDS else "non-negative"
-            _fail(f"parameter {name}", f"the {kind} must be {what}, the sweep gives {col[bad][0]!r}"
+            _fail(f"parameter {name}", f"the {kind} must be {what}, the sweep gives {float(col[bad][0])!r}"
                   + (" (a normal distribution's tail: use lognormal or a smaller std)"
                      if spec.parameters[j].distribution == "normal" else ""))  # fmt: skip
 
 
-__all__ = ["MODES", "Parameter", "SweepSpec", "check_values", "parse_spec", "points", "read_spec", "sobol_problem"]
+__all__ = ["MAX_CONFIGURATIONS", "MODES", "Parameter", "SweepSpec", "check_values", "n_configurations", "parse_spec",
+           "points", "read_spec", "sobol_problem"]

@@ -22,6 +22,9 @@ from lumpdyn.studies.store import ResultStore, results, write_json
 
 #: version of the results layout, written in the manifest
 LAYOUT = 1
+#: a tracked frequency whose spread over the sweep is below this fraction of its size is constant:
+#: its Sobol' indices are 0 (no parameter moves it), not SALib's 0/0 with warnings
+CONSTANT_RTOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -136,11 +139,17 @@ def sobol_indices(prepared: Prepared, table) -> dict:
     nominal = dict(zip(spec.names, prepared.evaluator.nominal))
     problem = sobol_problem(spec, nominal)
     out = {"samples": spec.samples, "n_configs": int(prepared.values.shape[0]), "seed": spec.seed,
-           "parameters": list(spec.names), "conf_level": 0.95, "modes": {}}  # fmt: skip
+           "parameters": list(spec.names), "conf_level": 0.95, "modes": {}, "constant": []}  # fmt: skip
+    zero = {"S1": np.zeros(len(spec.names)), "S1_conf": np.zeros(len(spec.names)),
+            "ST": np.zeros(len(spec.names)), "ST_conf": np.zeros(len(spec.names))}  # fmt: skip
     for label in prepared.evaluator.labels:
         col = column_name(label)
         Y = np.asarray(table.column(col).to_numpy(), dtype=float)
-        Si = sobol.analyze(problem, Y, calc_second_order=False, conf_level=0.95, seed=spec.seed)
+        if np.ptp(Y) <= CONSTANT_RTOL * np.abs(Y).max():  # no parameter moves it: no variance to share
+            out["constant"].append(col)
+            Si = zero
+        else:
+            Si = sobol.analyze(problem, Y, calc_second_order=False, conf_level=0.95, seed=spec.seed)
         out["modes"][col] = {name: {"first_order": float(Si["S1"][j]), "first_order_conf": float(Si["S1_conf"][j]),
                                     "total_order": float(Si["ST"][j]), "total_order_conf": float(Si["ST_conf"][j])}
                              for j, name in enumerate(spec.names)}  # fmt: skip
