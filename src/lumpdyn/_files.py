@@ -67,8 +67,8 @@ def read_toml(path, what: str = "data") -> dict:
     from lumpdyn.errors import DataFileError
 
     try:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
+        with open(path, encoding="utf-8-sig") as f:  # a BOM (Windows editors) is no error
+            return tomllib.loads(f.read())
     except FileNotFoundError:
         raise DataFileError(f"{what} file not found: {path}") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

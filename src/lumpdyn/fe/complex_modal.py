@@ -23,12 +23,16 @@ def zero_modes(K: np.ndarray, M: np.ndarray, X: np.ndarray, lam2: np.ndarray) ->
     """(k,) bool: which eigenpairs ``lambda^2 = lam2`` (omega^2 or |lambda|^2) are zero up to round-off.
 
     The round-off of ``x^T K x`` is about machine precision times ``|x|^T |K| |x|``; an
-    eigenvalue below :data:`ZERO_TOL` of that scale is a rigid-body motion or a mechanism.
+    eigenvalue below :data:`ZERO_TOL` of that scale is a rigid-body motion or a mechanism.  A
+    vector that moves only DOFs without stiffness (a free point mass) still carries round-off
+    components of size ``eps |x|`` on the others, so the scale is never below
+    ``eps max|K| |x|^2``.
     """
     if X.shape[1] == 0:
         return np.zeros(0, dtype=bool)
     aX = np.abs(X)
-    stiff = np.einsum("ik,ik->k", aX, np.abs(K) @ aX)
+    kmax = abs(K).max() if K.size else 0.0
+    stiff = np.einsum("ik,ik->k", aX, abs(K) @ aX) + np.finfo(float).eps * kmax * np.einsum("ik,ik->k", aX, aX)
     mass = np.abs(np.einsum("ik,ik->k", X.conj(), M @ X))
     scale = stiff / np.where(mass > 0, mass, 1.0)
     return np.abs(lam2) <= ZERO_TOL * scale

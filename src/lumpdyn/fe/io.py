@@ -24,9 +24,9 @@ def load_model(path) -> Model:
     suffix = p.suffix.lower()
     try:
         if suffix == ".json":
-            data = json.loads(p.read_text())
+            data = json.loads(p.read_text(encoding="utf-8-sig"))  # a BOM (Windows editors) is no error
         elif suffix == ".toml":
-            data = tomllib.loads(p.read_text())
+            data = tomllib.loads(p.read_text(encoding="utf-8-sig"))
         else:
             raise DataFileError(f"{p}: unknown model file type {suffix!r} (use .json or .toml)")
     except (json.JSONDecodeError, tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

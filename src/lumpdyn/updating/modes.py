@@ -114,9 +114,27 @@ def place(built, geo, points, frame=None) -> SensorLayout:
     own = list(geo.meta.get("group", ("",) * geo.n_points))
     group_of = dict(zip(geo.point_ids, own))
     xyz = np.array([geo.position(p) for p in points]).reshape(-1, 3) + shift
+    _check_on_model(built, xyz, points)
     carriers = carrier_nodes(built, xyz, [group_of.get(p, "") for p in points])
     labels = tuple(f"{p}+Z" for p in points)
     return SensorLayout(labels, xyz, np.tile([0.0, 0.0, 1.0], (len(points), 1)), carriers)
+
+
+def _check_on_model(built, xyz, points) -> None:
+    """Refuse a point farther outside the model's nodes than the model is large.
+
+    Every sensor rides rigidly on a wheel or the chassis, so a point 300 m away (millimetres
+    read as metres) would give a plausible-looking, wrong shape instead of an error.
+    """
+    nodes = built.model.geo[:, 1:4]
+    lo, hi = nodes.min(axis=0), nodes.max(axis=0)
+    size = float((hi - lo).max())
+    outside = np.linalg.norm(np.maximum(lo - xyz, 0.0) + np.maximum(xyz - hi, 0.0), axis=1)
+    far = np.flatnonzero(outside > size)
+    if far.size:
+        i = int(far[0])
+        raise InputError(f"point {points[i]} at ({', '.join(f'{v:g}' for v in xyz[i])}) m lies {outside[i]:.3g} m "
+                         f"outside the model, whose nodes span {size:.3g} m: coordinates are metres (not mm?)")
 
 
 def model_modes(vm, sensors: SensorLayout, damping_ratios=None) -> dict:
@@ -200,7 +218,7 @@ def read_modes(path) -> MeasuredModes:
     """Read a mode JSON file (see the module docstring); bad content is one DataFileError line."""
     p = Path(path)
     try:
-        data = json.loads(p.read_text())
+        data = json.loads(p.read_text(encoding="utf-8-sig"))  # a BOM (Windows editors) is no error
     except FileNotFoundError:
         raise DataFileError(f"{p}: no such file") from None
     except (OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
