@@ -204,7 +204,7 @@ def _parse_bounds(items) -> dict:
 
 
 def run(args) -> int:
-    from lumpdyn.updating.fit import inertia_checks, update
+    from lumpdyn.updating.fit import inertia_checks, pairing_checks, update
     from lumpdyn.updating.modes import read_modes
     from lumpdyn.updating.sensitivity import Evaluator, with_values
     from lumpdyn.vehicles.analysis import analyse, default_mode_count
@@ -228,7 +228,7 @@ def run(args) -> int:
                          min_mac=args.min_mac, mac_weight=args.mac_weight, regularisation=args.regularisation,
                          frequency_std=args.frequency_std / 100.0)  # fmt: skip
     model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
-    warnings = inertia_checks(model_values)
+    warnings = pairing_checks(res.pairs_before) + inertia_checks(model_values)
     out = {"measured": str(args.measured), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),
            "warnings": warnings}  # fmt: skip
     if out_dir is not None:

@@ -293,6 +293,23 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
                         cost_after, iterations, message, {r.name: r.updated for r in results if r.determined})  # fmt: skip
 
 
+#: a pair whose frequencies differ by more than this factor is no plausible pair (a wrong label,
+#: rad/s for Hz): the update still runs, with a warning
+PAIR_RATIO = 2.0
+
+
+def pairing_checks(pairs) -> list:
+    """Warnings for pairs whose measured and model frequencies differ by more than :data:`PAIR_RATIO`."""
+    out = []
+    for p in pairs:
+        ratio = p.frequency_measured_hz / p.frequency_model_hz if p.frequency_model_hz > 0 else np.inf
+        if not 1.0 / PAIR_RATIO <= ratio <= PAIR_RATIO:
+            out.append(f"measured mode {p.measured + 1} ({p.frequency_measured_hz:.4g} Hz) is paired with model mode "
+                       f"{p.model + 1} {p.label} ({p.frequency_model_hz:.4g} Hz), {ratio:.3g} times its frequency: "
+                       "check the label and that the frequencies are in Hz")
+    return out
+
+
 def inertia_checks(values: dict, owners=("chassis", "body")) -> list:
     """Warnings where principal moments of inertia break ``I_a <= I_b + I_c`` (any rigid body must obey).
 
@@ -387,4 +404,5 @@ def _mac_jacobian(problem, x, scale, free, active, weight) -> np.ndarray:
     return out
 
 
-__all__ = ["MAX_RELATIVE_STD", "Pair", "ParameterResult", "UpdateResult", "inertia_checks", "update"]
+__all__ = ["MAX_RELATIVE_STD", "PAIR_RATIO", "Pair", "ParameterResult", "UpdateResult", "inertia_checks",
+           "pairing_checks", "update"]
