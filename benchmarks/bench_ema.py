@@ -14,8 +14,11 @@ side run as a fresh Python process from start to its result: ``python -m lumpdyn
 identify FILE --order 300 --json`` (the whole lumpdyn process: imports, reading, diagram,
 selection, NLS refinement, shapes, JSON) against a script that imports sdypy-EMA, reads the
 file with pyuff, runs ``get_poles`` (``pol_order_high=150``) and ``select_closest_poles`` and
-prints JSON; both with ``OPENBLAS_NUM_THREADS=1``.  A process that only imports numpy is timed
-beside them: the start-up floor of any numpy program on the machine.
+prints JSON; both with ``OPENBLAS_NUM_THREADS=1``.  Two more processes are timed beside them:
+one that only imports numpy (the start-up floor of any numpy program on the machine), and one
+that does what ``ema identify`` does before and after the identification (its imports, the UFF
+read, JSON out): what is left of sdypy-EMA's time / 20 after it is the time a 20x process leaves
+for the identification, printed beside what the identification takes in-process.
 
     python benchmarks/bench_ema.py [--order 300] [--repeat 5] [--threads 1] [--whole-repeat 3]
 """
@@ -40,6 +43,7 @@ from threadpoolctl import threadpool_limits
 
 from _timing import run_timed  # benchmarks/ is the script's folder
 
+from lumpdyn.ema.identify import identify
 from lumpdyn.ema.plscf import plscf
 from lumpdyn.ema.select import select_auto
 from lumpdyn.ema.stabilization import stabilization
@@ -139,6 +143,15 @@ def main():
         whole(data, truth, args)
 
 
+READ_SCRIPT = """
+import json, sys
+from lumpdyn.cli import ema, main
+from lumpdyn.ema import identify
+from lumpdyn.ema.io import read_frf
+data = read_frf(sys.argv[1])
+print(json.dumps({"outputs": list(data.outputs), "lines": int(data.frequency_hz.size)}))
+"""
+
 SDYPY_SCRIPT = """
 import json, sys, warnings, contextlib, io
 import numpy as np, pyuff
@@ -173,13 +186,20 @@ def whole(data, truth, args):
             return time.perf_counter() - t0, json.loads(out)
 
         floor = [sys.executable, "-c", "import numpy, json; print(json.dumps({}))"]
-        t_ours, t_theirs, t_floor = [], [], []
-        for _ in range(args.whole_repeat):  # interleaved, so both see the same load
+        reading = [sys.executable, "-c", READ_SCRIPT, path]
+        t_ours, t_theirs, t_floor, t_read = [], [], [], []
+        for _ in range(args.whole_repeat):  # interleaved, so all see the same load
             dt, res_ours = run(ours)
             t_ours.append(dt)
             dt, res_theirs = run(theirs)
             t_theirs.append(dt)
             t_floor.append(run(floor)[0])
+            t_read.append(run(reading)[0])
+        from lumpdyn.ema.io import read_frf
+
+        read = read_frf(path)  # what the command identifies
+        with threadpool_limits(args.threads):
+            t_id = timed(lambda: identify(read, None, args.order), args.repeat)[0]
     f_ours = [m["frequency_hz"] for m in res_ours["modes"]]
     z_ours = [m["damping_ratio"] for m in res_ours["modes"]]
     fe, ze = errors(f_ours, z_ours, truth)
@@ -191,8 +211,15 @@ def whole(data, truth, args):
           f"(worst f error {100 * fe2.max():.4g} %, damping {100 * ze2.max():.4g} %)")
     print(f"  python + numpy alone : median {statistics.median(t_floor):.3f} s, fastest {min(t_floor):.3f} s "
           "(the start-up every numpy process pays)")
+    print(f"  lumpdyn start-up + read: median {statistics.median(t_read):.3f} s, fastest {min(t_read):.3f} s "
+          "(the command's imports, the UFF read, JSON out; no identification)")
     print(f"  ratio sdypy-EMA / lumpdyn: medians {statistics.median(t_theirs) / statistics.median(t_ours):.1f}x, "
-          f"fastest {min(t_theirs) / min(t_ours):.1f}x; 20x would need {statistics.median(t_theirs) / 20:.3f} s")
+          f"fastest {min(t_theirs) / min(t_ours):.1f}x")
+    budget = statistics.median(t_theirs) / 20
+    print(f"\n20x budget, start to JSON: {budget:.3f} s; start-up + read alone take "
+          f"{statistics.median(t_read):.3f} s (fastest {min(t_read):.3f} s), which leaves "
+          f"{budget - statistics.median(t_read):.3f} s for the identification; it takes {t_id:.3f} s "
+          "in-process, warm (diagram, confirmed selection, NLS, shapes)")
 
 
 if __name__ == "__main__":
