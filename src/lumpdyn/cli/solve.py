@@ -63,6 +63,10 @@ def run(args) -> int:
         if args.lumped:
             warnings.warn("--lumped means nothing for --analysis static (no mass); ignored", UserWarning, stacklevel=1)
     model = load_model(args.model)
+    from lumpdyn.fe.schema import unit_warnings
+
+    for text in unit_warnings(model):
+        warnings.warn(f"{args.model}: {text}", UserWarning, stacklevel=1)
     with progress(1, f"{args.analysis} analysis", quiet=progress_quiet(args)) as bar:
         out = {"static": _static, "modal": _modal, "complex": _complex}[args.analysis](args, model, n_modes)
         bar.update(1)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from lumpdyn.cli.common import (Outputs, add_alias, figure_png, format_table, input_file, non_negative_float,
-                                positive_int, print_json, progress_quiet, requires)
+                                positive_float, positive_int, print_json, progress_quiet, requires)
 from lumpdyn.errors import InputError
 
 #: one-line help of each command this module registers (main lists them without importing more)
@@ -61,7 +61,7 @@ def register(sub) -> None:
     f.add_argument("--compression-parallel", type=positive_int, default=None,
                    help="springs in parallel in CSV2 (default 1; the thesis's compression rig had 2); "
                    "needs --compression")
-    f.add_argument("--gravity", type=float, default=None, help="g [m/s^2] (default: the data file's, 9.81)")
+    f.add_argument("--gravity", type=positive_float, default=None, help="g [m/s^2] (default: the data file's, 9.81)")
     f.add_argument("--tolerance", type=non_negative_float, default=5.0,
                    help="largest tension/compression slope difference still linear [%%] (default 5); "
                    "needs --compression")

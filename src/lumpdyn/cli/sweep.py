@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import option_words, positive_int, print_json
+from lumpdyn.cli.common import option_words, output_dir, positive_int, print_json
 from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError
 
@@ -86,6 +86,7 @@ def run_sweep(args) -> int:
         raise InputError("give a SPEC file (or --list-parameters)")
     if args.out is None:
         raise InputError("--out DIR is required")
+    output_dir(args.out, "--out")  # before any work: a sweep can run for minutes
     if _model_options_given(args):
         raise InputError("model options go in the spec's [base] table (on the command line: --list-parameters only)")
     words = (("results folder", "--out"), ("resume them (resume=True)", "use --resume"),

@@ -74,6 +74,9 @@ def read_config(path) -> dict:
     from lumpdyn._files import read_toml
 
     raw = read_toml(path, "configuration")
+    other = [k for k in raw if k not in ("model", "set")]
+    if other:  # a typo ([modell]) or another kind of file (a sweep spec) would otherwise be the nominal car
+        raise DataFileError(f"{path}: unknown table [{other[0]}]; a configuration has [model] and [set]")
     model = raw.get("model", {})
     values = raw.get("set", {})
     if not isinstance(model, dict) or not isinstance(values, dict):
@@ -81,6 +84,13 @@ def read_config(path) -> dict:
     bad = [k for k in model if k not in CONFIG_KEYS + ("rig_point",)]
     if bad:
         raise DataFileError(f"{path}: unknown [model] key {bad[0]!r}; keys are {', '.join(CONFIG_KEYS)}, rig_point")
+    for k, v in model.items():  # body = "false" must not read as True, nor dh_m = "0.01" as a number
+        want = {"body": "true or false", "dh_m": "a number [m]"}.get(k, "a string")
+        ok = (isinstance(v, bool) if k == "body" else
+              isinstance(v, (int, float)) and not isinstance(v, bool) if k == "dh_m" else
+              isinstance(v, str) or (k == "rig_point" and isinstance(v, int) and not isinstance(v, bool)))
+        if not ok:
+            raise DataFileError(f"{path}: [model] {k} = {v!r} must be {want}")
     for k, v in values.items():
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             raise DataFileError(f"{path}: [set] {k} = {v!r} is not a finite number")
@@ -113,6 +123,15 @@ def model_setup(args):
         raise InputError(f"--set {next(iter(rig))}: the rig parameters need --rig-point 9|10")
     base = build(cfg)
     return base, rig_point, rig, {k: v for k, v in values.items() if k not in RIG_PARAMETERS}
+
+
+def set_values(args) -> dict:
+    """The parameter values a run sets by name (``--config``'s [set], then ``--set``), rig values included."""
+    values = {}
+    if getattr(args, "config", None):
+        values.update(read_config(input_file(args.config, "--config", (".toml",)))["set"])
+    values.update(parse_set(getattr(args, "set", [])))
+    return values
 
 
 def built_from_args(args):

@@ -219,12 +219,13 @@ def _write_plots(vm, directory: str) -> list[str]:
 
 
 def run_modal(args) -> int:
-    from lumpdyn.cli.update import built_from_args
+    from lumpdyn.cli.update import built_from_args, set_values
     from lumpdyn.vehicles.analysis import analyse
 
     if args.modes is not None and args.modes < 1:
         raise InputError(f"--modes must be at least 1, got {args.modes}")
     built = built_from_args(args)
+    args.values_set = set_values(args)
     damping = damping_from_args(args)
     if damping and not args.damped:
         raise InputError("--damping changes the damped analysis only; add --damped")
@@ -244,7 +245,7 @@ def run_modal(args) -> int:
     ref = vm.reference()
     rows = _with_reference(rows, ref)
     if args.json:
-        obj = {"config": cfg.to_dict(), "counts": built.model.summary(), "modes": rows}
+        obj = {"config": cfg.to_dict(), **_set_key(args), "counts": built.model.summary(), "modes": rows}
         if ref:
             obj["reference"] = {"table": ref["table"], "frequency_hz": list(ref["frequency_hz"]),
                                 "description": list(ref["description"])}
@@ -264,6 +265,7 @@ def run_modal(args) -> int:
         print("note: dh < 0 lies below the ring-nut's highest position (the measured condition); "
               "the car cannot reach it, the model can")  # fmt: skip
     print("model: " + ", ".join(f"{k} {v}" for k, v in built.model.summary().items() if v))
+    _print_set(args.values_set, ref)
     head = ["mode", "f [Hz]", "label"]
     table = [[k + 1, r["frequency_hz"], r["label"] + (" *" if r.get("named_differently_on_purpose") else "")]
              for k, r in enumerate(rows)]
@@ -279,6 +281,18 @@ def run_modal(args) -> int:
     for p in plots:
         print(f"wrote {p}")
     return 0
+
+
+def _set_key(args) -> dict:
+    """``{"set": {name: value}}`` where the run sets parameters by name, else nothing (the JSON stays as it was)."""
+    return {"set": args.values_set} if args.values_set else {}
+
+
+def _print_set(values: dict, ref=None) -> None:
+    """One line naming the parameters set by name (``--set``, ``--config``), which the header does not show."""
+    if values:
+        beside = f"; {ref['table']} is for the configuration without them" if ref else ""
+        print("parameters set: " + ", ".join(f"{k} = {v:g}" for k, v in values.items()) + beside)
 
 
 def _with_reference(rows: list[dict], ref: dict) -> list[dict]:
@@ -317,12 +331,13 @@ def _run_damped(args, built, damping) -> int:
     plots = _write_plots(dm.real, args.plot) if args.plot else []
     values = damping_values(built)
     if args.json:
-        print_json({"config": built.config.to_dict(), "counts": built.model.summary(),
+        print_json({"config": built.config.to_dict(), **_set_key(args), "counts": built.model.summary(),
                     "damping_n_s_per_m": values, "modes": rows, "unpaired_real_modes": list(dm.missing)})  # fmt: skip
         return 0
     cfg = built.config
     print(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, arb {cfg.arb}; springs front {cfg.front}, "
           f"rear {cfg.rear}; tyre {cfg.tyre}; strut {cfg.strut}; dh = {cfg.dh_m * 1e3:.2f} mm")  # fmt: skip
+    _print_set(args.values_set)
     given = "given" if damping else "ASSUMED, data file"
     print(f"damping ({given}): strut front {values['strut_front_n_s_per_m']:.4g} N s/m, rear "
           f"{values['strut_rear_n_s_per_m']:.4g} N s/m, tyre {values['tyre_n_s_per_m']:.4g} N s/m")  # fmt: skip

@@ -106,7 +106,7 @@ def check_equilibrium(system, u: np.ndarray, F: np.ndarray, reactions: np.ndarra
     total = F + reactions - g
     resultant = Rm.T @ total
     force_scale = max(float(np.abs(F).sum() + np.abs(reactions).sum() + np.abs(g).sum()), 1e-300)
-    denom = np.r_[np.full(3, force_scale), np.full(3, force_scale * size)]
+    denom = np.r_[np.full(3, force_scale), np.full(3, max(force_scale * size, 1e-300))]  # no 0/0 without loads
     rel = np.abs(resultant) / denom
     resultant = np.where(checkable, resultant, np.nan)
     err = float(rel[checkable].max()) if checkable.any() else float("nan")

@@ -219,3 +219,40 @@ def validate(tables: dict) -> None:
     loads = tables["loads"]
     _check_nodes("Loads", loads, 0, "NodeId", known)
     _check_dof("Loads", loads, 1, "dof")
+
+
+#: plausibility limits of SI input (a vehicle lab's models): beyond them a unit was likely mistaken
+MAX_SPAN_M = 100.0  #: node coordinates spanning more [m]: millimetres read as metres?
+MIN_DENSITY = 1.0  #: a beam density below this [kg/m^3] (not 0, which means massless): kg/mm^3 or t/mm^3?
+MIN_WAVE_SPEED = 10.0  #: sqrt(E / rho) below this [m/s] is softer than any solid: E in MPa?
+
+
+def unit_warnings(model) -> list[str]:
+    """Plausibility notes on a model's units (SI expected), one string each; no error.
+
+    Checks the span of the node coordinates, the beams' densities and their wave speeds
+    ``sqrt(E / rho)``: the usual slips are millimetres for metres, kg/mm^3 or t/mm^3 for
+    kg/m^3, and MPa for Pa.  Each note names the first row concerned.
+    """
+    out = []
+    xyz = model.geo[:, 1:4]
+    span = float((xyz.max(axis=0) - xyz.min(axis=0)).max())
+    if span > MAX_SPAN_M:
+        out.append(f"Geo: the nodes span {span:g} m; are the coordinates in mm? model files are SI (m, kg, N, Pa)")
+    for spec in (SPEC["rod"], SPEC["lks"]):
+        tab = getattr(model, spec.key)
+        rho, E = tab[:, 7], tab[:, 8]
+        light = np.flatnonzero((rho > 0) & (rho < MIN_DENSITY))
+        if light.size:
+            r = int(light[0])
+            out.append(f"{spec.name} row {r + 1}: rho = {rho[r]:g} kg/m^3 is lighter than any solid; kg/mm^3 or "
+                       "t/mm^3? model files are SI (kg/m^3)")
+            continue
+        with np.errstate(divide="ignore"):
+            speed = np.sqrt(E / np.where(rho > 0, rho, np.inf))
+        slow = np.flatnonzero((rho > 0) & (speed < MIN_WAVE_SPEED))
+        if slow.size:
+            r = int(slow[0])
+            out.append(f"{spec.name} row {r + 1}: E = {E[r]:g} Pa with rho = {rho[r]:g} kg/m^3 gives a wave speed "
+                       f"of {speed[r]:.3g} m/s, softer than any solid; is E in MPa? model files are SI (Pa)")
+    return out

@@ -243,8 +243,28 @@ def parse_readings(text: str, source: str = "<memory>", kind: str = "tension", s
     if len(offsets) != 1:
         found = "none" if not offsets else "lines " + ", ".join(str(n) for n, _ in offsets)
         raise DataFileError(f"{source}: need exactly one unloaded row (total mass 0) giving the offset X_0; found {found}")
+    _check_units(source, offsets[0][1], readings, masses)
     return Readings(kind, tuple(labels), np.array(masses), offsets[0][1], np.array(readings),
                     springs_in_parallel, gravity_m_per_s2, source)
+
+
+#: largest plausible reading [m] and load [kg] of a spring rig: beyond them the file is in mm or g
+RIG_READING_M = 10.0
+RIG_MASS_KG = 1000.0
+
+
+def _check_units(source: str, offset: float, readings, masses) -> None:
+    """Warn when readings or masses are far beyond any rig (millimetres or grams in SI columns)."""
+    import warnings
+
+    top = max([abs(offset), *map(abs, readings)])
+    if top > RIG_READING_M:
+        warnings.warn(f"{source}: reading_m up to {top:g} m, more than any rig ({RIG_READING_M:g} m): are the "
+                      "readings in mm? the column is metres, and the stiffness comes out 1000x low", UserWarning,
+                      stacklevel=3)
+    if masses and max(masses) > RIG_MASS_KG:
+        warnings.warn(f"{source}: a load of {max(masses):g} kg, more than any rig ({RIG_MASS_KG:g} kg): are the "
+                      "masses in g? the columns are kg", UserWarning, stacklevel=3)
 
 
 def read_readings(path: str | Path, kind: str = "tension", springs_in_parallel: int = 1,
