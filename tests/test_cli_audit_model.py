@@ -131,3 +131,21 @@ def test_a_static_solve_without_loads_prints_no_numpy_warning(tmp_path, capsys):
     doc = json.loads(out)
     assert rc == 0 and err == "", err
     assert doc["equilibrium"]["resultant_relative"] == 0.0 and doc["displacements"]["1"] == [0.0] * 6
+
+
+def test_the_help_example_parameter_can_be_set_and_the_track_names_its_partner(capsys):
+    """The --set help named geometry.track_m, which no value but the nominal could take."""
+    rc, out, _ = _run(capsys, "modal", "--set", "geometry.wheelbase_m=0.62", "--json")
+    assert rc == 0 and json.loads(out)["set"] == {"geometry.wheelbase_m": 0.62}
+    rc, _, err = _run(capsys, "modal", "--set", "geometry.track_m=0.46")
+    assert rc == 2 and err.count("\n") == 1 and "together with suspension.front.arm_pivot_to_wheel_m" in err, err
+    rc, _, _ = _run(capsys, "modal", "--set", "geometry.track_m=0.46", "--set", "suspension.front.arm_pivot_to_wheel_m=0.19",
+                    "--set", "suspension.rear.arm_pivot_to_wheel_m=0.19")  # fmt: skip
+    assert rc == 0
+
+
+def test_a_large_model_without_a_mode_count_names_the_option(tmp_path, capsys):
+    rc, _, _ = _run(capsys, "springs", "build", "front-blue", "--nodes", "100", "--out", tmp_path / "coil.json")
+    assert rc == 0
+    rc, out, err = _run(capsys, "solve", tmp_path / "coil.json", "--modes", "all")
+    assert rc == 2 and out == "" and "above 2500): give --modes N" in err, err

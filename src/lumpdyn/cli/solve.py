@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import warnings
 
-from lumpdyn.cli.common import format_table, input_file, print_json, progress_quiet
+from lumpdyn.cli.common import format_table, input_file, option_words, print_json, progress_quiet
 from lumpdyn.errors import InputError
 
 #: one-line help of each command this module registers (main lists them without importing more)
@@ -67,7 +67,8 @@ def run(args) -> int:
 
     for text in unit_warnings(model):
         warnings.warn(f"{args.model}: {text}", UserWarning, stacklevel=1)
-    with progress(1, f"{args.analysis} analysis", quiet=progress_quiet(args)) as bar:
+    with progress(1, f"{args.analysis} analysis", quiet=progress_quiet(args)) as bar, \
+            option_words(("give the number of modes", "give --modes N")):
         out = {"static": _static, "modal": _modal, "complex": _complex}[args.analysis](args, model, n_modes)
         bar.update(1)
     print(out)

@@ -41,7 +41,7 @@ def add_parameter_options(p) -> None:
     """``--set``, ``--config`` and ``--rig-point`` on a model command's parser."""
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="set a model parameter for this run [SI], repeatable; names: `lumpdyn sweep "
-                   "--list-parameters` (e.g. spring_front_n_per_m, chassis_iyy_kg_m2, geometry.track_m), "
+                   "--list-parameters` (e.g. spring_front_n_per_m, chassis_iyy_kg_m2, geometry.wheelbase_m), "
                    "and with --rig-point rig_stiffness_n_per_m, rig_mass_kg, rig_ground_n_per_m (default none)")  # fmt: skip
     p.add_argument("--config", default=None, metavar="TOML",
                    help="configuration file written by `lumpdyn update --out` ([model] options, [set] values); "

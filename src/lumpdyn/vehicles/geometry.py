@@ -199,7 +199,8 @@ def check_arm(data: VehicleData, axle: str, tol: float = 1e-9) -> None:
     if abs((data.track / 2 - y_a) - c.pivot_to_wheel) > tol + 1e-6:
         raise InputError(
             f"{axle} low arm: pivot at y = {y_a:.4f} m (strut y - c) leaves {data.track / 2 - y_a:.4f} m to the "
-            f"wheel, but d = {c.pivot_to_wheel} m"
+            f"wheel at track/2, but d = {c.pivot_to_wheel} m; the data must agree: change geometry.track_m "
+            f"together with suspension.{axle}.arm_pivot_to_wheel_m (or arm_pivot_to_spring_m)"
         )
 
 
