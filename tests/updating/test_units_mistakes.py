@@ -77,3 +77,11 @@ def test_the_message_names_the_point_and_its_distance():
     with pytest.raises(InputError, match=r"point P at \(0, 0, 5\) m lies 4\.\d+ m outside"):
         _check_on_model(built, np.array([[0.0, 0.0, 5.0]]), ["P"])
     _check_on_model(built, np.array([[0.0, 0.0, top + 0.5]]), ["near"])  # half a metre above: allowed
+
+
+def test_shapes_of_one_point_cannot_pair_modes(tmp_path, cli):
+    """A one-point MAC is 1 for every mode: a 27 Hz hop paired with the 1.58 Hz bounce and was fitted."""
+    measured = tmp_path / "one_point.json"
+    measured.write_text('{"modes": [{"frequency_hz": 27.0, "shape": {"1+Z": [1, 0]}}]}')
+    code, out, err = cli("update", measured, "--parameters", "chassis_iyy_kg_m2")
+    assert code == 2 and out == "" and err.count("\n") == 1 and "a MAC of one point is 1 for every mode" in err, err

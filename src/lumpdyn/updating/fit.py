@@ -199,6 +199,9 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
     names = list(dict.fromkeys(names))
     if not names:
         raise InputError("no parameter to update: give at least one")
+    if measured.shapes is not None and measured.shapes.shape[0] < 2:
+        raise InputError(f"the measured shapes have {measured.shapes.shape[0]} point: a MAC of one point is 1 for "
+                         "every mode and pairs nothing; give shapes at two or more points, or labels without shapes")
     start = {n: evaluator.nominal(n) for n in names}
     lo, hi = _bounds(names, start, bounds or {})
     problem = _Problem(evaluator, measured, sensors, names, min_mac)
