@@ -138,23 +138,35 @@ class Outputs:
     Check targets up front with :meth:`file` / :meth:`directory` (before the work), add
     their content with :meth:`add` as it is made, and :meth:`commit` once everything is
     made: each file is written atomically, and if one write fails the files this commit
-    created are removed again (with the directories it created).
+    created are removed again (with the directories it created).  ``inputs`` are the files the
+    command reads: a target that is one of them, or that another option already names, is refused.
 
     Examples
     --------
-    >>> outs = Outputs()
+    >>> outs = Outputs(inputs=paths)
     >>> png = outs.file(args.png, "--png", (".png",)) if args.png else None
     >>> ...  # the work
     >>> if png: outs.add(png, figure_png_bytes)
     >>> written = outs.commit()
     """
 
-    def __init__(self) -> None:
+    def __init__(self, inputs: Iterable = ()) -> None:
         self._items: list[tuple[Path, str, Any]] = []
+        #: resolved path -> what names it: the input files (never overwritten) and the targets so far
+        self._claimed: dict[Path, str] = {Path(p).resolve(): f"an input file ({p})" for p in inputs}
 
     def file(self, path, option: str, suffixes: Iterable[str] | None = None) -> Path:
-        """Check an output file target (see :func:`output_file`); returns it as a Path."""
-        return output_file(path, option, suffixes)
+        """Check an output file target (see :func:`output_file`); returns it as a Path.
+
+        A target that is one of the ``inputs`` or the target of another option is refused: the
+        write would destroy the data read, or one output would silently replace the other.
+        """
+        p = output_file(path, option, suffixes)
+        key = p.resolve()
+        if key in self._claimed:
+            raise InputError(f"{option} {path}: is {self._claimed[key]}; give another file name")
+        self._claimed[key] = f"the target of {option} too"
+        return p
 
     def directory(self, path, option: str) -> Path:
         """Check an output directory target (see :func:`output_dir`)."""

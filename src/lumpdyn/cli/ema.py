@@ -130,11 +130,23 @@ def _txt_labels(text, points, reference) -> tuple[list | None, str | None]:
     return labels, (dof_option(reference, "--reference") if reference else None)
 
 
+def _input_files(paths) -> list:
+    """The FRF files as checked Paths; a file given twice is refused (it would be summed with itself)."""
+    checked = [input_file(p, "FILE") for p in paths]
+    seen = {}
+    for given, p in zip(paths, checked):
+        key = p.resolve()
+        if key in seen:
+            raise InputError(f"FILE {given}: given twice ({seen[key]} is the same file)")
+        seen[key] = given
+    return checked
+
+
 def _read(paths, kind, df=None, f0=None, points=None, reference=None):
     """FRF sets of the given files, with the package's readers (paths checked first)."""
     from lumpdyn.ema.io import read_frf
 
-    paths = [input_file(p, "FILE") for p in paths]
+    paths = _input_files(paths)
     text = [p for p in paths if p.suffix.lower() == ".txt"]
     labels, ref = _txt_labels(text, points, reference)
     if text and kind is None:
@@ -175,7 +187,7 @@ def run_identify(args) -> int:
         raise InputError(f"--damping-max: {args.damping_max:g} % is not a damping ratio between 0 and 100 %")
     rig = _frequencies(args.rig, "--rig")
     requires(args, "--complex", "--uff")
-    outs = Outputs()
+    outs = Outputs(inputs=_input_files(args.files))
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
     uff = outs.file(args.uff, "--uff", UFF_SUFFIXES) if args.uff else None
     synthesis = outs.file(args.synthesis, "--synthesis", UFF_SUFFIXES) if args.synthesis else None

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from lumpdyn.cli.common import Outputs, input_file, non_negative_float, positive_int, print_json
+from lumpdyn.cli.common import Outputs, input_file, non_negative_float, option_words, positive_int, print_json
 from lumpdyn.errors import InputError
 from lumpdyn.fe.kinds import FRF_KINDS
 
@@ -10,6 +10,8 @@ ESTIMATORS = ("H1", "H2", "Hv")
 TIME_SUFFIXES = (".uff", ".unv", ".csv")
 OUT_SUFFIXES = (".uff", ".unv", ".csv")
 OVERLAP_PCT = 50.0  #: default of --overlap [%]
+#: the estimator's words for what the command line calls an option (cli.common.option_words)
+WORDS = (("(convert volts with volts_to_si), or pass kind=", "(give --channels for signals in volts), or give --kind"),)
 
 
 def register(ema_sub) -> None:
@@ -85,6 +87,9 @@ def _references(data, option: str | None) -> list[str]:
                              "channel with --reference, or give CSV quantities with --channels)")
         return refs
     refs = [t.strip() for t in option.split(",") if t.strip()]
+    twice = sorted({r for r in refs if refs.count(r) > 1})
+    if twice:
+        raise InputError(f"--reference {option}: {', '.join(twice)} named twice (each force channel once)")
     for r in refs:
         hits = [i for i, s in enumerate(labels) if s == r]
         if len(hits) != 1:
@@ -95,6 +100,17 @@ def _references(data, option: str | None) -> list[str]:
             raise InputError(f"--reference {r}: the channel is {q}, not a force; an FRF needs a force reference "
                              "(this data holds no usable one)")
     return refs
+
+
+def _unique_responses(data, refs) -> None:
+    """Refuse response channels that share a label: an FRF file holds one FRF per response and reference."""
+    labels = list(data.labels)
+    for r in dict.fromkeys(s for s in labels if s not in refs):
+        hits = [i + 1 for i, s in enumerate(labels) if s == r]
+        if len(hits) > 1:
+            raise InputError(f"response {r} is recorded twice (channels {', '.join(map(str, hits))} of "
+                             f"{', '.join(labels)}): an FRF file holds one FRF per response and reference; "
+                             "give the channels their own points (--channels for CSV)")
 
 
 def _segment_length(n_samples: int, averages: int | None, overlap: float) -> int | None:
@@ -123,14 +139,16 @@ def run(args) -> int:
         input_file(args.channels, "--channels", (".csv",))
         if not any(p.suffix.lower() == ".csv" for p in paths):
             raise InputError("--channels applies to CSV time files only (UFF files carry their units)")
-    outs = Outputs()
+    outs = Outputs(inputs=paths + ([args.channels] if args.channels else []))
     out = outs.file(args.out, "--out", OUT_SUFFIXES)
     data = _read_time(paths, args.channels)
     refs = _references(data, args.reference)
+    _unique_responses(data, refs)
     overlap = args.overlap / 100.0
     nperseg = _segment_length(data.n_samples, args.averages, overlap)
-    frf = estimate_frf(data, refs, method=args.estimator, nperseg=nperseg, overlap=overlap,
-                       window="hann" if args.window == "hann" else "boxcar", kind=args.kind)
+    with option_words(*WORDS):
+        frf = estimate_frf(data, refs, method=args.estimator, nperseg=nperseg, overlap=overlap,
+                           window="hann" if args.window == "hann" else "boxcar", kind=args.kind)
     if out.suffix.lower() == ".csv":
         outs.add(out, _made(lambda p: write_frf_csv(p, frf), ".csv"))
     else:

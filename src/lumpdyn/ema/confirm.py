@@ -232,7 +232,8 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
     Returns
     -------
     complex or None
-        Starting pole [rad/s].
+        Starting pole [rad/s]; None also where the window's half-width reaches its frequency
+        (a damping ratio of 1 or more: no oscillating pole to start from).
     """
     lam = np.atleast_1d(np.asarray(poles, dtype=complex))
     f, rhs = _lines(frf, band_hz)
@@ -256,7 +257,7 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
             best = s[k]
             line = k + int(np.argmax(e[k : k + w]))
             where = (f[line], max(0.5 * w * (f[1] - f[0]) / f[line], 1e-4))
-    if where is None:
+    if where is None or where[1] >= 1:  # a window wider than its frequency: no oscillating pole there
         return None
     wn = 2 * np.pi * where[0]
     return complex(-where[1] * wn, wn * np.sqrt(1 - where[1] ** 2))

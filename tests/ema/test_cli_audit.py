@@ -1,0 +1,123 @@
+"""Audit of the EMA chain as a careless user drives it: each test is a defect found and fixed.
+
+Every bad case must be one line on stderr with exit code 2, leave the files as they were, and a
+valid run must print no numpy warning.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from lumpdyn.cli.main import main
+from lumpdyn.ema.synthetic import car_like
+from lumpdyn.ema.tabular import write_frf_npz
+from lumpdyn.ema.uff import write_uff58
+
+
+@pytest.fixture(scope="module")
+def body_uff(tmp_path_factory):
+    data, _ = car_like("body", noise=0.005, seed=1)
+    path = tmp_path_factory.mktemp("audit") / "body.uff"
+    write_uff58(path, data)
+    return path
+
+
+def cli(capsys, *argv):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(code, err, *words):
+    assert code == 2, err
+    assert err.startswith("lumpdyn: error: ") and err.count("\n") == 1 and "Traceback" not in err, err
+    for w in words:
+        assert w in err, err
+
+
+def snapshot(folder):
+    return {p.name: p.read_bytes() for p in folder.iterdir()}
+
+
+@pytest.mark.parametrize("option", ["--uff", "--synthesis"])
+def test_identify_output_onto_its_input_file_is_refused(tmp_path, body_uff, capsys, option):
+    src = tmp_path / "in.uff"
+    src.write_bytes(body_uff.read_bytes())
+    before = snapshot(tmp_path)
+    code, _, err = cli(capsys, "ema", "identify", src, "--order", 40, option, tmp_path / "." / "in.uff")
+    one_line_error(code, err, option, "input file")
+    assert snapshot(tmp_path) == before  # the measured FRFs are not replaced by the results
+
+
+def test_identify_two_outputs_onto_one_file_are_refused(tmp_path, body_uff, capsys):
+    out = tmp_path / "out.uff"
+    code, _, err = cli(capsys, "ema", "identify", body_uff, "--order", 40, "--uff", out, "--synthesis", out)
+    one_line_error(code, err, "--synthesis", "--uff")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_identify_the_same_file_twice_is_refused(tmp_path, body_uff, capsys):
+    # it would be summed with itself: every point "shared", the noise counted twice
+    code, _, err = cli(capsys, "ema", "identify", body_uff, body_uff.parent / "." / body_uff.name, "--order", 40)
+    one_line_error(code, err, "given twice")
+
+
+def time_csv(path, labels=("1+Z", "2+Z")):
+    """Random force on channel 1, the others a filtered copy (SI units, 512 samples)."""
+    rng = np.random.default_rng(0)
+    force = rng.standard_normal(512)
+    cols = [force] + [np.convolve(force, [1.0, 0.5 * k, 0.2], "same") for k in range(1, len(labels))]
+    np.savetxt(path, np.column_stack([np.arange(512) / 256.0, *cols]), delimiter=",",
+               header="time_s," + ",".join(labels), comments="")
+    return path
+
+
+def test_frf_estimate_onto_its_time_file_is_refused(tmp_path, capsys):
+    src = time_csv(tmp_path / "run.csv")
+    before = snapshot(tmp_path)
+    code, _, err = cli(capsys, "ema", "frf", src, "--reference", "1+Z", "--kind", "accelerance", "--out", src)
+    one_line_error(code, err, "--out", "input file")
+    assert snapshot(tmp_path) == before
+
+
+def test_recall_near_the_bottom_of_the_band_proposes_no_nan_pole():
+    # `lumpdyn frf --road FL --out road.csv; lumpdyn ema identify road.csv --damping-max 99` printed
+    # "invalid value encountered in sqrt" and LAPACK's DLASCL complaints: a 27-line window at 0.55 Hz
+    # asked for a damping ratio above 1, and the NaN pole went on into the refinement
+    import warnings
+
+    from lumpdyn.ema.confirm import _noise_of, recall
+    from lumpdyn.ema.synthetic import synthetic_frf
+
+    f = 0.5 + 0.05 * np.arange(191)
+    data, truth = synthetic_frf(f, [0.6, 4.0], [0.3, 0.02], np.array([[1.0, 0.4], [0.6, -1.0], [0.3, 0.8]]),
+                                noise=0.01, references=["9+Z"])
+    band = (f[0], f[-1])
+    lam = truth.poles[1:]  # the 0.6 Hz mode left out: the misfit is largest at the band's first lines
+    noise = _noise_of(data, lam, band, True)
+    with warnings.catch_warnings(), np.errstate(all="raise"):
+        warnings.simplefilter("error")
+        new = recall(data, lam, noise, band)
+    assert new is None or (np.isfinite(new) and 0 < -new.real / abs(new) < 1)
+
+
+@pytest.mark.parametrize("labels, reference, words", [
+    # both "2+Z" channels became two FRFs 2+Z/1+Z in one file, which ema identify then refused to read
+    (("1+Z", "2+Z", "2+Z"), "1+Z", ("response 2+Z is recorded twice", "channels 2, 3")),
+    # a reference named twice was reported as "input spectra are singular ... choose a band"
+    (("1+Z", "2+Z"), "1+Z,1+Z", ("--reference", "1+Z named twice")),
+])
+def test_frf_estimate_refuses_repeated_channels(tmp_path, capsys, labels, reference, words):
+    src = time_csv(tmp_path / "run.csv", labels)
+    code, _, err = cli(capsys, "ema", "frf", src, "--reference", reference, "--kind", "accelerance",
+                       "--out", tmp_path / "frf.csv")
+    one_line_error(code, err, *words)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]
+
+
+def test_frf_estimate_without_a_kind_names_the_options(tmp_path, capsys):
+    src = time_csv(tmp_path / "run.csv")  # SI signals with no quantities: the kind must be given
+    code, _, err = cli(capsys, "ema", "frf", src, "--reference", "1+Z", "--out", tmp_path / "frf.csv")
+    one_line_error(code, err, "--kind", "--channels")
+    assert "kind=" not in err and "volts_to_si" not in err
