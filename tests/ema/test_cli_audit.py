@@ -24,7 +24,10 @@ def body_uff(tmp_path_factory):
 
 
 def cli(capsys, *argv):
-    code = main([str(a) for a in argv])
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as exc:  # argparse's own refusals
+        code = exc.code
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -121,3 +124,95 @@ def test_frf_estimate_without_a_kind_names_the_options(tmp_path, capsys):
     code, _, err = cli(capsys, "ema", "frf", src, "--reference", "1+Z", "--out", tmp_path / "frf.csv")
     one_line_error(code, err, "--kind", "--channels")
     assert "kind=" not in err and "volts_to_si" not in err
+
+
+@pytest.mark.parametrize("wanted", ["2.5", "3.8"])
+def test_guided_selection_gives_the_automatic_mode(body_uff, capsys, wanted):
+    # `--select 2.5` exited 2 ("stable poles at 2.5 Hz dropped") and `--select 3.8` gave MPC 0.68:
+    # the shapes were fitted with the one pole asked for, the other confirmed modes left in the misfit
+    code, out, err = cli(capsys, "ema", "identify", body_uff, "--order", 60, "--json")
+    assert code == 0, err
+    auto = {round(m["frequency_hz"], 1): m for m in json.loads(out)["modes"]}
+    code, out, err = cli(capsys, "ema", "identify", body_uff, "--order", 60, "--select", wanted, "--json")
+    assert code == 0, err
+    (mode,) = json.loads(out)["modes"]
+    ref = auto[float(wanted)]
+    assert mode["frequency_hz"] == pytest.approx(ref["frequency_hz"], rel=1e-12)
+    assert mode["mpc"] == pytest.approx(ref["mpc"], abs=1e-9) and mode["mpc"] > 0.99
+    for point, value in ref["shape"].items():
+        np.testing.assert_allclose(mode["shape"][point], value, atol=1e-9)
+
+
+@pytest.mark.parametrize("option, value", [("--select", "2.5,-1"), ("--select", "inf"), ("--rig", "nan")])
+def test_frequency_lists_are_checked_and_named_before_the_work(body_uff, capsys, option, value):
+    # they were refused by the library after the whole diagram, as "approximate frequencies must be positive"
+    code, _, err = cli(capsys, "ema", "identify", body_uff, option, value)
+    one_line_error(code, err, option, "positive frequency")
+
+
+def test_reader_messages_name_the_kind_option(tmp_path, capsys):
+    data, _ = car_like("body", noise=0.005, seed=1)
+    from lumpdyn.ema.tabular import write_frf_csv
+
+    src = tmp_path / "nokind.csv"
+    write_frf_csv(src, data)
+    src.write_text(src.read_text().split("\n", 1)[1])  # the '# kind:' line removed
+    code, _, err = cli(capsys, "ema", "identify", src)
+    one_line_error(code, err, "the file does not say it", "--kind")
+
+
+def test_files_that_hold_no_frfs_say_what_they_hold(tmp_path, capsys):
+    (tmp_path / "empty.csv").write_text("")  # was "FRF kind unknown (None)"
+    code, _, err = cli(capsys, "ema", "identify", tmp_path / "empty.csv")
+    one_line_error(code, err, "empty")
+    time_csv(tmp_path / "run.csv")  # was "FRF kind unknown (None)" too, and with --kind "first column ..."
+    for extra in ((), ("--kind", "accelerance")):
+        code, _, err = cli(capsys, "ema", "identify", tmp_path / "run.csv", *extra)
+        one_line_error(code, err, "time histories", "lumpdyn ema frf")
+    from lumpdyn.ema._uffio import write_sets
+
+    x = np.arange(64) / 128.0
+    write_sets(tmp_path / "run.uff", [{
+        "type": 58, "binary": 0, "func_type": 1, "id1": "t", "rsp_ent_name": "NONE", "rsp_node": 1, "rsp_dir": 3,
+        "ref_ent_name": "NONE", "ref_node": 0, "ref_dir": 0, "abscissa_spacing": 1, "abscissa_min": 0.0,
+        "abscissa_inc": float(x[1]), "x": x, "data": np.sin(40 * x), "abscissa_spec_data_type": 17,
+        "abscissa_axis_units_lab": "s", "ordinate_spec_data_type": 12, "ordinate_axis_units_lab": "m/s2",
+        "orddenom_spec_data_type": 0, "orddenom_axis_units_lab": "NONE"}])
+    code, _, err = cli(capsys, "ema", "identify", tmp_path / "run.uff")
+    one_line_error(code, err, "1 time histories", "lumpdyn ema frf")
+
+
+def modes_json(path, encoding):
+    sensors = [f"{p}+Z" for p in range(1, 9)]
+    modes = [{"frequency_hz": f, "shape": {s: [float((-1) ** (i * k)), 0.0] for i, s in enumerate(sensors)}}
+             for k, f in enumerate([1.6, 2.5])]
+    path.write_bytes(json.dumps({"modes": modes}).encode(encoding))
+    return path
+
+
+@pytest.mark.parametrize("encoding", ["utf-8-sig", "utf-16"])
+def test_correlate_reads_json_with_a_byte_order_mark(tmp_path, capsys, encoding):
+    # what Windows editors and PowerShell's `>` write: was "not valid JSON (Unexpected UTF-8 BOM ...)"
+    code, out, err = cli(capsys, "ema", "correlate", modes_json(tmp_path / "modes.json", encoding), "--json")
+    assert code == 0, err
+    assert len(json.loads(out)["mac_matrix"]) == 2
+
+
+def test_correlate_modes_option_is_named(tmp_path, capsys):
+    code, _, err = cli(capsys, "ema", "correlate", modes_json(tmp_path / "modes.json", "utf-8"), "--modes", "0")
+    one_line_error(code, err, "--modes")
+
+
+def test_model_frf_output_is_checked_before_the_work(tmp_path, capsys):
+    (tmp_path / "afile").write_text("x")
+    code, out, err = cli(capsys, "frf", "--input", "10", "--out", tmp_path / "afile" / "frf.csv")
+    one_line_error(code, err, "--out")
+    assert out == "" and sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
+def test_correlate_refuses_shapes_at_one_point(tmp_path, capsys):
+    # a lateral sensor paired the model's bounce with MAC 1.0: one-component vectors always have MAC 1
+    p = tmp_path / "one.json"
+    p.write_text(json.dumps({"modes": [{"frequency_hz": 2.0, "shape": {"5+Y": [1.0, 0.0]}}]}))
+    code, _, err = cli(capsys, "ema", "correlate", p)
+    one_line_error(code, err, "one point", "two points")

@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 import warnings
 
-from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float, reword,
-                                positive_float, print_json, requires)
+from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float, option_words,
+                                reword, positive_float, print_json, requires)
 from lumpdyn.fe.kinds import FRF_KINDS
 from lumpdyn.errors import InputError
 
@@ -92,14 +92,20 @@ def _frequencies(text: str, option: str) -> list[float]:
         if not t:
             continue
         try:
-            out.append(float(t))
+            value = float(t)
         except ValueError:
             raise InputError(f"{option}: {t!r} is not a frequency in Hz") from None
+        if not 0 < value < float("inf"):
+            raise InputError(f"{option}: {t!r} is not a positive frequency in Hz")
+        out.append(value)
     return out
 
 
 #: the identification's words for what the command line calls an option (cli.common.reword)
 WORDS = (("the upper bound of damping_range", "--damping-max"),)
+#: the readers' words for the FRF kind they were not told (files that do not say it)
+READ_WORDS = (("give the FRF kind", "give --kind"), ("estimate the FRFs from it first", "estimate the FRFs from it "
+              "first (lumpdyn ema frf)"))
 RIG_TOLERANCE_PCT = 5.0  #: default of --rig-tolerance [%]: 51.5 Hz is near a 50 Hz rig mode
 MIN_MPC = 0.5  #: default of --min-mpc
 UFF_SUFFIXES = (".uff", ".unv")
@@ -191,7 +197,8 @@ def run_identify(args) -> int:
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
     uff = outs.file(args.uff, "--uff", UFF_SUFFIXES) if args.uff else None
     synthesis = outs.file(args.synthesis, "--synthesis", UFF_SUFFIXES) if args.synthesis else None
-    sets = _read(args.files, args.kind, args.df, args.f0, args.points, args.reference)
+    with option_words(*READ_WORDS):
+        sets = _read(args.files, args.kind, args.df, args.f0, args.points, args.reference)
     from lumpdyn._progress import progress
     from lumpdyn.ema.identify import STAGES
 

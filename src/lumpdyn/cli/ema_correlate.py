@@ -5,7 +5,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from lumpdyn.cli.common import Outputs, add_alias, figure_png, input_file, positive_float, print_json, requires
+from lumpdyn.cli.common import (Outputs, add_alias, figure_png, input_file, positive_float, positive_int, print_json,
+                                requires)
 from lumpdyn.errors import DataFileError, InputError
 
 
@@ -28,7 +29,7 @@ def register(ema_sub) -> None:
     )
     p.add_argument("result", metavar="RESULT.json", help="identified modes: {\"modes\": [{\"frequency_hz\", \"shape\"}]}")
     add_model_options(p)
-    p.add_argument("--modes", type=int, default=None, metavar="N", help="model modes to consider (default 7 to 9)")
+    p.add_argument("--modes", type=positive_int, default=None, metavar="N", help="model modes to consider (default 7 to 9)")
     p.add_argument("--points", default=None, metavar="CSV",
                    help="sensor points as CSV: point, x_m, y_m, z_m (default: thesis Tables 5.2.2 and 5.3.3.1)")  # fmt: skip
     p.add_argument("--geometry", default=None, metavar="FILE.uff",
@@ -53,7 +54,8 @@ def read_modes(path) -> tuple["np.ndarray", list[str], "np.ndarray"]:
 
     p = Path(path)
     try:
-        data = json.loads(p.read_text())
+        raw = p.read_bytes()  # UTF-8, with or without a byte-order mark, or UTF-16 with one (Windows shells)
+        data = json.loads(raw.decode("utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"))
     except FileNotFoundError:
         raise DataFileError(f"{p}: no such file") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
@@ -87,6 +89,8 @@ def read_modes(path) -> tuple["np.ndarray", list[str], "np.ndarray"]:
         if not np.all(np.isfinite(col)) or max(abs(c) for c in col) > 1e150:
             raise DataFileError(f"{p}: mode {i + 1} has a non-finite or overflowing shape value")
         freqs.append(f)
+    if len(labels) < 2:  # the MAC of one-component vectors is 1 whatever the shapes
+        raise DataFileError(f"{p}: the shapes have one point ({labels[0]}); a MAC needs two points at least")
     return np.array(freqs), labels, np.array(cols).T
 
 

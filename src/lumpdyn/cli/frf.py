@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import atomic_write_text, print_json
+from lumpdyn.cli.common import Outputs, atomic_write_text, print_json
 from lumpdyn.errors import InputError
 from lumpdyn.fe.kinds import FRF_KINDS as KINDS, TRANSMISSIBILITY
 
@@ -122,6 +122,8 @@ def run(args) -> int:
     if args.road and args.road not in ROADS:
         raise InputError(f"--road: unknown contact patch {args.road!r}; use one of {', '.join(ROADS)}")
     ext = _check_out(args.out) if args.out else None
+    outs = Outputs()  # the target checked before the work, written once the FRFs are made
+    out = outs.file(args.out, "--out", (".csv", ".uff", ".unv")) if args.out else None
     f = frequency_lines(args.band, args.df)
     geo = thesis_points()
     outputs = parse_points(args.outputs, geo.point_ids)
@@ -139,8 +141,11 @@ def run(args) -> int:
     else:
         res = vfrf.force_frf(built, f, rows(outputs), rows([args.input]), outputs, [args.input],
                              kind=args.kind or "accelerance", method=args.method)  # fmt: skip
-    if args.out:
-        _write(args.out, ext, res, built)
+    if out:
+        from lumpdyn.cli.ema import _made
+
+        outs.add(out, _made(lambda p: _write(p, ext, res, built), out.suffix.lower()))
+        outs.commit()
     peaks = _peaks(res)
     doc = {"config": built.config.to_dict(), "damping_n_s_per_m": damping_values(built), "kind": res.kind,
            "inputs": list(res.inputs), "outputs": list(res.outputs), "lines": int(f.size),

@@ -148,19 +148,26 @@ def _select(data, diagram, select, min_support, rig, rig_tolerance, select_toler
                                rig_tolerance=rig_tolerance)
         return select_near(diagram, select, tolerance=select_tolerance, rig_frequencies_hz=rig,
                            rig_tolerance=rig_tolerance)
-    sel = select_confirmed(data, diagram, residuals=residuals, damping_range=damping_range)
     if not isinstance(select, str):
-        sel = _nearest(sel, select, select_tolerance)
+        _requested(select)  # checked before the work; the modes are chosen once their shapes are fitted
+    sel = select_confirmed(data, diagram, residuals=residuals, damping_range=damping_range)
     return flag_rig(sel, rig, rig_tolerance)
 
 
-def _nearest(sel: Selection, frequencies_hz, tolerance) -> Selection:
-    """The confirmed modes nearest to each requested frequency (relative distance <= tolerance)."""
+def _requested(frequencies_hz) -> np.ndarray:
+    """Approximate frequencies [Hz] of a guided selection, checked."""
     req = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
     if req.size == 0:
         raise InputError("the selection is empty: give at least one approximate frequency")
     if not np.all(np.isfinite(req)) or np.any(req <= 0):
         raise InputError(f"approximate frequencies must be positive, got {req.tolist()}")
+    return req
+
+
+def _nearest(sel: Selection, frequencies_hz, tolerance) -> tuple[np.ndarray, str]:
+    """Which confirmed modes are nearest to each requested frequency (relative distance <= tolerance):
+    a mask over ``sel`` and a note naming the frequencies with no mode."""
+    req = _requested(frequencies_hz)
     chosen, missing = [], []
     for f in req:
         d = np.abs(sel.frequency_hz - f) / f
@@ -173,7 +180,7 @@ def _nearest(sel: Selection, frequencies_hz, tolerance) -> Selection:
     keep[chosen] = True
     note = ("no mode confirmed within " f"{100 * tolerance:g} % of " + ", ".join(f"{f:g}" for f in missing)
             + " Hz") if missing else ""
-    return _subset(sel, keep, note)
+    return keep, note
 
 
 def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=None,
@@ -193,7 +200,9 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
     max_order : int
         Highest model order (poles for one reference, as in Test.Lab).
     select : "auto" or sequence of float
-        Automatic cluster selection, or approximate natural frequencies [Hz].
+        Automatic cluster selection, or approximate natural frequencies [Hz]: with
+        ``method="confirmed"``, the confirmed modes nearest to them, their shapes fitted together
+        with every confirmed mode (as the automatic selection fits them).
     orders : sequence of int, optional
         Orders of the diagram (see :func:`lumpdyn.ema.plscf.plscf`).
     weighting : str or ndarray
@@ -282,6 +291,13 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
         notes += _cross_check(sets, sel, band, residuals)
     for n in notes:
         warnings.warn(n, AcquisitionWarning, stacklevel=2)
+    if method == "confirmed" and not isinstance(select, str) and len(sel):
+        # the modes asked for, out of shapes fitted with every confirmed mode: a mode left out of the
+        # fit would bend the others' shapes and residuals (and could hide the one asked for)
+        keep, note = _nearest(sel, select, select_tolerance)
+        sel, shapes = _subset(sel, keep, note), shapes[:, keep]
+        fit = replace(fit, poles=fit.poles[keep], residues=fit.residues[..., keep], shapes=fit.shapes[:, keep],
+                      participation=fit.participation[:, keep])
     n_out = len(outputs)
     if len(sel) == 0:
         empty = np.zeros(0)

@@ -215,12 +215,16 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
         raise DataFileError(f"{path}: '# kind:' lines disagree ({', '.join(found)})")
     if found and kind and found[0] != kind:
         raise DataFileError(f"{path}: file says kind {found[0]!r} but {kind!r} was asked for")
+    table.require_data()  # an empty file is empty, whatever its kind
+    header = table.header
+    if header[0] == "time_s":
+        raise DataFileError(f"{path}: holds time histories (its first column is time_s), not FRFs; "
+                            "estimate the FRFs from it first")
     kind = kind_read_as(kind or (found[0] if found else None))
     if kind not in FRF_KINDS:
-        raise DataFileError(f"{path}: FRF kind unknown ({kind!r}); add a '# kind: accelerance' line "
+        what = "the file does not say it" if kind is None else repr(kind)
+        raise DataFileError(f"{path}: FRF kind unknown ({what}); add a '# kind: accelerance' line "
                             f"or give the FRF kind, one of {', '.join(FRF_KINDS)} (or {TRANSMISSIBILITY})")
-    table.require_data()
-    header = table.header
     if header[0] != "frequency_hz":
         raise DataFileError(f"{path}: first column must be 'frequency_hz'")
     cols: dict[tuple[str, str], dict[str, int]] = {}

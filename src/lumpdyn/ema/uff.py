@@ -118,7 +118,10 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
     functions.update(int(d["func_type"]) for d in every if int(d["func_type"]) not in (FUNC_FRF, FUNC_COHERENCE))
     frfs = [d for d in sets if int(d["func_type"]) == FUNC_FRF]
     if not frfs:
-        raise DataFileError(f"{path}: no FRF datasets (UFF 58, function type 4) in the file")
+        times = functions.get(FUNC_TIME, 0)
+        raise DataFileError(f"{path}: no FRF datasets (UFF 58, function type 4) in the file"
+                            + (f"; it holds {times} time histories (function type 1): estimate the FRFs from it "
+                               "first" if times else ""))
     kinds = set()
     h, c = {}, {}
     for d in frfs:
