@@ -216,3 +216,65 @@ def test_correlate_refuses_shapes_at_one_point(tmp_path, capsys):
     p.write_text(json.dumps({"modes": [{"frequency_hz": 2.0, "shape": {"5+Y": [1.0, 0.0]}}]}))
     code, _, err = cli(capsys, "ema", "correlate", p)
     one_line_error(code, err, "one point", "two points")
+
+
+@pytest.mark.parametrize("band, words", [(("20", "30"), "outside the data"), (("5", "2"), "empty"),
+                                         (("2", "2.2"), "only 5 lines")])
+def test_band_errors_name_the_option(body_uff, capsys, band, words):
+    code, _, err = cli(capsys, "ema", "identify", body_uff, "--band", *band)
+    one_line_error(code, err, "--band", words)
+
+
+def test_roving_acquisitions_with_shared_points_write_every_output(tmp_path, capsys):
+    # the thesis's Test 3 workflow: `identify a.uff b.uff --png/--uff/--synthesis` with points in both
+    # stopped with "output 4+Z is in both ...; pass duplicates='first' or 'keep'" (the JSON run worked)
+    from lumpdyn.ema.data import FRFData
+    from lumpdyn.ema.uff import read_uff_frf, read_uff_modes
+
+    data, truth = car_like("body", noise=0.005, seed=1)
+    paths = []
+    for name, rows in (("a.uff", slice(0, 5)), ("b.uff", slice(3, 8))):  # points 4 and 5 in both
+        paths.append(tmp_path / name)
+        write_uff58(paths[-1], FRFData(data.frequency_hz, data.frf[rows], data.outputs[rows], data.references,
+                                       data.kind))
+    out = {k: tmp_path / f"{k}.{s}" for k, s in (("png", "png"), ("uff", "uff"), ("synthesis", "uff"))}
+    code, _, err = cli(capsys, "ema", "identify", *paths, "--order", 60,
+                       *[a for k, p in out.items() for a in (f"--{k}", p)])
+    assert code == 0, err
+    assert read_uff_modes(out["uff"]).frequency_hz == pytest.approx(truth.frequency_hz, rel=1e-3)
+    syn = read_uff_frf(out["synthesis"])
+    assert syn.outputs == data.outputs  # each point once
+    a, b = syn.frf.ravel(), data.frf[:, :, np.isin(data.frequency_hz, syn.frequency_hz)].ravel()
+    assert abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real) > 0.999
+    assert out["png"].read_bytes()[:4] == b"\x89PNG"
+
+
+def transmissibility_csv(path):
+    """Road-input FRFs (response per base acceleration) as `lumpdyn frf --road ... --out F.csv` writes them."""
+    from lumpdyn.ema.tabular import write_frf_csv
+
+    data, _ = car_like("body", noise=0.005, seed=1)
+    write_frf_csv(path, data)
+    path.write_text("# kind: transmissibility\n" + path.read_text().split("\n", 1)[1])
+    return path
+
+
+def test_synthesis_of_transmissibilities_is_not_labelled_per_newton(tmp_path, capsys):
+    # the synthesis UFF said "Accelerance m/s2 / Force N" for FRFs per base acceleration
+    import pyuff
+
+    from lumpdyn.ema.uff import read_uff_frf
+
+    src, syn = transmissibility_csv(tmp_path / "road.csv"), tmp_path / "syn.uff"
+    code, _, err = cli(capsys, "ema", "identify", src, "--order", 60, "--synthesis", syn)
+    assert code == 0, err
+    record = pyuff.UFF(str(syn)).read_sets(0)
+    assert (record["orddenom_spec_data_type"], record["orddenom_axis_units_lab"].strip()) == (12, "m/s2")
+    assert read_uff_frf(syn).meta.get("transmissibility") is True  # and it reads back as one
+
+
+def test_transmissibilities_and_accelerances_are_not_summed(tmp_path, body_uff, capsys):
+    # both are "accelerance" once read: per newton and per base acceleration were stacked silently
+    road = transmissibility_csv(tmp_path / "road.csv")
+    code, _, err = cli(capsys, "ema", "identify", body_uff, road, "--order", 40)
+    one_line_error(code, err, "transmissibility", "accelerance")

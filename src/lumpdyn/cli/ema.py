@@ -202,7 +202,9 @@ def run_identify(args) -> int:
     from lumpdyn._progress import progress
     from lumpdyn.ema.identify import STAGES
 
-    with warnings.catch_warnings(), progress(STAGES, "identify", quiet=args.json, unit="stage") as bar:
+    band_words = (("band [", "--band ["),) if args.band else ()  # the library names the band it was given
+    with (warnings.catch_warnings(), option_words(*band_words),
+          progress(STAGES, "identify", quiet=args.json, unit="stage") as bar):
         warnings.simplefilter("ignore", AcquisitionWarning)  # printed below, as one line each
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
                           damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
@@ -256,7 +258,7 @@ def _made(write, suffix: str = ".uff") -> bytes:
 
 def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
     """UFF 55 modes and UFF 58 synthesis, made in memory and queued on ``outs``."""
-    from lumpdyn.ema.data import FRFData
+    from lumpdyn.ema.data import READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, read_as_meta
     from lumpdyn.ema.lsfd import synthesize
     from lumpdyn.ema.uff import write_uff55, write_uff58
 
@@ -272,8 +274,10 @@ def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
         lo, hi = result.band_hz
         keep = (frf.frequency_hz >= lo) & (frf.frequency_hz <= hi) & (frf.frequency_hz > 0)
         f = frf.frequency_hz[keep]
-        H = synthesize(result.lsfd, f)
-        data = FRFData(f, H, frf.outputs, frf.references, kind=result.lsfd.kind)
+        first = [frf.outputs.index(o) for o in dict.fromkeys(frf.outputs)]  # a shared point once: its first copy
+        H = synthesize(result.lsfd, f)[first]
+        data = FRFData(f, H, [frf.outputs[i] for i in first], frf.references, kind=result.lsfd.kind,
+                       meta=read_as_meta(TRANSMISSIBILITY if frf.meta.get(READ_AS_ACCELERANCE) else None))
         try:
             outs.add(synthesis, _made(lambda p: write_uff58(p, data, coherence=False, id_line="lumpdyn synthesis")))
         except InputError as exc:
@@ -284,6 +288,7 @@ _POINTS_HINT = " (name the points of .txt files with --points and --reference)"
 
 
 def _summed(sets):
+    """The acquisitions stacked as :func:`lumpdyn.ema.identify.identify` stacks them (shared points kept)."""
     from lumpdyn.ema.data import combine_frf
 
-    return sets[0] if len(sets) == 1 else combine_frf(sets)
+    return sets[0] if len(sets) == 1 else combine_frf(sets, duplicates="keep")

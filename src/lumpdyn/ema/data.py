@@ -36,6 +36,16 @@ def kind_read_as(kind: str | None) -> str | None:
     return "accelerance" if kind == TRANSMISSIBILITY else kind
 
 
+#: ``FRFData.meta`` key set (True) by the readers on FRFs read from a transmissibility (:func:`kind_read_as`):
+#: the writers then label them per base acceleration again, not per newton
+READ_AS_ACCELERANCE = "transmissibility"
+
+
+def read_as_meta(kind: str | None) -> dict:
+    """``meta`` entries recording that FRFs of the file's ``kind`` were read in accelerance form."""
+    return {READ_AS_ACCELERANCE: True} if kind == TRANSMISSIBILITY else {}
+
+
 @dataclass(frozen=True)
 class TimeData:
     """Sampled time histories on one even time axis.
@@ -145,9 +155,12 @@ def combine_frf(frfs, *, duplicates: str = "error", rtol: float = 1e-2) -> FRFDa
 
     f0 = first.frequency_hz
     tol = rtol * float(np.min(np.diff(f0)))
+    def what(d):
+        return TRANSMISSIBILITY if d.meta.get(READ_AS_ACCELERANCE) else d.kind
+
     for k, d in enumerate(frfs[1:], start=1):
-        if d.kind != first.kind:
-            raise InputError(f"{name(k, d)} holds {d.kind} FRFs but {name(0, first)} holds {first.kind}")
+        if what(d) != what(first):
+            raise InputError(f"{name(k, d)} holds {what(d)} FRFs but {name(0, first)} holds {what(first)}")
         if d.references != first.references:
             raise InputError(
                 f"{name(k, d)} has references {list(d.references)} but {name(0, first)} has "
@@ -177,6 +190,6 @@ def combine_frf(frfs, *, duplicates: str = "error", rtol: float = 1e-2) -> FRFDa
         cblocks.append(None if d.coherence is None else d.coherence[keep])
     coh = None if any(c is None for c in cblocks) else np.concatenate(cblocks, axis=0)
     meta = {"sources": [name(k, d) for k, d in enumerate(frfs)],
-            "warnings": [w for d in frfs for w in d.meta.get("warnings", ())]}
+            "warnings": [w for d in frfs for w in d.meta.get("warnings", ())], **read_as_meta(what(first))}
     return FRFData(f0, np.concatenate(blocks, axis=0), tuple(outs), first.references,
                    first.kind, coh, meta)

@@ -33,7 +33,8 @@ import numpy as np
 from lumpdyn._files import package_data, write_atomic
 from lumpdyn.ema._textio import CsvTable, read_text
 from lumpdyn.ema._units import STANDARD_GRAVITY, UNITS, unit_key  # noqa: F401 (STANDARD_GRAVITY re-exported)
-from lumpdyn.ema.data import FRF_KINDS, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as
+from lumpdyn.ema.data import (FRF_KINDS, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as,
+                              read_as_meta)
 from lumpdyn.errors import DataFileError, InputError
 
 _VOLT = {"v": 1.0, "mv": 1e-3}
@@ -220,7 +221,8 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
     if header[0] == "time_s":
         raise DataFileError(f"{path}: holds time histories (its first column is time_s), not FRFs; "
                             "estimate the FRFs from it first")
-    kind = kind_read_as(kind or (found[0] if found else None))
+    given = kind or (found[0] if found else None)
+    kind = kind_read_as(given)
     if kind not in FRF_KINDS:
         what = "the file does not say it" if kind is None else repr(kind)
         raise DataFileError(f"{path}: FRF kind unknown ({what}); add a '# kind: accelerance' line "
@@ -255,15 +257,17 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
         raise DataFileError(f"{path}: not every output/reference pair has an FRF")
     coh = None if np.all(np.isnan(c)) else c
     try:
-        return FRFData(a[:, 0], h, outs, refs, kind, coh, {"source": str(path)})
+        return FRFData(a[:, 0], h, outs, refs, kind, coh, {"source": str(path), **read_as_meta(given)})
     except InputError as exc:
         raise DataFileError(f"{path}: {exc}") from None
 
 
 def write_frf_csv(path, frf: FRFData) -> None:
-    """Write FRFs as CSV (format of :func:`read_frf_csv`, full double precision), atomically."""
+    """Write FRFs as CSV (format of :func:`read_frf_csv`, full double precision), atomically.
+
+    FRFs read from a transmissibility (``meta["transmissibility"]``) are written as one again."""
     buf = io.StringIO()
-    buf.write(f"# kind: {frf.kind}\n")
+    buf.write(f"# kind: {TRANSMISSIBILITY if frf.meta.get(READ_AS_ACCELERANCE) else frf.kind}\n")
     names, cols = ["frequency_hz"], [frf.frequency_hz]
     for i, o in enumerate(frf.outputs):
         for k, r in enumerate(frf.references):

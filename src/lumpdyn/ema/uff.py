@@ -25,7 +25,8 @@ from lumpdyn.ema._uffio import (
     write_sets,
 )
 from lumpdyn.ema._units import lookup_unit
-from lumpdyn.ema.data import FRF_KINDS, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as
+from lumpdyn.ema.data import (FRF_KINDS, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as,
+                              read_as_meta)
 from lumpdyn.ema.geometry import GLOBAL, CoordinateSystem, Geometry, frame_from_points
 from lumpdyn.ema.uff55 import UFFModes, read_uff_modes, write_uff55
 from lumpdyn.errors import DataFileError, InputError
@@ -69,7 +70,7 @@ def _frf_kind_and_scale(d, path) -> tuple[str | None, float]:
     den = den or unit_of(den_lab, path, d, "denominator")
     (num_q, num_s), (den_q, den_s) = _quantity(d, path, "ordinate", num), _quantity(d, path, "orddenom", den)
     if den_q in _KIND_OF and num_q == den_q:  # a response to a base motion of the same quantity
-        return kind_read_as(TRANSMISSIBILITY), num_s / den_s
+        return TRANSMISSIBILITY, num_s / den_s
     if den_q not in (None, "force") or num_q not in (None, *_KIND_OF):
         raise DataFileError(f"{path}: dataset {d['_index']} is {num_q or 'unknown'} over {den_q or 'unknown'}, "
                             "not a response (displacement, velocity, acceleration) over a force or over the "
@@ -138,9 +139,10 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
     known = {k for k in kinds if k}
     if len(known) > 1:
         raise DataFileError(f"{path}: mixed FRF kinds {sorted(known)} in one file")
-    if known and kind and kind not in known:
+    if known and kind and kind_read_as(kind) != kind_read_as(next(iter(known))):
         raise DataFileError(f"{path}: file holds {known.pop()} FRFs, not {kind}")
-    kind = known.pop() if known else kind
+    given = known.pop() if known else kind
+    kind = kind_read_as(given)
     if kind not in FRF_KINDS:
         raise DataFileError(f"{path}: the file does not say whether its FRFs are receptance, mobility or "
                             "accelerance; give the FRF kind")
@@ -162,7 +164,7 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
             raise DataFileError(f"{path}: coherence records do not match the FRFs or their lines")
         coh = np.array([[c.get((o, r), np.full(f.size, np.nan)) for r in refs] for o in outs])
     try:
-        return FRFData(f, arr, outs, refs, kind, coh, {"source": str(path)})
+        return FRFData(f, arr, outs, refs, kind, coh, {"source": str(path), **read_as_meta(given)})
     except InputError as exc:
         raise DataFileError(f"{path}: {exc}") from None
 
@@ -325,7 +327,8 @@ def write_uff58(path, frf: FRFData, *, coherence: bool = True, id_line: str = "l
 
     The abscissa is written as even (start, increment) when six significant digits of both
     rebuild every line, else as uneven pairs, each abscissa with six significant digits.
-    Specific data types say the kind (8/11/12 over 13 force), so :func:`read_uff_frf`
+    Specific data types say the kind (8/11/12 over 13 force; FRFs read from a transmissibility,
+    ``meta["transmissibility"]``, as 12 over 12 base acceleration), so :func:`read_uff_frf`
     reads it back. Labels must be ``NODE+DIR`` with integer nodes (``"ENT:NODE+DIR"`` keeps
     the entity name).
     """
@@ -336,6 +339,8 @@ def write_uff58(path, frf: FRFData, *, coherence: bool = True, id_line: str = "l
     f0r, dfr = float(f"{f[0]:.5e}"), float(f"{df[0]:.5e}")
     even = bool(np.max(np.abs(f0r + dfr * np.arange(f.size) - f)) <= 1e-9 * np.max(np.abs(f)))
     spec = _SPEC_OF_KIND[frf.kind]
+    base = bool(frf.meta.get(READ_AS_ACCELERANCE)) and frf.kind == "accelerance"  # per base acceleration
+    den_spec, den_lab, den_units = (12, "Acceleration", "m/s2") if base else (13, "Force", "N")
     dsets = []
     for i, o in enumerate(frf.outputs):
         for k, r in enumerate(frf.references):
@@ -355,10 +360,11 @@ def write_uff58(path, frf: FRFData, *, coherence: bool = True, id_line: str = "l
                     "abscissa_spec_data_type": 18, "abscissa_axis_lab": "Frequency",
                     "abscissa_axis_units_lab": "Hz",
                     "ordinate_spec_data_type": spec if is_frf else 0,
-                    "ordinate_axis_lab": frf.kind.capitalize() if is_frf else "Coherence",
+                    "ordinate_axis_lab": (("Transmissibility" if base else frf.kind.capitalize()) if is_frf
+                                          else "Coherence"),
                     "ordinate_axis_units_lab": _UNIT_LABEL[frf.kind] if is_frf else "NONE",
-                    "orddenom_spec_data_type": 13 if is_frf else 0,
-                    "orddenom_axis_lab": "Force" if is_frf else "NONE",
-                    "orddenom_axis_units_lab": "N" if is_frf else "NONE",
+                    "orddenom_spec_data_type": den_spec if is_frf else 0,
+                    "orddenom_axis_lab": den_lab if is_frf else "NONE",
+                    "orddenom_axis_units_lab": den_units if is_frf else "NONE",
                 })
     write_sets(path, dsets)
