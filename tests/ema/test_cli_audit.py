@@ -278,3 +278,14 @@ def test_transmissibilities_and_accelerances_are_not_summed(tmp_path, body_uff, 
     road = transmissibility_csv(tmp_path / "road.csv")
     code, _, err = cli(capsys, "ema", "identify", body_uff, road, "--order", 40)
     one_line_error(code, err, "transmissibility", "accelerance")
+
+
+def test_frf_estimate_with_a_dead_force_channel_gives_no_band_advice(tmp_path, capsys):
+    # "choose a band": `lumpdyn ema frf` has no band option, it keeps every line
+    src = tmp_path / "run.csv"
+    t = np.arange(512) / 256.0
+    np.savetxt(src, np.column_stack([t, 0 * t, np.sin(40 * t)]), delimiter=",", header="time_s,1+Z,2+Z", comments="")
+    code, _, err = cli(capsys, "ema", "frf", src, "--reference", "1+Z", "--kind", "accelerance",
+                       "--out", tmp_path / "frf.csv")
+    one_line_error(code, err, "singular", "force channel")
+    assert "band" not in err

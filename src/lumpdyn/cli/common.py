@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 from lumpdyn._files import atomic_write_text, write_atomic  # noqa: F401  (re-exported)
-from lumpdyn.errors import InputError
+from lumpdyn.errors import InputError, LumpdynError
 
 # ----------------------------------------------------------------------------------- JSON
 
@@ -296,8 +296,8 @@ def reword(text: str, pairs) -> str:
 
 class option_words:
     """Library errors in the command line's words: ``with option_words(("sweep folder", "--sweep")):``
-    re-raises a :class:`InputError` from inside with the first occurrence of each library phrase
-    replaced by the option that gave the value (the library names its arguments and concepts,
+    re-raises a :class:`InputError` (or any other ``LumpdynError``) from inside with the first occurrence
+    of each library phrase replaced by the option that gave the value (the library names its arguments and concepts,
     never CLI options; issue 12, item 16).  Errors without those phrases pass unchanged."""
 
     def __init__(self, *pairs: tuple[str, str]) -> None:
@@ -307,7 +307,7 @@ class option_words:
         return self
 
     def __exit__(self, kind, exc, tb) -> bool:
-        if exc is None or not isinstance(exc, InputError):
+        if exc is None or not isinstance(exc, LumpdynError):
             return False
         text = str(exc)
         worded = reword(text, self.pairs)

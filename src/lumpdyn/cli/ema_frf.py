@@ -11,7 +11,8 @@ TIME_SUFFIXES = (".uff", ".unv", ".csv")
 OUT_SUFFIXES = (".uff", ".unv", ".csv")
 OVERLAP_PCT = 50.0  #: default of --overlap [%]
 #: the estimator's words for what the command line calls an option (cli.common.option_words)
-WORDS = (("(convert volts with volts_to_si), or pass kind=", "(give --channels for signals in volts), or give --kind"),)
+WORDS = (("(convert volts with volts_to_si), or pass kind=", "(give --channels for signals in volts), or give --kind"),
+         ("; choose a band", "; check the force channels"))  # this command keeps every line: no band to choose
 
 
 def register(ema_sub) -> None:
