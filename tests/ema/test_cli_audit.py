@@ -126,14 +126,16 @@ def test_frf_estimate_without_a_kind_names_the_options(tmp_path, capsys):
     assert "kind=" not in err and "volts_to_si" not in err
 
 
+@pytest.mark.parametrize("method", ["confirmed", "clusters"])
 @pytest.mark.parametrize("wanted", ["2.5", "3.8"])
-def test_guided_selection_gives_the_automatic_mode(body_uff, capsys, wanted):
+def test_guided_selection_gives_the_automatic_mode(body_uff, capsys, wanted, method):
     # `--select 2.5` exited 2 ("stable poles at 2.5 Hz dropped") and `--select 3.8` gave MPC 0.68:
-    # the shapes were fitted with the one pole asked for, the other confirmed modes left in the misfit
-    code, out, err = cli(capsys, "ema", "identify", body_uff, "--order", 60, "--json")
+    # the shapes were fitted with the one pole asked for, the other modes found left in the misfit
+    code, out, err = cli(capsys, "ema", "identify", body_uff, "--order", 60, "--method", method, "--json")
     assert code == 0, err
     auto = {round(m["frequency_hz"], 1): m for m in json.loads(out)["modes"]}
-    code, out, err = cli(capsys, "ema", "identify", body_uff, "--order", 60, "--select", wanted, "--json")
+    code, out, err = cli(capsys, "ema", "identify", body_uff, "--order", 60, "--method", method,
+                         "--select", wanted, "--json")
     assert code == 0, err
     (mode,) = json.loads(out)["modes"]
     ref = auto[float(wanted)]

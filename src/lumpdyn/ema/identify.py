@@ -143,15 +143,37 @@ def _select(data, diagram, select, min_support, rig, rig_tolerance, select_toler
     if method not in ("confirmed", "clusters"):
         raise InputError(f"unknown selection method {method!r}; expected 'confirmed' or 'clusters'")
     if method == "clusters":
+        auto = select_auto(diagram, min_support=min_support, rig_frequencies_hz=rig, rig_tolerance=rig_tolerance)
         if isinstance(select, str):
-            return select_auto(diagram, min_support=min_support, rig_frequencies_hz=rig,
-                               rig_tolerance=rig_tolerance)
-        return select_near(diagram, select, tolerance=select_tolerance, rig_frequencies_hz=rig,
+            return auto, None
+        near = select_near(diagram, select, tolerance=select_tolerance, rig_frequencies_hz=rig,
                            rig_tolerance=rig_tolerance)
+        return _union(near, auto), lambda sel: (np.isin(sel.index, near.index), near.message)
     if not isinstance(select, str):
         _requested(select)  # checked before the work; the modes are chosen once their shapes are fitted
-    sel = select_confirmed(data, diagram, residuals=residuals, damping_range=damping_range)
-    return flag_rig(sel, rig, rig_tolerance)
+    sel = flag_rig(select_confirmed(data, diagram, residuals=residuals, damping_range=damping_range), rig,
+                   rig_tolerance)
+    return sel, None if isinstance(select, str) else (lambda sel: _nearest(sel, select, select_tolerance))
+
+
+def _union(chosen: Selection, others: Selection) -> Selection:
+    """``chosen`` and the poles of ``others`` that are not among them (by diagram index), by frequency:
+    the poles a guided selection fits its shapes with (it reports ``chosen`` only)."""
+    extra = np.flatnonzero(~np.isin(others.index, chosen.index))
+    order = np.argsort(np.r_[chosen.frequency_hz, others.frequency_hz[extra]], kind="stable")
+
+    def cat(a, b):
+        return np.concatenate([a, b[extra]])[order]
+
+    scatter = (None if chosen.scatter is None or others.scatter is None
+               else cat(chosen.scatter, others.scatter))
+    flags = chosen.flags + tuple(others.flags[i] for i in extra)
+    return replace(chosen, pole=cat(chosen.pole, others.pole),
+                   frequency_hz=cat(chosen.frequency_hz, others.frequency_hz),
+                   damping_ratio=cat(chosen.damping_ratio, others.damping_ratio),
+                   index=cat(chosen.index, others.index), support=cat(chosen.support, others.support),
+                   spread=cat(chosen.spread, others.spread), flags=tuple(flags[i] for i in order),
+                   scatter=scatter, message="")
 
 
 def _requested(frequencies_hz) -> np.ndarray:
@@ -200,9 +222,9 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
     max_order : int
         Highest model order (poles for one reference, as in Test.Lab).
     select : "auto" or sequence of float
-        Automatic cluster selection, or approximate natural frequencies [Hz]: with
-        ``method="confirmed"``, the confirmed modes nearest to them, their shapes fitted together
-        with every confirmed mode (as the automatic selection fits them).
+        Automatic cluster selection, or approximate natural frequencies [Hz]: the modes nearest to
+        them, their shapes fitted together with every mode the automatic selection finds (the
+        confirmed modes, or with ``method="clusters"`` the diagram's clusters).
     orders : sequence of int, optional
         Orders of the diagram (see :func:`lumpdyn.ema.plscf.plscf`).
     weighting : str or ndarray
@@ -263,8 +285,8 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
     tol = dict(DEFAULT_TOLERANCES, **(tolerances or {}))
     diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
     step(1)
-    sel = _select(data, diagram, select, min_support, rig_frequencies_hz, rig_tolerance, select_tolerance,
-                  method, residuals, damping_range)
+    sel, reported = _select(data, diagram, select, min_support, rig_frequencies_hz, rig_tolerance,
+                            select_tolerance, method, residuals, damping_range)
     step(1)
     band = diagram.poles.band_hz
     fit = None
@@ -291,10 +313,10 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
         notes += _cross_check(sets, sel, band, residuals)
     for n in notes:
         warnings.warn(n, AcquisitionWarning, stacklevel=2)
-    if method == "confirmed" and not isinstance(select, str) and len(sel):
-        # the modes asked for, out of shapes fitted with every confirmed mode: a mode left out of the
+    if reported is not None and len(sel):
+        # the modes asked for, out of shapes fitted with every mode found: a mode left out of the
         # fit would bend the others' shapes and residuals (and could hide the one asked for)
-        keep, note = _nearest(sel, select, select_tolerance)
+        keep, note = reported(sel)
         sel, shapes = _subset(sel, keep, note), shapes[:, keep]
         fit = replace(fit, poles=fit.poles[keep], residues=fit.residues[..., keep], shapes=fit.shapes[:, keep],
                       participation=fit.participation[:, keep])
