@@ -110,6 +110,7 @@ def test_recall_near_the_bottom_of_the_band_proposes_no_nan_pole():
     (("1+Z", "2+Z", "2+Z"), "1+Z", ("response 2+Z is recorded twice", "channels 2, 3")),
     # a reference named twice was reported as "input spectra are singular ... choose a band"
     (("1+Z", "2+Z"), "1+Z,1+Z", ("--reference", "1+Z named twice")),
+    (("1+Z", "2+Z"), ",", ("--reference", "no channel named")),  # was "input spectra are singular" too
 ])
 def test_frf_estimate_refuses_repeated_channels(tmp_path, capsys, labels, reference, words):
     src = time_csv(tmp_path / "run.csv", labels)

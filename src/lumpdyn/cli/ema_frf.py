@@ -88,6 +88,8 @@ def _references(data, option: str | None) -> list[str]:
                              "channel with --reference, or give CSV quantities with --channels)")
         return refs
     refs = [t.strip() for t in option.split(",") if t.strip()]
+    if not refs:
+        raise InputError(f"--reference {option!r}: no channel named; give the force channel(s), e.g. 9+Z")
     twice = sorted({r for r in refs if refs.count(r) > 1})
     if twice:
         raise InputError(f"--reference {option}: {', '.join(twice)} named twice (each force channel once)")
