@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 from lumpdyn._files import atomic_write_text, write_atomic  # noqa: F401  (re-exported)
-from lumpdyn.errors import InputError
+from lumpdyn.errors import InputError, LumpdynError
 
 # ----------------------------------------------------------------------------------- JSON
 
@@ -138,23 +138,35 @@ class Outputs:
     Check targets up front with :meth:`file` / :meth:`directory` (before the work), add
     their content with :meth:`add` as it is made, and :meth:`commit` once everything is
     made: each file is written atomically, and if one write fails the files this commit
-    created are removed again (with the directories it created).
+    created are removed again (with the directories it created).  ``inputs`` are the files the
+    command reads: a target that is one of them, or that another option already names, is refused.
 
     Examples
     --------
-    >>> outs = Outputs()
+    >>> outs = Outputs(inputs=paths)
     >>> png = outs.file(args.png, "--png", (".png",)) if args.png else None
     >>> ...  # the work
     >>> if png: outs.add(png, figure_png_bytes)
     >>> written = outs.commit()
     """
 
-    def __init__(self) -> None:
+    def __init__(self, inputs: Iterable = ()) -> None:
         self._items: list[tuple[Path, str, Any]] = []
+        #: resolved path -> what names it: the input files (never overwritten) and the targets so far
+        self._claimed: dict[Path, str] = {Path(p).resolve(): f"an input file ({p})" for p in inputs}
 
     def file(self, path, option: str, suffixes: Iterable[str] | None = None) -> Path:
-        """Check an output file target (see :func:`output_file`); returns it as a Path."""
-        return output_file(path, option, suffixes)
+        """Check an output file target (see :func:`output_file`); returns it as a Path.
+
+        A target that is one of the ``inputs`` or the target of another option is refused: the
+        write would destroy the data read, or one output would silently replace the other.
+        """
+        p = output_file(path, option, suffixes)
+        key = p.resolve()
+        if key in self._claimed:
+            raise InputError(f"{option} {path}: is {self._claimed[key]}; give another file name")
+        self._claimed[key] = f"the target of {option} too"
+        return p
 
     def directory(self, path, option: str) -> Path:
         """Check an output directory target (see :func:`output_dir`)."""
@@ -284,8 +296,8 @@ def reword(text: str, pairs) -> str:
 
 class option_words:
     """Library errors in the command line's words: ``with option_words(("sweep folder", "--sweep")):``
-    re-raises a :class:`InputError` from inside with the first occurrence of each library phrase
-    replaced by the option that gave the value (the library names its arguments and concepts,
+    re-raises a :class:`InputError` (or any other ``LumpdynError``) from inside with the first occurrence
+    of each library phrase replaced by the option that gave the value (the library names its arguments and concepts,
     never CLI options; issue 12, item 16).  Errors without those phrases pass unchanged."""
 
     def __init__(self, *pairs: tuple[str, str]) -> None:
@@ -295,7 +307,7 @@ class option_words:
         return self
 
     def __exit__(self, kind, exc, tb) -> bool:
-        if exc is None or not isinstance(exc, InputError):
+        if exc is None or not isinstance(exc, LumpdynError):
             return False
         text = str(exc)
         worded = reword(text, self.pairs)

@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 import warnings
 
-from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float, reword,
-                                positive_float, print_json, requires)
+from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float, option_words,
+                                reword, positive_float, print_json, requires)
 from lumpdyn.fe.kinds import FRF_KINDS
 from lumpdyn.errors import InputError
 
@@ -92,14 +92,20 @@ def _frequencies(text: str, option: str) -> list[float]:
         if not t:
             continue
         try:
-            out.append(float(t))
+            value = float(t)
         except ValueError:
             raise InputError(f"{option}: {t!r} is not a frequency in Hz") from None
+        if not 0 < value < float("inf"):
+            raise InputError(f"{option}: {t!r} is not a positive frequency in Hz")
+        out.append(value)
     return out
 
 
 #: the identification's words for what the command line calls an option (cli.common.reword)
 WORDS = (("the upper bound of damping_range", "--damping-max"),)
+#: the readers' words for the FRF kind they were not told (files that do not say it)
+READ_WORDS = (("give the FRF kind", "give --kind"), ("estimate the FRFs from it first", "estimate the FRFs from it "
+              "first (lumpdyn ema frf)"))
 RIG_TOLERANCE_PCT = 5.0  #: default of --rig-tolerance [%]: 51.5 Hz is near a 50 Hz rig mode
 MIN_MPC = 0.5  #: default of --min-mpc
 UFF_SUFFIXES = (".uff", ".unv")
@@ -130,11 +136,23 @@ def _txt_labels(text, points, reference) -> tuple[list | None, str | None]:
     return labels, (dof_option(reference, "--reference") if reference else None)
 
 
+def _input_files(paths) -> list:
+    """The FRF files as checked Paths; a file given twice is refused (it would be summed with itself)."""
+    checked = [input_file(p, "FILE") for p in paths]
+    seen = {}
+    for given, p in zip(paths, checked):
+        key = p.resolve()
+        if key in seen:
+            raise InputError(f"FILE {given}: given twice ({seen[key]} is the same file)")
+        seen[key] = given
+    return checked
+
+
 def _read(paths, kind, df=None, f0=None, points=None, reference=None):
     """FRF sets of the given files, with the package's readers (paths checked first)."""
     from lumpdyn.ema.io import read_frf
 
-    paths = [input_file(p, "FILE") for p in paths]
+    paths = _input_files(paths)
     text = [p for p in paths if p.suffix.lower() == ".txt"]
     labels, ref = _txt_labels(text, points, reference)
     if text and kind is None:
@@ -175,15 +193,18 @@ def run_identify(args) -> int:
         raise InputError(f"--damping-max: {args.damping_max:g} % is not a damping ratio between 0 and 100 %")
     rig = _frequencies(args.rig, "--rig")
     requires(args, "--complex", "--uff")
-    outs = Outputs()
+    outs = Outputs(inputs=_input_files(args.files))
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
     uff = outs.file(args.uff, "--uff", UFF_SUFFIXES) if args.uff else None
     synthesis = outs.file(args.synthesis, "--synthesis", UFF_SUFFIXES) if args.synthesis else None
-    sets = _read(args.files, args.kind, args.df, args.f0, args.points, args.reference)
+    with option_words(*READ_WORDS):
+        sets = _read(args.files, args.kind, args.df, args.f0, args.points, args.reference)
     from lumpdyn._progress import progress
     from lumpdyn.ema.identify import STAGES
 
-    with warnings.catch_warnings(), progress(STAGES, "identify", quiet=args.json, unit="stage") as bar:
+    band_words = (("band [", "--band ["),) if args.band else ()  # the library names the band it was given
+    with (warnings.catch_warnings(), option_words(*band_words),
+          progress(STAGES, "identify", quiet=args.json, unit="stage") as bar):
         warnings.simplefilter("ignore", AcquisitionWarning)  # printed below, as one line each
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
                           damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
@@ -237,7 +258,7 @@ def _made(write, suffix: str = ".uff") -> bytes:
 
 def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
     """UFF 55 modes and UFF 58 synthesis, made in memory and queued on ``outs``."""
-    from lumpdyn.ema.data import FRFData
+    from lumpdyn.ema.data import READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, read_as_meta
     from lumpdyn.ema.lsfd import synthesize
     from lumpdyn.ema.uff import write_uff55, write_uff58
 
@@ -253,8 +274,10 @@ def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
         lo, hi = result.band_hz
         keep = (frf.frequency_hz >= lo) & (frf.frequency_hz <= hi) & (frf.frequency_hz > 0)
         f = frf.frequency_hz[keep]
-        H = synthesize(result.lsfd, f)
-        data = FRFData(f, H, frf.outputs, frf.references, kind=result.lsfd.kind)
+        first = [frf.outputs.index(o) for o in dict.fromkeys(frf.outputs)]  # a shared point once: its first copy
+        H = synthesize(result.lsfd, f)[first]
+        data = FRFData(f, H, [frf.outputs[i] for i in first], frf.references, kind=result.lsfd.kind,
+                       meta=read_as_meta(TRANSMISSIBILITY if frf.meta.get(READ_AS_ACCELERANCE) else None))
         try:
             outs.add(synthesis, _made(lambda p: write_uff58(p, data, coherence=False, id_line="lumpdyn synthesis")))
         except InputError as exc:
@@ -265,6 +288,7 @@ _POINTS_HINT = " (name the points of .txt files with --points and --reference)"
 
 
 def _summed(sets):
+    """The acquisitions stacked as :func:`lumpdyn.ema.identify.identify` stacks them (shared points kept)."""
     from lumpdyn.ema.data import combine_frf
 
-    return sets[0] if len(sets) == 1 else combine_frf(sets)
+    return sets[0] if len(sets) == 1 else combine_frf(sets, duplicates="keep")
