@@ -4,7 +4,9 @@ import json
 import math
 
 import numpy as np
+import pytest
 
+from lumpdyn.errors import InputError
 from lumpdyn.fe import Model, load_model, solve_modal, solve_static
 from lumpdyn.fe.complex_modal import zero_modes
 
@@ -68,3 +70,11 @@ def test_spec_config_and_mode_files_with_a_bom_are_read(tmp_path):
     modes = tmp_path / "modes.json"
     modes.write_text('\ufeff{"modes": [{"frequency_hz": 1.6, "label": "bounce"}]}', encoding="utf-8")
     assert read_modes(modes).frequency_hz.tolist() == [1.6]
+
+
+def test_a_boolean_in_a_table_is_refused_not_read_as_one(tmp_path):
+    """JSON ``true`` as a stiffness was a 1 N/m spring (a 0.16 Hz mode nobody asked for)."""
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps({**FREE_XY, "Els": [[1, 3, 0, 0, True]]}))
+    with pytest.raises(InputError, match="Els row 1: k is true \\(a boolean, not a number\\)"):
+        load_model(path)

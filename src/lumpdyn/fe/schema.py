@@ -62,6 +62,9 @@ def as_table(key: str, value) -> np.ndarray:
         for r, row in enumerate(value):
             if len(row) not in spec.widths:
                 _fail(spec.name, r, f"has {len(row)} columns, expected {widths}")
+            flag = next((c for c, v in enumerate(row) if isinstance(v, bool)), None)
+            if flag is not None:  # JSON true/false would be read as 1/0
+                _fail(spec.name, r, f"{spec.columns[flag]} is {str(row[flag]).lower()} (a boolean, not a number)")
         if spec.key in ("rod", "lks"):  # optional tail: pad row by row
             value = [list(row) + [0.0, 0.0, 1.0][len(row) - 10 :] if len(row) < 13 else list(row) for row in value]
     try:
