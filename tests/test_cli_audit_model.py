@@ -149,3 +149,14 @@ def test_a_large_model_without_a_mode_count_names_the_option(tmp_path, capsys):
     assert rc == 0
     rc, out, err = _run(capsys, "solve", tmp_path / "coil.json", "--modes", "all")
     assert rc == 2 and out == "" and "above 2500): give --modes N" in err, err
+
+
+def test_a_hand_edited_study_csv_with_a_word_for_a_frequency_is_one_line(tmp_path, capsys):
+    """Before: a ValueError traceback from numpy (could not convert string to float)."""
+    study = tmp_path / "study"
+    study.mkdir()
+    (study / "dh.csv").write_text("dh_m,roll_frequency_hz\n0.0,4.04\n0.01,abc\n")
+    rc, out, err = _run(capsys, "report", "--study", study, "--out", tmp_path / "r.html")
+    assert rc == 2 and out == "" and err.count("\n") == 1, err
+    assert "dh.csv: column roll_frequency_hz holds 'abc', not a number" in err
+    assert not (tmp_path / "r.html").exists()

@@ -64,6 +64,23 @@ class ResultTable:
 _SKIP = ("config_id", "lost_modes")
 
 
+def _numbers(col: str, values, source: str) -> np.ndarray:
+    """A result column as floats; a cell that is no number (a hand-edited CSV) is one DataFileError."""
+    try:
+        return np.asarray(values, float)
+    except (TypeError, ValueError):
+        bad = next(v for v in np.asarray(values).ravel() if not _is_float(v))
+        raise DataFileError(f"{source}: column {col} holds {str(bad)!r}, not a number") from None
+
+
+def _is_float(v) -> bool:
+    try:
+        float(v)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
 def _split(name: str, columns: dict, source: str, parameters=None, meta=None) -> ResultTable:
     params, cats, freq, damp = {}, {}, {}, {}
     for col, values in columns.items():
@@ -71,9 +88,9 @@ def _split(name: str, columns: dict, source: str, parameters=None, meta=None) ->
                                                                 and not col.endswith((FREQ, DAMP))):  # fmt: skip
             continue
         if col.endswith(FREQ):
-            freq[col[: -len(FREQ)].replace("_", " ")] = np.asarray(values, float)
+            freq[col[: -len(FREQ)].replace("_", " ")] = _numbers(col, values, source)
         elif col.endswith(DAMP):
-            damp[col[: -len(DAMP)].replace("_", " ")] = np.asarray(values, float)
+            damp[col[: -len(DAMP)].replace("_", " ")] = _numbers(col, values, source)
         elif np.asarray(values).dtype.kind in "fiu":
             params[col] = np.asarray(values, float)
         elif np.asarray(values).dtype.kind == "b":
