@@ -85,3 +85,15 @@ def test_shapes_of_one_point_cannot_pair_modes(tmp_path, cli):
     measured.write_text('{"modes": [{"frequency_hz": 27.0, "shape": {"1+Z": [1, 0]}}]}')
     code, out, err = cli("update", measured, "--parameters", "chassis_iyy_kg_m2")
     assert code == 2 and out == "" and err.count("\n") == 1 and "a MAC of one point is 1 for every mode" in err, err
+
+
+def test_update_out_never_overwrites_the_measured_file(tmp_path, cli):
+    """Before: ``update DIR/update.json --out DIR`` replaced the test data with the results."""
+    from lumpdyn._files import package_data
+
+    measured = tmp_path / "update.json"
+    text = package_data("test4_modes.json").read_text()
+    measured.write_text(text)
+    code, out, err = cli("update", measured, "--arb", "both", "--parameters", "chassis_iyy_kg_m2", "--out", tmp_path)
+    assert code == 2 and out == "" and "would overwrite MEASURED" in err, err
+    assert measured.read_text() == text and not (tmp_path / "updated.toml").exists()

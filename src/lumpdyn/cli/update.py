@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 
 from lumpdyn.cli.common import (
     Outputs,
@@ -230,6 +231,10 @@ def run(args) -> int:
 
     outs = Outputs()
     out_dir = outs.directory(args.out, "--out") if args.out else None
+    if out_dir is not None and any((out_dir / n).resolve() == Path(args.measured).resolve()
+                                   for n in ("updated.toml", "update.json")):  # the test data would be lost
+        raise InputError(f"--out {args.out}: would overwrite MEASURED {args.measured} with the update's results; "
+                         "choose another folder")
     names = [n.strip() for n in args.parameters.split(",") if n.strip()]
     bounds = _parse_bounds(args.bounds)
     measured = read_modes(input_file(args.measured, "MEASURED"))
