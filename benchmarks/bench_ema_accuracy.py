@@ -1,10 +1,11 @@
 """Accuracy benchmark of ``lumpdyn.ema.identify`` on FRF sets as hard as the thesis's (issue 10).
 
 For each class of :mod:`lumpdyn.ema.hard_sets` (weak heavily damped modes, a close pair, a narrow
-band, two roving acquisitions sharing points 1-4, order 300 on 181 lines) and several noise seeds:
+band, two roving acquisitions sharing points 1-4, order 300 on 181 lines, a 0.6 %-damped bounce
+mode under noise proportional to the response) and several noise seeds:
 
 * the noise limit: a nonlinear least-squares fit of the same FRFs (:func:`lumpdyn.ema.nls.refine`)
-  started from the true poles, weighted with the true noise levels;
+  started from the true poles, weighted with the true noise levels (and profile along the lines);
 * lumpdyn: the whole automatic identification (:func:`lumpdyn.ema.identify.identify`) at the class's order.
 
 Printed per class (worst over modes and seeds): frequency error [%], damping error (relative [%],
@@ -77,7 +78,8 @@ def run_class(name, seeds, noise):
         case = hard_case(name, seed=seed, noise=noise)
         acq = case.acquisitions
         data = acq[0] if len(acq) == 1 else combine_frf(acq, duplicates="keep")
-        lim = refine(data, case.truth.poles, case.band_hz, noise=np.concatenate(case.noise_std))
+        lim = refine(data, case.truth.poles, case.band_hz, noise=np.concatenate(case.noise_std),
+                     line_weight=case.line_weight)
         lim_res = lsfd(data, lim.poles, case.band_hz).residues[:, 0, :]
         lim_shapes = _merge_rows(lim_res, data.outputs, case.points)
         t = time.perf_counter()
@@ -105,10 +107,12 @@ def run_class(name, seeds, noise):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=5, help="noise seeds per class")
-    ap.add_argument("--noise", type=float, default=0.01, help="noise relative to each channel's peak")
+    ap.add_argument("--noise", type=float, default=0.01,
+                    help="noise relative to each channel's peak (to |H| in sharp)")
     ap.add_argument("--classes", nargs="*", default=list(CLASSES))
     args = ap.parse_args()
-    print(f"seeds 0..{args.seeds - 1}, noise {100 * args.noise:g} % of each channel's peak; one BLAS thread; "
+    print(f"seeds 0..{args.seeds - 1}, noise {100 * args.noise:g} % of each channel's peak (of |H| on every "
+          "line in sharp); one BLAS thread; "
           f"load: {os.getloadavg()[0]:.2f} (1 min)")
     head = (f"{'class':<11} {'order':>5} {'lines':>6} {'modes':>5} | {'f err %':>7} {'limit':>7} | "
             f"{'zeta err %rel':>13} {'limit':>7} | {'pp':>6} {'limit':>6} | {'missed':>6} {'extra':>5} | "

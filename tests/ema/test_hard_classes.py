@@ -15,7 +15,8 @@ from lumpdyn.fe.modes import mac
 
 
 def _limit(case, data):
-    lim = refine(data, case.truth.poles, case.band_hz, noise=np.concatenate(case.noise_std))
+    lim = refine(data, case.truth.poles, case.band_hz, noise=np.concatenate(case.noise_std),
+                 line_weight=case.line_weight)
     res = lsfd(data, lim.poles, case.band_hz).residues[:, 0, :]
     shapes = np.array([np.mean([res[k] for k, o in enumerate(data.outputs) if o == p], axis=0)
                        for p in case.points])

@@ -49,12 +49,16 @@ class Noise:
     noise_free: bool = False
 
 
+#: least share of a line's noise variance a fit is taken to leave in its misfit (``1 - h``, see
+#: :func:`noise_model`): a line a pole's residues follow exactly tells nothing of the noise [-]
+LEVERAGE_FLOOR = 0.05
+
 #: relative precision below which no FRF is trusted (of its RMS value): files store a few
 #: significant digits, and no structure is a modal model to better than this [-]
 PRECISION = 1e-4
 
 
-def noise_model(misfit, model, n_col) -> Noise:
+def noise_model(misfit, model, n_col, leverage=None) -> Noise:
     """Noise of every FRF from the misfit of a fit: ``|e_ck|^2 ~ alpha_c + beta_c |H_ck|^2``.
 
     For each FRF the squared misfit of its lines is fitted by non-negative least squares as a
@@ -70,19 +74,28 @@ def noise_model(misfit, model, n_col) -> Noise:
         Misfit and model (real parts stacked over imaginary parts) of the fit.
     n_col : int
         Number of real unknowns of the fit per FRF.
+    leverage : ndarray (2 n_f, n_frf), optional
+        Leverage of every real row in the fit (the diagonal of its hat matrix, summing to
+        ``n_col`` per FRF): a line's misfit has the variance ``(1 - h)`` times its noise's, and
+        near a sharp peak, where a pole's residues follow the few lines of the peak, ``h`` nears 1.
+        Uniform (``n_col / 2 n_f``) when None.
     """
     n_f = misfit.shape[0] // 2
     e2 = misfit[:n_f] ** 2 + misfit[n_f:] ** 2
     h2 = model[:n_f] ** 2 + model[n_f:] ** 2
     g = h2 / np.maximum(np.mean(h2, axis=0), 1e-300)  # a 2-parameter fit per FRF, reweighted
-    var = np.broadcast_to(np.maximum(np.mean(e2, axis=0), 1e-300), e2.shape)
+    # what the fit leaves of each line's noise variance: (1 - h), averaged over the line's two rows
+    left = (1.0 - n_col / (2 * n_f) if leverage is None
+            else np.clip(1.0 - 0.5 * (leverage[:n_f] + leverage[n_f:]), LEVERAGE_FLOOR, 1.0))
+    var = np.broadcast_to(np.maximum(np.mean(e2, axis=0), 1e-300), e2.shape)  # of the misfit
     for _ in range(4):  # |e|^2 scatters like its mean: weights 1 / v (a gamma GLM's IRLS)
-        floor, slope = _nnls2(1.0 / var, g / var, e2 / var)
+        floor, slope = _nnls2(left / var, left * g / var, e2 / var)  # E |e|^2 = (1 - h) (floor + slope g)
         fitted = floor + slope * g
-        var = np.maximum(fitted, 1e-6 * np.max(fitted, axis=0) + 1e-300)
+        var = np.maximum(fitted, 1e-6 * np.max(fitted, axis=0) + 1e-300) * left
+    var = var / left  # of the noise
     floor = 1e-3 * np.max(var, axis=0, keepdims=True) + 1e-300
     var = np.maximum(var, floor)
-    var *= (np.sum(e2, axis=0) / (n_f - n_col / 2)) / np.mean(var, axis=0)  # per degree of freedom
+    var *= np.sum(e2, axis=0) / np.sum(var * left, axis=0)  # E sum |e|^2 = sum (1 - h) var
     floor = (PRECISION**2) * np.mean(h2, axis=0, keepdims=True)
     free = bool(np.all(np.mean(var, axis=0) <= 4 * floor[0]))
     var = np.maximum(var, floor)
@@ -113,9 +126,10 @@ def _nnls2(u, g, y):
     return a, b
 
 
-def _gains(f, rhs, lam, kind, residuals, wt):
+def _gains(f, rhs, lam, kind, residuals, wt, leverage=False):
     """Per pole, what leaving it out (and refitting the others) adds to the noise-normalised
-    squared misfit, summed over the FRFs (n_poles,); and the normalised misfit (2 n_f, n_frf).
+    squared misfit, summed over the FRFs (n_poles,); and the normalised misfit (2 n_f, n_frf);
+    with ``leverage``, also the leverage of every row (2 n_f, n_frf), see :func:`noise_model`.
 
     Each FRF is fitted with its own row weights ``wt[:, c]`` (2 n_f, n_frf), the inverse noise
     standard deviation of each real component (maximum likelihood for Gaussian noise): one
@@ -131,6 +145,10 @@ def _gains(f, rhs, lam, kind, residuals, wt):
         x, rr, misfit = _least_squares(a * u[:, None], rhs * u[:, None])  # x (n_col, n_frf)
         blocks = np.linalg.inv(rr[k[:, :, None], k[:, None, :]])  # (n, 2, 2)
         need = np.einsum("nac,nab,nbc->n", x[k] * sc, blocks, x[k] * sc)
+        if leverage:
+            aw = a * u[:, None]
+            hat = np.einsum("ij,jk,ik->i", aw, rr, aw)
+            return need, misfit * sc, np.broadcast_to(hat[:, None], misfit.shape)
         return need, misfit * sc
     aw = wt.T[:, :, None] * a[None, :, :]  # (n_frf, 2 n_f, n_col)
     yw = (rhs * wt).T[:, :, None]
@@ -139,6 +157,8 @@ def _gains(f, rhs, lam, kind, residuals, wt):
     blocks = np.linalg.inv(rr[:, k[:, :, None], k[:, None, :]])  # (n_frf, n, 2, 2)
     xk = x[:, k]  # (n_frf, n, 2)
     need = np.einsum("cna,cnab,cnb->n", xk, blocks, xk)
+    if leverage:
+        return need, misfit[:, :, 0].T, np.einsum("cij,cjk,cik->ic", aw, rr, aw)
     return need, misfit[:, :, 0].T
 
 
@@ -415,6 +435,9 @@ def _noise_of(frf, lam, band, residuals, noise=None):
     """Noise from the fit of the poles ``lam``, weighted with ``noise`` where given (else uniform)."""
     f, rhs = _lines(frf, band)
     wt = _row_weights(noise, rhs.shape)
+    if lam.size == 0:
+        return noise_model(rhs, np.zeros_like(rhs), 2 * residuals)
     with threadpool_limits(1):
-        misfit = _gains(f, rhs, lam, frf.kind, residuals, wt)[1] / wt if lam.size else rhs
-    return noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals)
+        _, misfit, hat = _gains(f, rhs, lam, frf.kind, residuals, wt, leverage=True)
+    misfit = misfit / wt
+    return noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals, leverage=hat)

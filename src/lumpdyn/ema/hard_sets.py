@@ -4,7 +4,9 @@ Car-like real shapes (bounce, pitch, roll, wheel hop in and out of phase) evalua
 sensor points (Tables 5.2.2 and 5.3.3.1, :func:`lumpdyn.ema.geometry.thesis_points`), the load cell at
 point 10, one reference, accelerance.  Noise is complex Gaussian, additive, with a standard
 deviation of ``noise`` times each channel's largest magnitude in the band (a shaker test's noise
-floor per channel, not noise proportional to the response), so weak modes sit close to the noise.
+floor per channel, not noise proportional to the response), so weak modes sit close to the noise;
+in ``sharp`` it is proportional to the response instead (``noise`` times ``|H|`` on every line:
+errors that grow with the signal, as leakage and a slightly time-varying structure make them).
 
 Classes (:data:`CLASSES`):
 
@@ -20,6 +22,10 @@ Classes (:data:`CLASSES`):
     The ``weak`` modes measured in two acquisitions: points 1-8, then 1-4 and 11-14 (thesis Test 3).
 ``high_order``
     1-10 Hz at 0.05 Hz (181 lines), three body modes, identified at order 300.
+``sharp``
+    0.5-10 Hz at 0.05 Hz (191 lines), order 300: a bounce mode at 1.6 Hz damped 0.6 % (its
+    half-power bandwidth, 0.019 Hz, under the line spacing: a peak of one or two lines, which a
+    pole's residues follow closely), pitch and roll, noise proportional to the response.
 
 The numbers not quoted from the issue are illustrative test values of this module.
 """
@@ -35,7 +41,7 @@ from lumpdyn.ema.geometry import thesis_points
 from lumpdyn.ema.synthetic import ModalTruth, modal_frf, pole_from_modal
 from lumpdyn.errors import InputError
 
-CLASSES = ("weak", "close", "narrow", "roving", "high_order")
+CLASSES = ("weak", "close", "narrow", "roving", "high_order", "sharp")
 REFERENCE_POINT = "10"
 POINTS_A = ("1", "2", "3", "4", "5", "6", "7", "8")
 POINTS_B = ("1", "2", "3", "4", "11", "12", "13", "14")
@@ -60,7 +66,12 @@ class HardCase:
     order : int
         Model order to identify at.
     noise_std : tuple of ndarray
-        Per acquisition, the noise standard deviation of each channel (n_out,) [m/s^2/N].
+        Per acquisition, the noise standard deviation of each channel (n_out,) [m/s^2/N]; its RMS
+        over the lines where the noise is proportional to the response.
+    line_weight : ndarray (n_f,) or None
+        Where the noise is proportional to the response (``sharp``, whose band is the data's), the
+        inverse of its standard deviation profile along the lines relative to ``noise_std`` (RMS
+        over the channels); None where it is additive (uniform) [-].
     """
 
     name: str
@@ -70,6 +81,7 @@ class HardCase:
     band_hz: tuple
     order: int
     noise_std: tuple
+    line_weight: np.ndarray
 
 
 def _shape_library(points) -> dict:
@@ -101,6 +113,7 @@ _MODES = {
               "front_hop": (27.39, 0.010, 0.5), "rear_hop": (27.60, 0.012, 0.1),
               "front_hop_anti": (30.8, 0.011, 0.3), "rear_hop_anti": (33.5, 0.012, 0.2)},
     "high_order": {"bounce": (1.62, 0.02, 1.0), "pitch": (2.52, 0.05, 0.4), "roll": (3.81, 0.034, 0.6)},
+    "sharp": {"bounce": (1.6, 0.006, 1.0), "pitch": (2.5, 0.07, 0.05), "roll": (3.8, 0.035, 0.08)},
 }
 _SETTINGS = {  # modes, data band [Hz], band to identify [Hz], order
     "weak": ("weak", (0.5, 30.0), (0.5, 30.0), 300),
@@ -108,17 +121,24 @@ _SETTINGS = {  # modes, data band [Hz], band to identify [Hz], order
     "narrow": ("close", (0.5, 70.0), (20.0, 35.0), 300),
     "roving": ("weak", (0.5, 30.0), (0.5, 30.0), 300),
     "high_order": ("high_order", (1.0, 10.0), (1.0, 10.0), 300),
+    "sharp": ("sharp", (0.5, 10.0), (0.5, 10.0), 300),
 }
 
 
-def _acquire(f, poles, shapes, part, points, noise, rng, source):
+def _acquire(f, poles, shapes, part, points, noise, rng, source, proportional=False):
     h = modal_frf(f, poles, shapes, part[None, :], kind="accelerance")
-    sigma = noise * np.max(np.abs(h[:, 0, :]), axis=1)
     e = (rng.standard_normal(h.shape) + 1j * rng.standard_normal(h.shape)) / np.sqrt(2)
-    h = h + sigma[:, None, None] * e
+    if proportional:  # standard deviation noise |H| on every line; sigma: its RMS per channel
+        sigma = noise * np.sqrt(np.mean(np.abs(h[:, 0, :]) ** 2, axis=1))
+        profile = np.sqrt(np.mean((noise * np.abs(h[:, 0, :]) / sigma[:, None]) ** 2, axis=0))
+        h = h + noise * np.abs(h) * e
+    else:
+        sigma = noise * np.max(np.abs(h[:, 0, :]), axis=1)
+        profile = None
+        h = h + sigma[:, None, None] * e
     out = tuple(f"{p}+Z" for p in points)
     return FRFData(f, h, out, (f"{REFERENCE_POINT}+Z",), kind="accelerance",
-                   meta={"synthetic": True, "source": source}), sigma
+                   meta={"synthetic": True, "source": source}), sigma, None if profile is None else 1.0 / profile
 
 
 def hard_case(name: str, *, seed: int = 0, noise: float = 0.01, df_hz: float = 0.05) -> HardCase:
@@ -161,9 +181,9 @@ def hard_case(name: str, *, seed: int = 0, noise: float = 0.01, df_hz: float = 0
         acq = [_acquire(f, lam, psi[i], part, [points[k] for k in i], noise, rng, s)
                for i, s in ((ia, "acquisition A"), (ib, "acquisition B"))]
     else:
-        acq = [_acquire(f, lam, psi, part, points, noise, rng, name)]
+        acq = [_acquire(f, lam, psi, part, points, noise, rng, name, proportional=name == "sharp")]
     inside = (fn >= band[0]) & (fn <= band[1])
     truth = ModalTruth(fn[inside], zeta[inside], psi[:, inside].astype(complex),
                        part[None, inside].astype(complex))
-    return HardCase(name, tuple(a for a, _ in acq), truth, tuple(f"{p}+Z" for p in points),
-                    band, order, tuple(s for _, s in acq))
+    return HardCase(name, tuple(a[0] for a in acq), truth, tuple(f"{p}+Z" for p in points),
+                    band, order, tuple(a[1] for a in acq), acq[0][2])
