@@ -56,3 +56,31 @@ def test_fixed_tolerance_clusters_lose_the_weak_damped_modes():
     new = identify(case.acquisitions[0], case.band_hz, 300)
     assert len(old) < 3 <= len(new)
     assert not np.any(np.abs(old.frequency_hz - 13.05) < 0.5)
+
+
+def test_a_broad_peak_is_not_split_with_a_recalled_neighbour():
+    """The 7 %-damped pitch of the car-like set (seed 3, order 300) came out as 2.504 + 2.521 Hz:
+    a recalled pole is kept only where the refined fit with it beats the refined fit without it by
+    its information charge, not only where it is needed with the pitch held as the two were refined."""
+    from lumpdyn.ema.synthetic import car_like
+
+    data, truth = car_like("full", noise=0.01, seed=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = identify(data, None, 300)
+    assert len(res) == truth.frequency_hz.size, res.frequency_hz
+    fe = np.abs(res.frequency_hz - truth.frequency_hz) / truth.frequency_hz
+    assert fe.max() < 1e-3, fe
+
+
+def test_no_noise_poles_beside_a_sharp_bounce_under_proportional_noise():
+    """Noise proportional to the response at a peak narrower than the line spacing (the 0.6 % bounce
+    of the car-like body set, order 300): the noise model allows for the leverage of the peak's
+    lines; with the misfit taken as the noise there, seed 1 gave 5 extra modes at 1.57-1.77 Hz."""
+    from lumpdyn.ema.synthetic import car_like
+
+    data, truth = car_like("body", noise=0.01, seed=1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = identify(data, None, 300)
+    assert np.allclose(res.frequency_hz, truth.frequency_hz, rtol=1e-3), res.frequency_hz

@@ -368,7 +368,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         if new is None:
             break
         trial = settle(np.r_[lam, new], np.r_[origin, -2 - k], watch=-2 - k)
-        if -2 - k not in trial[1]:
+        if -2 - k not in trial[1] or not _fits_better(frf, trial[0], lam, band, residuals, noise):
             break
         lam, origin = trial
     mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
@@ -429,6 +429,22 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
         if np.any(others & (strength >= strength[i])):
             out[live[i]] = True
     return out
+
+
+def _fits_better(frf, lam, before, band, residuals, noise) -> bool:
+    """Whether the poles ``lam`` (refined) fit the FRFs better than the poles ``before`` (refined)
+    by more than the information criterion of the poles they add (:func:`bic_penalty` each).
+
+    A recalled pole passes :func:`confirm` when the fit needs it with the others held where the
+    refinement with it put them; this asks the same of the fits at their own optima (a broad
+    peak's pole and a recalled neighbour can share a peak that the broad pole alone fits as well
+    once it is refined alone)."""
+    f, rhs = _lines(frf, band)
+    wt = _row_weights(noise, rhs.shape)
+    with threadpool_limits(1):
+        chi2 = [float(np.sum(_gains(f, rhs, p, frf.kind, residuals, wt)[1] ** 2)) if p.size
+                else float(np.sum((rhs * wt) ** 2)) for p in (lam, before)]
+    return chi2[1] - chi2[0] > (lam.size - before.size) * bic_penalty(f.size, rhs.shape[1])
 
 
 def _noise_of(frf, lam, band, residuals, noise=None):
