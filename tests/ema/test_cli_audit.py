@@ -292,3 +292,15 @@ def test_frf_estimate_with_a_dead_force_channel_gives_no_band_advice(tmp_path, c
                        "--out", tmp_path / "frf.csv")
     one_line_error(code, err, "singular", "force channel")
     assert "band" not in err
+
+
+def test_fit_kind_identifies_wide_band_receptance_as_accelerance(tmp_path, capsys):
+    rec, truth = car_like("full", noise=0.01, seed=0, kind="receptance")
+    path = tmp_path / "rec.npz"
+    write_frf_npz(path, rec)
+    code, out, err = cli(capsys, "ema", "identify", path, "--order", 300, "--fit-kind", "accelerance", "--json")
+    assert code == 0, err
+    found = [m["frequency_hz"] for m in json.loads(out)["modes"]]
+    assert np.allclose(found, truth.frequency_hz, rtol=1e-3), found
+    code, _, err = cli(capsys, "ema", "identify", path, "--fit-kind", "velocity")
+    assert code == 2 and "--fit-kind" in err

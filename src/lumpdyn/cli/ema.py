@@ -38,6 +38,11 @@ def register(sub) -> None:
                    help="selection: candidate clusters confirmed against the FRFs' noise and refined by "
                         "nonlinear least squares (default), or the diagram's stable clusters alone (for "
                         "FRFs a modal model cannot hold, e.g. overdamped modes with real poles)")
+    i.add_argument("--fit-kind", choices=FRF_KINDS, default=None,
+                   help="identify the FRFs converted to this kind: the poles do not depend on it, the "
+                        "weight each line gets does (accelerance keeps the weak high-frequency modes of "
+                        "receptance over a wide band); shapes and --synthesis are then of this kind "
+                        "(default: the file's kind)")
     i.add_argument("--rig", default="", metavar="F1,F2,...",
                    help="known test-rig frequencies [Hz]: modes within --rig-tolerance of them are flagged "
                    "'rig' (default none)")
@@ -208,7 +213,8 @@ def run_identify(args) -> int:
         warnings.simplefilter("ignore", AcquisitionWarning)  # printed below, as one line each
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
                           damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
-                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method, on_progress=bar.update)
+                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method, fit_kind=args.fit_kind,
+                          on_progress=bar.update)
     if len(result) == 0:
         raise InputError(result.message or "no physical pole found")
     if png:  # every output made first, then all written together (each atomically)

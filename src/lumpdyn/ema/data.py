@@ -193,3 +193,20 @@ def combine_frf(frfs, *, duplicates: str = "error", rtol: float = 1e-2) -> FRFDa
             "warnings": [w for d in frfs for w in d.meta.get("warnings", ())], **read_as_meta(what(first))}
     return FRFData(f0, np.concatenate(blocks, axis=0), tuple(outs), first.references,
                    first.kind, coh, meta)
+
+
+def convert_frf(frf: FRFData, kind: str) -> FRFData:
+    """Convert between receptance [m/N], mobility [m/s/N] and accelerance [m/s^2/N].
+
+    Each step up multiplies by ``i w`` (``w = 2 pi f``); each step down divides by it, which
+    is refused when the axis holds 0 Hz.
+    """
+    if kind not in FRF_KINDS:
+        raise InputError(f"unknown FRF kind {kind!r}; expected one of {', '.join(FRF_KINDS)}")
+    n = FRF_KINDS.index(kind) - FRF_KINDS.index(frf.kind)
+    if n < 0 and np.any(frf.frequency_hz == 0):
+        raise InputError(f"cannot convert {frf.kind} to {kind} on a 0 Hz line; drop it first")
+    iw = 2j * np.pi * frf.frequency_hz
+    with np.errstate(divide="ignore"):
+        h = frf.frf * iw**n if n else frf.frf.copy()
+    return FRFData(frf.frequency_hz, h, frf.outputs, frf.references, kind, frf.coherence, dict(frf.meta))

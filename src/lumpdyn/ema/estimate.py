@@ -24,7 +24,7 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy import signal
 
-from lumpdyn.ema.data import FRF_KINDS, FRFData, TimeData
+from lumpdyn.ema.data import FRF_KINDS, FRFData, TimeData, convert_frf  # noqa: F401 (convert_frf: its home before)
 from lumpdyn.errors import InputError, SolverError
 
 _KIND_OF = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}
@@ -285,18 +285,3 @@ def volts_to_si(data: TimeData, channels) -> TimeData:
                     [c.quantity for c in rows], data.start_s, {**data.meta, "channels": list(data.labels)})
 
 
-def convert_frf(frf: FRFData, kind: str) -> FRFData:
-    """Convert between receptance [m/N], mobility [m/s/N] and accelerance [m/s^2/N].
-
-    Each step up multiplies by ``i w`` (``w = 2 pi f``); each step down divides by it, which
-    is refused when the axis holds 0 Hz.
-    """
-    if kind not in FRF_KINDS:
-        raise InputError(f"unknown FRF kind {kind!r}; expected one of {', '.join(FRF_KINDS)}")
-    n = FRF_KINDS.index(kind) - FRF_KINDS.index(frf.kind)
-    if n < 0 and np.any(frf.frequency_hz == 0):
-        raise InputError(f"cannot convert {frf.kind} to {kind} on a 0 Hz line; drop it first")
-    iw = 2j * np.pi * frf.frequency_hz
-    with np.errstate(divide="ignore"):
-        h = frf.frf * iw**n if n else frf.frf.copy()
-    return FRFData(frf.frequency_hz, h, frf.outputs, frf.references, kind, frf.coherence, dict(frf.meta))

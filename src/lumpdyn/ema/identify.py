@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from lumpdyn.ema.data import FRFData
+from lumpdyn.ema.data import FRFData, convert_frf
 from lumpdyn.ema.lsfd import (
     LSFDResult,
     _rank_one,
@@ -209,7 +209,8 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
              weighting="output", damping_range=(0.0, 0.25), tolerances=None, min_support: float = 0.3,
              select_tolerance: float = 0.05, rig_frequencies_hz=(), rig_tolerance: float = 0.03,
              residuals: bool = True, min_significance: float = 1.0,
-             method: str = "confirmed", blas_threads: int | None = 1, on_progress=None) -> IdentifiedModes:
+             method: str = "confirmed", fit_kind: str | None = None, blas_threads: int | None = 1,
+             on_progress=None) -> IdentifiedModes:
     """Identify modes from FRFs in one call.
 
     Parameters
@@ -255,6 +256,13 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         nonlinear least squares, missing modes recalled (:func:`lumpdyn.ema.confirm.select_confirmed`);
         ``clusters``: the diagram's clusters of stable poles alone (:func:`lumpdyn.ema.select.select_auto`,
         :func:`lumpdyn.ema.select.select_near`), as the first version did.
+    fit_kind : str, optional
+        FRF kind (``receptance``, ``mobility``, ``accelerance``) the FRFs are converted to before
+        the identification (:func:`lumpdyn.ema.data.convert_frf`): the poles do not depend on it,
+        but the weight each line gets does.  Receptance over a wide band spans decades (a
+        0.5-70 Hz car-like set: 2.6 decades of line RMS, 0.4 as accelerance), and its weak
+        high-frequency modes are lost; its accelerance form keeps them.  Residues, shapes and the
+        LSFD fit are then of the converted FRFs (``lsfd.kind``).  The data's kind by default.
     blas_threads : int or None
         BLAS threads for the whole identification (threadpoolctl): its matrices are small or tall
         and thin, where several threads cost more than they give; None leaves the setting alone.
@@ -268,7 +276,7 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
     with limit:
         return _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances,
                          min_support, select_tolerance, rig_frequencies_hz, rig_tolerance, residuals,
-                         min_significance, method, on_progress or (lambda n=1: None))
+                         min_significance, method, fit_kind, on_progress or (lambda n=1: None))
 
 
 #: stages :func:`identify` reports to ``on_progress``: diagram, selection, shapes
@@ -276,10 +284,13 @@ STAGES = 3
 
 
 def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances, min_support,
-              select_tolerance, rig_frequencies_hz, rig_tolerance, residuals, min_significance, method, step):
+              select_tolerance, rig_frequencies_hz, rig_tolerance, residuals, min_significance, method, fit_kind,
+              step):
     sets = [frf] if isinstance(frf, FRFData) else list(frf)
     if not sets or not all(isinstance(s, FRFData) for s in sets):
         raise InputError("identify needs an FRFData or a non-empty list of them")
+    if fit_kind is not None:
+        sets = [s if s.kind == fit_kind else convert_frf(s, fit_kind) for s in sets]
     stacked = None if len(sets) == 1 else stack(sets)
     data = sets[0] if stacked is None else stacked.data
     tol = dict(DEFAULT_TOLERANCES, **(tolerances or {}))
