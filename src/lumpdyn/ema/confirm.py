@@ -147,7 +147,7 @@ def _gains(f, rhs, lam, kind, residuals, wt, leverage=False):
         need = np.einsum("nac,nab,nbc->n", x[k] * sc, blocks, x[k] * sc)
         if leverage:
             aw = a * u[:, None]
-            hat = np.einsum("ij,jk,ik->i", aw, rr, aw)
+            hat = np.sum((aw @ rr) * aw, axis=1)
             return need, misfit * sc, np.broadcast_to(hat[:, None], misfit.shape)
         return need, misfit * sc
     aw = wt.T[:, :, None] * a[None, :, :]  # (n_frf, 2 n_f, n_col)
@@ -158,7 +158,7 @@ def _gains(f, rhs, lam, kind, residuals, wt, leverage=False):
     xk = x[:, k]  # (n_frf, n, 2)
     need = np.einsum("cna,cnab,cnb->n", xk, blocks, xk)
     if leverage:
-        return need, misfit[:, :, 0].T, np.einsum("cij,cjk,cik->ic", aw, rr, aw)
+        return need, misfit[:, :, 0].T, np.sum(np.matmul(aw, rr) * aw, axis=2).T
     return need, misfit[:, :, 0].T
 
 
