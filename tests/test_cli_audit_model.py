@@ -130,7 +130,7 @@ def test_a_static_solve_without_loads_prints_no_numpy_warning(tmp_path, capsys):
     rc, out, err = _run(capsys, "solve", path, "--analysis", "static", "--json")
     doc = json.loads(out)
     assert rc == 0 and err == "", err
-    assert doc["equilibrium"]["resultant_relative"] == 0.0 and doc["displacements"]["1"] == [0.0] * 6
+    assert doc["equilibrium"]["resultant_relative"] == 0.0 and doc["translations_m"]["1"] == [0.0] * 3
 
 
 def test_the_help_example_parameter_can_be_set_and_the_track_names_its_partner(capsys):

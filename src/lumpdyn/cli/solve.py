@@ -51,6 +51,17 @@ def _node_map(node_ids, values) -> dict:
     return {str(int(n)): [float(v) for v in row] for n, row in zip(node_ids, values)}
 
 
+def _split(node_ids, values, translation_key: str, rotation_key: str) -> dict:
+    """Per-node 6-DOF rows as two maps, each in one unit: DOFs 1-3 under ``translation_key``,
+    DOFs 4-6 under ``rotation_key`` (the keys carry the units)."""
+    return {translation_key: _node_map(node_ids, [row[:3] for row in values]),
+            rotation_key: _node_map(node_ids, [row[3:] for row in values])}
+
+
+def _optional(values) -> list:
+    return [None if v != v else float(v) for v in values]
+
+
 def run(args) -> int:
     from lumpdyn._progress import progress
     from lumpdyn.fe import load_model
@@ -82,13 +93,14 @@ def _static(args, model, n_modes) -> str:
     res = solve_static(model)
     eq = res.equilibrium
     balance = {"residual_relative": eq.residual,
-               "resultant_n_and_n_m": [None if v != v else float(v) for v in eq.resultant],
+               "resultant_force_n": _optional(eq.resultant[:3]), "resultant_moment_n_m": _optional(eq.resultant[3:]),
                "resultant_relative": None if eq.resultant_error != eq.resultant_error else eq.resultant_error}
     if args.json:
-        reactions = {str(int(n)): [float(v) for v in r]
-                     for n, r, fx in zip(res.node_ids, res.reactions, res.fixed) if fx.any()}
-        return dumps({"analysis": "static", "displacements": _node_map(res.node_ids, res.displacements),
-                      "reactions": reactions, "equilibrium": balance})
+        held = res.fixed.any(axis=1)
+        return dumps({"analysis": "static",
+                      **_split(res.node_ids, res.displacements, "translations_m", "rotations_rad"),
+                      **_split(res.node_ids[held], res.reactions[held], "reaction_forces_n", "reaction_moments_n_m"),
+                      "equilibrium": balance})
     lines = [f"static analysis of {args.model}: {model.n_nodes} nodes", "displacements [m, rad]:"]
     rows = [[int(n), *map(float, row)] for n, row in zip(res.node_ids, res.displacements)]
     lines.append(format_table(["node", *DOF_NAMES], rows, ["d"] + [".4e"] * 6))
@@ -116,7 +128,9 @@ def _modal(args, model, n_modes) -> str:
 
     res = solve_modal(model, n_modes, lumped=args.lumped)
     if args.json:
-        modes = [{"frequency_hz": float(f), "shape": _node_map(res.node_ids, res.shapes[:, :, k])}
+        # mass-normalised (phi^T M phi = 1, M in kg and kg m^2): the modal coordinate is in m sqrt(kg)
+        modes = [{"frequency_hz": float(f), **_split(res.node_ids, res.shapes[:, :, k], "shape_translation_per_sqrt_kg",
+                                                     "shape_rotation_rad_per_m_sqrt_kg")}
                  for k, f in enumerate(res.frequencies_hz)]
         return dumps({"analysis": "modal", "frequencies_hz": [float(f) for f in res.frequencies_hz],
                       "n_zero_frequency": res.n_zero, "modes": modes})
@@ -138,7 +152,7 @@ def _complex(args, model, n_modes) -> str:
     res = solve_complex(model, n_modes, lumped=args.lumped)
     if args.json:
         modes = [{"frequency_hz": float(f), "damped_frequency_hz": float(fd), "damping_ratio": float(z),
-                  "eigenvalue": [float(lam.real), float(lam.imag)]}
+                  "eigenvalue_rad_per_s": [float(lam.real), float(lam.imag)]}
                  for f, fd, z, lam in zip(res.frequencies_hz, res.damped_frequencies_hz, res.damping_ratios,
                                           res.eigenvalues)]
         return dumps({"analysis": "complex", "n_zero_frequency": res.n_zero, "modes": modes})
