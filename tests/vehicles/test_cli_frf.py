@@ -71,6 +71,31 @@ def test_frf_csv_equals_uff(run, tmp_path):
     assert a.frequency_hz[0] == 1.0 and a.frequency_hz[-1] == 30.0 and a.frequency_hz.size == 59
 
 
+def test_frf_json_peak_magnitudes_name_their_unit(run, tmp_path):
+    """Each peak's |H| under a key naming the unit of the kind written, and only that key; the two
+    kinds agree: at the receptance peak's line the accelerance is w^2 times it, so its own peak is
+    at least that."""
+    args = ("frf", "--input", "10", "--outputs", "1,5", "--band", "1", "30", "--df", "0.25", "--json")
+    peaks = {}
+    for kind, key in (("receptance", "magnitude_m_per_n"), ("accelerance", "magnitude_m_per_s2_per_n"),
+                      ("mobility", "magnitude_m_per_s_per_n")):
+        rc, out, err = run(*args, "--kind", kind, "--out", tmp_path / f"{kind}.csv")
+        assert rc == 0 and not err
+        doc = json.loads(out)
+        assert doc["kind"] == kind and len(doc["peaks"]) == 2
+        for pk in doc["peaks"]:
+            assert set(pk) == {"output", "input", "frequency_hz", key}, pk
+        h = read_frf(tmp_path / f"{kind}.csv").frf[:, 0]  # the peaks are the files' largest |H|
+        np.testing.assert_allclose([pk[key] for pk in doc["peaks"]], np.abs(h).max(axis=1), rtol=1e-12)
+        peaks[kind] = doc["peaks"]
+    for r, a in zip(peaks["receptance"], peaks["accelerance"]):
+        w = 2 * np.pi * r["frequency_hz"]
+        assert a["magnitude_m_per_s2_per_n"] >= w**2 * r["magnitude_m_per_n"] * (1 - 1e-12)
+    rc, out, _ = run("frf", "--road", "FL", "--outputs", "1", "--band", "1", "30", "--df", "0.5", "--json")
+    (pk,) = json.loads(out)["peaks"]
+    assert set(pk) == {"output", "input", "frequency_hz", "magnitude_ratio"} and pk["magnitude_ratio"] > 0
+
+
 def test_road_frf_writes_transmissibilities(run, tmp_path):
     rc, out, err = run("frf", "--road", "all", "--outputs", "1-8", "--band", "0", "5", "--df", "0.5", "--json",
                        "--out", tmp_path / "r.csv")  # fmt: skip

@@ -20,6 +20,9 @@ FORCE_INPUTS = ("9", "10")
 ROADS = ("FL", "FR", "RL", "RR", "ALL")
 DEFAULT_OUTPUTS = "1-8"
 MAX_LINES = 200_000
+#: per FRF kind: the ``--json`` key of a peak's |H|, naming its unit, and the unit as printed
+PEAK_KEYS = {"receptance": ("magnitude_m_per_n", "m/N"), "mobility": ("magnitude_m_per_s_per_n", "m/s/N"),
+             "accelerance": ("magnitude_m_per_s2_per_n", "m/s^2/N"), TRANSMISSIBILITY: ("magnitude_ratio", "-")}
 
 
 def register(sub) -> None:
@@ -155,27 +158,28 @@ def run(args) -> int:
         print_json(doc)
         return 0
     d = doc["damping_n_s_per_m"]
-    unit = {"receptance": "m/N", "mobility": "m/s/N", "accelerance": "m/s^2/N", TRANSMISSIBILITY: "-"}[res.kind]
+    key, unit = PEAK_KEYS[res.kind]
     print(f"Losi 5ive-T {built.config.key}; damping (ASSUMED) strut front {d['strut_front_n_s_per_m']:.4g}, "
           f"rear {d['strut_rear_n_s_per_m']:.4g}, tyre {d['tyre_n_s_per_m']:.4g} N s/m")  # fmt: skip
     print(f"{res.kind} [{unit}], {f.size} lines {f[0]:g}-{f[-1]:g} Hz, inputs {', '.join(res.inputs)}; "
           f"outputs {', '.join(res.outputs)}")  # fmt: skip
     print(f"{'output':>6} {'input':>6} {'peak [Hz]':>10} {'|H| peak':>11}")
     for pk in peaks:
-        print(f"{pk['output']:>6} {pk['input']:>6} {pk['frequency_hz']:10.3f} {pk['magnitude']:11.4g}")
+        print(f"{pk['output']:>6} {pk['input']:>6} {pk['frequency_hz']:10.3f} {pk[key]:11.4g}")
     if args.out:
         print(f"wrote {args.out}")
     return 0
 
 
 def _peaks(res) -> list[dict]:
-    """The largest |H| of each FRF and its line."""
+    """The largest |H| of each FRF and its line; the magnitude's key names its unit (:data:`PEAK_KEYS`)."""
     import numpy as np
 
     mag = np.abs(res.H)
     k = np.argmax(mag, axis=2)
+    key = PEAK_KEYS[res.kind][0]
     return [{"output": o, "input": r, "frequency_hz": float(res.frequency_hz[k[i, j]]),
-             "magnitude": float(mag[i, j, k[i, j]])}
+             key: float(mag[i, j, k[i, j]])}
             for i, o in enumerate(res.outputs) for j, r in enumerate(res.inputs)]  # fmt: skip
 
 
