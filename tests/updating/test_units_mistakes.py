@@ -68,6 +68,21 @@ def test_update_prints_the_warning_and_keeps_it_in_json(tmp_path, cli):
     assert any("124 times its frequency" in w for w in got["warnings"]), got["warnings"]
 
 
+@pytest.mark.parametrize("json_flag", [(), ("--json",)])
+def test_update_warns_on_stderr_as_every_command_does(tmp_path, cli, json_flag):
+    """`lumpdyn: warning: ...` on stderr, one line each, with or without --json; stdout holds only
+    the results (with --json: exactly one JSON object, the warnings kept in it)."""
+    measured = tmp_path / "modes.json"
+    measured.write_text('{"modes": [{"frequency_hz": 500.0, "label": "roll"}]}')
+    code, out, err = cli("update", measured, "--parameters", "chassis_ixx_kg_m2", *json_flag)
+    lines = [line for line in err.splitlines() if "124 times its frequency" in line]
+    assert code == 0 and len(lines) == 1 and lines[0].startswith("lumpdyn: warning: "), err
+    assert "warning" not in out.lower() or json_flag, out
+    if json_flag:
+        doc = json.loads(out)
+        assert any("124 times its frequency" in w for w in doc["warnings"])
+
+
 def test_the_message_names_the_point_and_its_distance():
     from lumpdyn.updating.modes import _check_on_model
     from lumpdyn.vehicles import build

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 from lumpdyn.cli.common import (
@@ -252,9 +253,9 @@ def run(args) -> int:
                          min_mac=args.min_mac, mac_weight=args.mac_weight, regularisation=args.regularisation,
                          frequency_std=args.frequency_std / 100.0)  # fmt: skip
     model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
-    warnings = pairing_checks(res.pairs_before) + inertia_checks(model_values)
+    cautions = pairing_checks(res.pairs_before) + inertia_checks(model_values)
     out = {"measured": str(args.measured), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),
-           "warnings": warnings}  # fmt: skip
+           "warnings": cautions}  # fmt: skip
     if out_dir is not None:
         fitted = {p.name: p.fitted for p in res.parameters if p.fitted != p.initial}
         loose = [p.name for p in res.parameters if not p.determined and p.name in fitted]
@@ -267,16 +268,19 @@ def run(args) -> int:
         outs.commit()
     if args.json:
         print_json(out)
-        return 0
-    _print(res, args)
-    ref = measured.reference or {}
-    if isinstance(ref.get("numerical_frequency_hz"), list):
-        before = ", ".join(f"{p.frequency_model_hz:.3f}" for p in res.pairs_before)
-        print(f"reference: {ref.get('table', 'thesis')} numerical column ({ref.get('model', '')}): "
-              f"{', '.join(f'{float(f):.3f}' for f in ref['numerical_frequency_hz'])} Hz; this model before "
-              f"updating: {before} Hz")  # fmt: skip
-    for w in warnings:
-        print(f"warning: {w}")
+    else:
+        _print(res, args)
+        ref = measured.reference or {}
+        if isinstance(ref.get("numerical_frequency_hz"), list):
+            before = ", ".join(f"{p.frequency_model_hz:.3f}" for p in res.pairs_before)
+            print(f"reference: {ref.get('table', 'thesis')} numerical column ({ref.get('model', '')}): "
+                  f"{', '.join(f'{float(f):.3f}' for f in ref['numerical_frequency_hz'])} Hz; this model before "
+                  f"updating: {before} Hz")  # fmt: skip
+    import warnings
+
+    sys.stdout.flush()  # the results first, then the warnings (stderr), as the text read before
+    for text in cautions:  # one `lumpdyn: warning:` line each on stderr, as every command warns
+        warnings.warn(text, UserWarning, stacklevel=1)
     return 0
 
 
