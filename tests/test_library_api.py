@@ -122,7 +122,7 @@ def test_cli_messages_still_name_the_options(tmp_path):
         (("sweep", bad_spec, "--out", tmp_path / "o"), ["spring_middle_n_per_m", "`lumpdyn sweep --list-parameters`"]),
         (("modal", "--set", "no_such_n_per_m=1"), ["no_such_n_per_m", "`lumpdyn sweep --list-parameters`"]),
         (("modal", "--sensors", "test9"), ["--sensors test9: neither test1 nor test3"]),
-        (("study", "dh", "--steps", "1", "--out", tmp_path / "dh"), ["--steps must be at least 2"]),
+        (("study", "dh", "--steps", "1", "--out", tmp_path / "dh"), ["--steps: 1 must be an integer, at least 2"]),
         (("plan", "--sensors", "2"), ["--sensors 2: need between"]),
         (("plan", "--band", "9", "2"), ["--band 9 2: need LO < HI"]),
         (("plan", "--modes", "wobble"), ["--modes: 'wobble' is not a mode"]),

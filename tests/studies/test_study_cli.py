@@ -28,6 +28,8 @@ def _run(*args):
         (["study", "tyres", "--tyre", "LOSB 7240 with insert"], "varies --tyre"),
         (["study", "dh", "--dh-min", "0.1", "--dh-max", "0.05"], "empty"),
         (["study", "dh", "--steps", "1"], "at least 2"),
+        (["study", "dh", "--steps", "0"], "at least 2"),  # said "at least 1", the help "at least 2"
+        (["study", "dh", "--steps", "-3"], "at least 2"),
         (["study", "dh", "--dh-max", "0.3", "--steps", "2"], "cannot be reached"),
         (["study", "springs", "--arb", "middle"], "anti-roll bar"),
     ],
@@ -76,3 +78,12 @@ def test_help_works_and_marks_the_varied_options(name, capsys):
     assert exc.value.code == 0
     text = capsys.readouterr().out
     assert "--out DIR" in text and "not accepted: this study varies it" in text
+    if name == "dh":  # the help and the check agree on the fewest values dh_values can space
+        from lumpdyn.cli.study import MIN_DH_STEPS
+        from lumpdyn.errors import InputError
+        from lumpdyn.studies.catalogue import dh_values
+
+        assert f"at least {MIN_DH_STEPS}" in " ".join(text.split())
+        assert len(dh_values(steps=MIN_DH_STEPS)) == MIN_DH_STEPS
+        with pytest.raises(InputError):
+            dh_values(steps=MIN_DH_STEPS - 1)

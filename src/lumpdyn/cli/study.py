@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import (Outputs, figure_png, finite_float, format_table, fraction, option_words, positive_int,
+from lumpdyn.cli.common import (Outputs, _number, figure_png, finite_float, format_table, fraction, option_words,
                                 print_json)
 from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError
@@ -25,6 +25,9 @@ SWEPT = {
     "tyres": {"tyre": "--tyre"},
 }
 _UNSET = object()
+#: the fewest dh values a study can have (:func:`lumpdyn.studies.catalogue.dh_values` needs two)
+MIN_DH_STEPS = 2
+dh_steps = _number(f"an integer, at least {MIN_DH_STEPS}", lambda v: v >= MIN_DH_STEPS, int)
 DESCRIPTIONS = {
     "springs": "Every front/rear catalogue spring pair of Table 3.1.7 (thesis sections 4.2-4.9, Figures "
     "4.2.2-4.9.3): DIR/springs.csv and the figures (one axle's spring fixed and the other varied, sprung- and "
@@ -59,8 +62,8 @@ def register(subparsers) -> None:
                            help="lowest dh [m] (default 0: the ring nut in its highest position)")  # fmt: skip
             s.add_argument("--dh-max", type=finite_float, default=None, metavar="METRES",
                            help="highest dh [m] (default: up to, not including, the low arm's length)")  # fmt: skip
-            s.add_argument("--steps", type=positive_int, default=None, metavar="N",
-                           help="number of dh values, at least 2 (default 40)")  # fmt: skip
+            s.add_argument("--steps", type=dh_steps, default=None, metavar="N",
+                           help=f"number of dh values, at least {MIN_DH_STEPS} (default 40)")  # fmt: skip
         s.add_argument("--mac-threshold", type=fraction, default=0.8, metavar="MAC",
                        help="a tracked mode whose MAC with its neighbour falls below this is reported lost "
                        "(default 0.8)")  # fmt: skip
@@ -95,8 +98,6 @@ def run_study(args) -> int:
     from lumpdyn._progress import progress
     from lumpdyn.studies import catalogue
 
-    if getattr(args, "steps", None) is not None and args.steps < 2:
-        raise InputError(f"--steps must be at least 2, got {args.steps}")
     cfg = _config(args)
     outs = Outputs()
     out = outs.directory(args.out, "--out")
