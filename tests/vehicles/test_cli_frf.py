@@ -111,6 +111,22 @@ def test_road_frf_writes_transmissibilities(run, tmp_path):
     assert (tmp_path / "r.uff").stat().st_size > 0
 
 
+def test_road_frf_csv_and_uff_label_the_reference_alike(run, tmp_path):
+    """The CSV said 306+Z where the UFF said ROAD:306+Z: both now name the contact node under entity
+    ROAD, and both read back with the same references, kind and values."""
+    from lumpdyn.vehicles.geometry import corner_nodes
+
+    args = ("frf", "--road", "all", "--outputs", "1,5", "--band", "1", "20", "--df", "0.5")
+    for suffix in (".csv", ".uff"):
+        assert run(*args, "--out", tmp_path / f"road{suffix}")[0] == 0
+    a, b = read_frf(tmp_path / "road.csv"), read_frf(tmp_path / "road.uff")
+    refs = tuple(f"ROAD:{corner_nodes(c)['contact']}+Z" for c in ("FL", "FR", "RL", "RR"))
+    assert a.references == b.references == refs and a.outputs == b.outputs == ("1+Z", "5+Z")
+    assert a.kind == b.kind and a.meta.get("transmissibility") is b.meta.get("transmissibility") is True
+    np.testing.assert_allclose(a.frf, b.frf, rtol=1e-10)  # UFF 58 ASCII keeps 12 digits
+    assert all(r in (tmp_path / "road.csv").read_text().splitlines()[1] for r in refs)  # the inputs line
+
+
 def test_frf_uff_every_damped_mode_back_with_the_default_selection(run, tmp_path):
     """With a damping range that holds every pole of the model (roll 97 %), the default confirmed
     selection returns exactly the seven complex modes of ``modal --damped``: frequencies |lambda|/2pi

@@ -20,6 +20,8 @@ FORCE_INPUTS = ("9", "10")
 ROADS = ("FL", "FR", "RL", "RR", "ALL")
 DEFAULT_OUTPUTS = "1-8"
 MAX_LINES = 200_000
+#: the entity name of a road input's reference DOF in both FRF files: ``ROAD:306+Z`` (contact node 306)
+ROAD_ENTITY = "ROAD"
 #: per FRF kind: the ``--json`` key of a peak's |H|, naming its unit, and the unit as printed
 PEAK_KEYS = {"receptance": ("magnitude_m_per_n", "m/N"), "mobility": ("magnitude_m_per_s_per_n", "m/s/N"),
              "accelerance": ("magnitude_m_per_s2_per_n", "m/s^2/N"), TRANSMISSIBILITY: ("magnitude_ratio", "-")}
@@ -205,7 +207,9 @@ def _write_road(path, ext, res, built, outs) -> None:
 
     from lumpdyn.vehicles.geometry import corner_nodes
 
-    refs = [f"{corner_nodes(c)['contact']}+Z" for c in res.inputs]
+    # one label in both formats: entity ROAD on the contact node (UFF 58 keeps it as the reference's entity
+    # name), read back as "ROAD:NODE+Z" from either file
+    refs = [f"{ROAD_ENTITY}:{corner_nodes(c)['contact']}+Z" for c in res.inputs]
     if ext == "csv":
         names, cols = ["frequency_hz"], [res.frequency_hz]
         for i, o in enumerate(outs):
@@ -213,7 +217,7 @@ def _write_road(path, ext, res, built, outs) -> None:
                 names += [f"re({o}/{r})", f"im({o}/{r})"]
                 cols += [res.H[i, k].real, res.H[i, k].imag]
         head = (f"# kind: {TRANSMISSIBILITY}\n# response acceleration per road acceleration at the contact patch "
-                f"(dimensionless); inputs: {', '.join(f'{c} = node {r}' for c, r in zip(res.inputs, refs))}\n")
+                f"(dimensionless); inputs: {', '.join(f'{c} = {r}' for c, r in zip(res.inputs, refs))}\n")
         body = "\n".join(",".join(f"{v:.17g}" for v in row) for row in np.column_stack(cols))
         atomic_write_text(path, head + ",".join(names) + "\n" + body + "\n")
         return
@@ -223,11 +227,11 @@ def _write_road(path, ext, res, built, outs) -> None:
     dsets = []
     for i, o in enumerate(outs):
         for k, r in enumerate(refs):
-            (re_, rn, rd), (_, fn, fd) = node_dir(o), node_dir(r)
+            (re_, rn, rd), (fe, fn, fd) = node_dir(o), node_dir(r)
             dsets.append({
                 "type": 58, "binary": 0, "func_type": 4, "id1": f"lumpdyn frf road {o} / {res.inputs[k]} {r}"[:80],
                 "id2": "transmissibility: response acceleration per road acceleration",
-                "rsp_ent_name": re_[:10], "rsp_node": rn, "rsp_dir": rd, "ref_ent_name": "ROAD", "ref_node": fn,
+                "rsp_ent_name": re_[:10], "rsp_node": rn, "rsp_dir": rd, "ref_ent_name": fe, "ref_node": fn,
                 "ref_dir": fd, "abscissa_spacing": 0, "abscissa_min": float(f[0]), "abscissa_inc": 0.0,
                 "x": f.copy(), "data": np.array(res.H[i, k], complex), "abscissa_spec_data_type": 18,
                 "abscissa_axis_lab": "Frequency", "abscissa_axis_units_lab": "Hz", "ordinate_spec_data_type": 12,
