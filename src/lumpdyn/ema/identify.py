@@ -3,7 +3,9 @@
 Several acquisitions with the same reference (thesis Tests 3 and 4: two accelerometer sets, one
 load cell) are identified together, their outputs stacked as Test.Lab does when both are in the
 basket.  Each acquisition is then also run alone, and a warning is given where the acquisitions'
-poles for a mode differ by more than that mode's half-power bandwidth ``2 zeta f_n``.
+poles for a mode differ by more than that mode's half-power bandwidth ``2 zeta f_n``.  Those
+notes, and the one on likely modes the damping range leaves out, are made in
+:mod:`lumpdyn.ema.identify_notes`.
 """
 
 from __future__ import annotations
@@ -27,17 +29,19 @@ from lumpdyn.ema.lsfd import (
     real_shapes,
     synthesis_quality,
 )
-from lumpdyn.ema.nls import refine
 from lumpdyn.ema.plscf import plscf
 from lumpdyn.ema.confirm import select_confirmed
-from lumpdyn.ema.select import Selection, _distinct, _median, flag_rig, select_auto, select_near
+from lumpdyn.ema.identify_notes import (  # noqa: F401 (re-exported: their home before)
+    BEYOND_SCATTER,
+    BEYOND_SHARE,
+    AcquisitionWarning,
+    _beyond_damping,
+    _cross_check,
+)
+from lumpdyn.ema.select import Selection, flag_rig, select_auto, select_near
 from lumpdyn.ema.shared import merge, stack
 from lumpdyn.ema.stabilization import DEFAULT_TOLERANCES, StabilizationDiagram, stabilization
 from lumpdyn.errors import InputError
-
-
-class AcquisitionWarning(UserWarning):
-    """Acquisitions identified together disagree about a mode."""
 
 
 @dataclass(frozen=True)
@@ -346,41 +350,6 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
                            stacked.shared if stacked is not None else ())
 
 
-#: poles more damped than the damping range are reported as a likely mode when a group of them
-#: (neighbours within 10 % in frequency) recurs over this share of the model orders ...
-BEYOND_SHARE = 0.5
-#: ... and stays put: median deviations of frequency within this share of the group's half-power
-#: bandwidth ``zeta f``, and of damping within this share of its damping.  The vehicle model's
-#: 32-97 % damped body modes: 90 % of the orders, deviations 0; a 40 % pitch mode under 0.2-1 %
-#: noise: 87-90 %, 0.01-0.04; groups of noise poles that recur as often scatter by 0.25-1.1
-BEYOND_SCATTER = 0.1
-
-
-def _beyond_damping(poles) -> list[str]:
-    """A note where in-band poles more damped than the damping range recur over many orders and
-    stay put (:data:`BEYOND_SHARE`, :data:`BEYOND_SCATTER`): likely modes the range leaves out (and
-    without which the fit of the others drifts).  Empty otherwise."""
-    b = poles.info.get("beyond_damping")
-    if not b or b["frequency_hz"].size == 0:
-        return []
-    lf = np.log(b["frequency_hz"])
-    srt = np.argsort(lf)
-    found = []
-    for g in np.split(srt, np.flatnonzero(np.diff(lf[srt]) > 0.1) + 1):
-        if _distinct(b["order"][g]) < BEYOND_SHARE * poles.orders.size:
-            continue
-        f, z = b["frequency_hz"][g], b["damping_ratio"][g]
-        fm, zm = _median(f), _median(z)
-        if (_median(np.abs(f - fm)) <= BEYOND_SCATTER * zm * fm
-                and _median(np.abs(z - zm)) <= BEYOND_SCATTER * zm):
-            found.append(f"{fm:.3g} Hz ({100 * zm:.0f} %)")
-    if not found:
-        return []
-    hi = 100 * poles.info["damping_range"][1]
-    return [f"poles more damped than the damping range's upper bound ({hi:g} %) recur over most model "
-            f"orders near {', '.join(found)}: if they are modes, raise the upper bound of damping_range"]
-
-
 def _subset(sel: Selection, keep, note: str) -> Selection:
     """The poles of ``sel`` where ``keep``, with ``note`` added to its message."""
     k = np.flatnonzero(keep)
@@ -390,33 +359,3 @@ def _subset(sel: Selection, keep, note: str) -> Selection:
     return replace(sel, pole=sel.pole[k], frequency_hz=sel.frequency_hz[k],
                    damping_ratio=sel.damping_ratio[k], index=sel.index[k], support=sel.support[k],
                    spread=sel.spread[k], flags=tuple(sel.flags[i] for i in k), message=msg)
-
-
-def _cross_check(sets, sel, band, residuals):
-    """Refine the identified poles on each acquisition alone (NLS from the joint poles) and compare.
-
-    A mode whose poles from two acquisitions differ by more than its half-power bandwidth
-    ``2 zeta f`` is described in the returned notes.
-    """
-    own = []
-    for d in sets:
-        try:
-            r = refine(d, sel.pole, band, residuals=residuals)
-            own.append((r.frequency_hz, r.damping_ratio))
-        except InputError:
-            own.append(None)
-    names = [d.meta.get("source", f"acquisition {k + 1}") for k, d in enumerate(sets)]
-    notes = []
-    for a in range(len(sets)):
-        for b in range(a + 1, len(sets)):
-            if own[a] is None or own[b] is None:
-                continue
-            (fa, za), (fb, zb) = own[a], own[b]
-            fm = 0.5 * (fa + fb)
-            bw = (za + zb) * fm  # mean half-power bandwidth
-            gap = np.abs(fa - fb)
-            for k in np.flatnonzero(gap > bw):
-                notes.append(f"mode near {fm[k]:.4g} Hz: {names[a]} {fa[k]:.4g} Hz and {names[b]} "
-                             f"{fb[k]:.4g} Hz differ by {gap[k]:.3g} Hz, more than its half-power "
-                             f"bandwidth {bw[k]:.3g} Hz")
-    return notes
