@@ -75,6 +75,26 @@ def test_weightings_find_the_light_modes(weighting):
     assert _nearest_rel(pt.pole[pt.order == 30], truth.poles).max() < 1e-4
 
 
+def test_band_messages_tell_apart_numbers_that_differ():
+    """A band end beyond the data by less than %g's six digits shows it (10.00001 against 10 Hz);
+    where %g already tells the numbers apart, and at the end that is inside the data, it is kept."""
+    f = np.linspace(0.5, 10.0, 96)
+    data = FRFData(f, np.ones((1, 1, f.size), complex), ("1+Z",), ("1+Z",))
+    with pytest.raises(InputError, match=r"^band \[0\.5, 10\.00001\] Hz is outside the data \(0\.5 to 10 Hz\)$"):
+        band_slice(data, (0.5, 10.00001))
+    with pytest.raises(InputError, match=r"^band \[0\.4999999, 10\] Hz is outside the data \(0\.5 to 10 Hz\)$"):
+        band_slice(data, (0.4999999, 10.0))
+    with pytest.raises(InputError, match=r"^band \[0\.5, 20\] Hz is outside the data \(0\.5 to 10 Hz\)$"):
+        band_slice(data, (0.5, 20.0))
+    with pytest.raises(InputError, match=r"^band \[5\.0000001, 5\] Hz is empty"):
+        band_slice(data, (5.0000001, 5.0))
+    with pytest.raises(InputError, match=r"^band \[5, 5\] Hz is empty"):
+        band_slice(data, (5.0, 5.0))
+    with pytest.raises(InputError, match=r"^band \[5, 5\.0000001\] Hz holds only 1 lines"):
+        band_slice(data, (5.0, 5.0000001))
+    assert band_slice(data, (0.5, 10.0)).size == f.size  # the messages only: the band's lines are as before
+
+
 def test_bad_input_raises_input_error():
     data, _ = car_like("body", noise=0.0)
     with pytest.raises(InputError, match="outside the data"):

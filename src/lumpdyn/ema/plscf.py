@@ -108,13 +108,24 @@ def band_slice(frf: FRFData, band_hz=None) -> np.ndarray:
             raise InputError(f"band must be two frequencies [Hz], got {band_hz!r}") from None
     tol = 1e-9 * max(abs(f[-1]), 1.0)
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo >= hi:
-        raise InputError(f"band [{lo:g}, {hi:g}] Hz is empty: the low end must be below the high end")
+        raise InputError("band [{}, {}] Hz is empty: the low end must be below the high end".format(*_apart(lo, hi)))
     if lo < f[0] - tol or hi > f[-1] + tol:
-        raise InputError(f"band [{lo:g}, {hi:g}] Hz is outside the data ({f[0]:g} to {f[-1]:g} Hz)")
+        (a, f0), (b, f1) = _apart(lo, f[0], lo < f[0] - tol), _apart(hi, f[-1], hi > f[-1] + tol)
+        raise InputError(f"band [{a}, {b}] Hz is outside the data ({f0} to {f1} Hz)")
     idx = np.flatnonzero((f >= lo - tol) & (f <= hi + tol))
     if idx.size < 8:
-        raise InputError(f"band [{lo:g}, {hi:g}] Hz holds only {idx.size} lines; at least 8 are needed")
+        raise InputError("band [{}, {}] Hz holds only {} lines; at least 8 are needed".format(*_apart(lo, hi), idx.size))
     return idx
+
+
+def _apart(a: float, b: float, differ: bool = True) -> tuple[str, str]:
+    """``a`` and ``b`` as ``%g`` writes them, with more significant digits (up to 17) where it would
+    write two numbers alike that ``differ`` (a band end of 10.00001 Hz beside data ending at 10 Hz)."""
+    for digits in range(6, 18 if differ else 7):
+        sa, sb = f"{float(a):.{digits}g}", f"{float(b):.{digits}g}"
+        if sa != sb or a == b:
+            break
+    return sa, sb
 
 
 def _weights(frf: FRFData, idx, weighting) -> np.ndarray:
