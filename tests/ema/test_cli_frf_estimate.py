@@ -70,6 +70,23 @@ def test_averages_overlap_and_window_are_applied(capsys, tmp_path, time_csv):
     assert frf.kind == "accelerance" and list(frf.outputs) == ["2+Z"] and list(frf.references) == ["1+Z"]
 
 
+def test_a_single_average_warns_that_its_coherence_says_nothing(capsys, tmp_path, time_csv):
+    """One segment: gyx gyx* = gxx gyy holds exactly, so the coherence is 1 on every line whatever the
+    noise; the command says so in one warning line (and says nothing with several averages)."""
+    out = tmp_path / "frf.csv"
+    rc, text, err = cli(capsys, "ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
+                        "--averages", "1", "--out", out, "--json")
+    assert rc == 0, err
+    assert json.loads(text)["n_averages"] == 1
+    assert err.count("\n") == 1 and err.startswith("lumpdyn: warning: ")
+    assert "single average is 1" in err and "tells nothing" in err
+    coherence = read_frf_csv(out).coherence[0, 0, 1:]  # line 0 (DC) aside
+    assert np.allclose(coherence, 1.0, atol=1e-6)
+    rc, _, err = cli(capsys, "ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
+                     "--averages", "2", "--out", tmp_path / "two.csv")
+    assert rc == 0 and err == ""
+
+
 @pytest.mark.parametrize("argv, needle", [
     (("--reference", "9+Z"), "--reference 9+Z: is not a channel"),
     (("--overlap", "100"), "--overlap 100: must be below 100"),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 from lumpdyn.cli.common import Outputs, input_file, non_negative_float, option_words, positive_int, print_json
 from lumpdyn.errors import InputError
 from lumpdyn.fe.kinds import FRF_KINDS
@@ -152,6 +154,9 @@ def run(args) -> int:
     with option_words(*WORDS):
         frf = estimate_frf(data, refs, method=args.estimator, nperseg=nperseg, overlap=overlap,
                            window="hann" if args.window == "hann" else "boxcar", kind=args.kind)
+    if int(frf.meta["n_averages"]) == 1:
+        print("lumpdyn: warning: one average: the coherence of a single average is 1 by construction and tells "
+              "nothing of noise or nonlinearity; average several segments (--averages N, N > 1)", file=sys.stderr)
     if out.suffix.lower() == ".csv":
         outs.add(out, _made(lambda p: write_frf_csv(p, frf), ".csv"))
     else:
