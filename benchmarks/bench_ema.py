@@ -220,6 +220,24 @@ def whole(data, truth, args):
           f"{statistics.median(t_read):.3f} s (fastest {min(t_read):.3f} s), which leaves "
           f"{budget - statistics.median(t_read):.3f} s for the identification; it takes {t_id:.3f} s "
           "in-process, warm (diagram, confirmed selection, NLS, shapes)")
+    with threadpool_limits(args.threads):
+        t_la = timed(lambda: bare_denominators(args.order // 2, data.n_outputs), args.repeat)[0]
+    print(f"the diagram's bare linear algebra alone (the {args.order // 2} orders' rank-k updates and LU solves, "
+          f"no roots): {t_la:.3f} s")
+
+
+def bare_denominators(n_orders, n_out, seed=0):
+    """What pLSCF's orders cost in LAPACK alone: at each order a rank-``2 n_out`` update of the
+    reduced normal matrix and one solve of its leading block (random matrices of the same sizes)."""
+    rng = np.random.default_rng(seed)
+    p1 = 2 * n_orders + 1
+    a = rng.standard_normal((p1, p1))
+    mp = a @ a.T + p1 * np.eye(p1)
+    g = rng.standard_normal((p1 * n_out, p1))
+    for p in range(2, p1, 2):
+        rows = g[(p - 2) * n_out : (p + 1) * n_out]
+        mp -= rows.T @ rows
+        np.linalg.solve(mp[:p, :p], -mp[:p, p : p + 1])
 
 
 if __name__ == "__main__":
