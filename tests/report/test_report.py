@@ -60,15 +60,26 @@ def test_mode_pngs_have_equal_axis_scales(nominal_vm):
         np.testing.assert_allclose(box / box.max(), spans / spans.max(), rtol=1e-9)
 
 
-def test_png_option_writes_every_figure(tmp_path, study_dir):
+def test_png_option_writes_every_figure(tmp_path, study_dir, capsys):
+    """Every figure as PNG; with --json one object on stdout naming every file written, each with its
+    size on disk in bytes, and the sections the HTML holds."""
     out, png = tmp_path / "r.html", tmp_path / "png"
     from lumpdyn.cli.main import main
 
-    assert main(["report", "--modes", "3", "--study", str(study_dir), "--out", str(out), "--png", str(png)]) == 0
+    capsys.readouterr()
+    argv = ["report", "--modes", "3", "--study", str(study_dir), "--out", str(out), "--png", str(png), "--json"]
+    assert main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)  # the whole of stdout: one JSON object
     names = sorted(p.name for p in png.iterdir())
     assert names[:3] == ["mode_01_bounce+pitch.png", "mode_02_pitch.png", "mode_03_roll.png"]
     assert {"study_springs_spring_front_n_per_m.png", "study_springs_spring_rear_n_per_m.png"} <= set(names)
     assert all((png / n).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for n in names)
+    on_disk = {str(out): out.stat().st_size, **{str(png / n): (png / n).stat().st_size for n in names}}
+    assert {f["path"]: f["size_bytes"] for f in doc["files"]} == on_disk
+    assert doc["html"] == {"path": str(out), "size_bytes": out.stat().st_size} and doc["png_figures"] == len(names)
+    html = out.read_text()
+    assert doc["sections"] and all(title in html for title in doc["sections"])
+    assert any("stud" in t.lower() for t in doc["sections"]) and doc["inputs"]["study"] == str(study_dir)
 
 
 def test_study_curves_follow_each_spring_with_the_other_held(study_dir):

@@ -45,11 +45,13 @@ def register(subparsers) -> None:
                    help="a study folder: springs.csv, dh.csv, tyres.csv (default: none)")  # fmt: skip
     p.add_argument("--out", required=True, metavar="REPORT.html", help="the HTML file to write (its folder must exist)")
     p.add_argument("--png", default=None, metavar="DIR", help="also write every figure as PNG to DIR (default: none)")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object: the files written with their sizes, the report's sections")  # fmt: skip
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from lumpdyn.cli.common import Outputs, input_file, option_words
+    from lumpdyn.cli.common import Outputs, input_file, option_words, print_json, progress_quiet
     from lumpdyn.cli.vehicle import config_from_args, damping_from_args
     from lumpdyn.errors import InputError
     from lumpdyn.report.build import build_report, check_folders
@@ -80,12 +82,26 @@ def run(args) -> int:
     with option_words(*words):
         report = build_report(built, args.modes, ema=args.ema, ema_options={"max_order": args.order,
                               "band_hz": args.band}, ema_points=args.points, sweep=args.sweep, study=args.study,
-                              png=png is not None)  # fmt: skip
+                              png=png is not None, quiet=progress_quiet(args))  # fmt: skip
     for name, data in report.pngs.items():
         outs.add(Path(png) / name, data, "--png")
     outs.add(out, report.html, "--out")
-    outs.commit()
+    written = outs.commit()
+    if args.json:
+        print_json(_summary(args, built, report, written))
+        return 0
     print(f"wrote {args.out} ({len(report.html.encode('utf-8')) / 1e6:.2f} MB: {', '.join(report.sections)})")
     if png is not None:
         print(f"wrote {len(report.pngs)} PNG figures to {args.png}")
     return 0
+
+
+def _summary(args, built, report, written) -> dict:
+    """The ``--json`` object: what the report holds and every file written, with its size on disk."""
+    files = [{"path": p, "size_bytes": Path(p).stat().st_size, "format": Path(p).suffix.lower().lstrip(".")}
+             for p in written]
+    return {"config": built.config.to_dict(), "sections": list(report.sections),
+            "inputs": {"ema": [str(p) for p in args.ema], "study": args.study, "sweep": args.sweep,
+                       "points": args.points},
+            "html": {"path": str(args.out), "size_bytes": Path(args.out).stat().st_size},
+            "png_figures": len(report.pngs), "files": files}
