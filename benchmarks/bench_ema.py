@@ -18,7 +18,8 @@ prints JSON; both with ``OPENBLAS_NUM_THREADS=1``.  Two more processes are timed
 one that only imports numpy (the start-up floor of any numpy program on the machine), and one
 that does what ``ema identify`` does before and after the identification (its imports, the UFF
 read, JSON out): what is left of sdypy-EMA's time / 20 after it is the time a 20x process leaves
-for the identification, printed beside what the identification takes in-process.
+for the identification, printed beside what it takes in the whole process (the median of the
+whole process less that of start-up + read), and beside the diagram's bare LAPACK work.
 
     python benchmarks/bench_ema.py [--order 300] [--repeat 5] [--threads 1] [--whole-repeat 3]
 """
@@ -43,7 +44,6 @@ from threadpoolctl import threadpool_limits
 
 from _timing import run_timed  # benchmarks/ is the script's folder
 
-from lumpdyn.ema.identify import identify
 from lumpdyn.ema.plscf import plscf
 from lumpdyn.ema.select import select_auto
 from lumpdyn.ema.stabilization import stabilization
@@ -195,11 +195,6 @@ def whole(data, truth, args):
             t_theirs.append(dt)
             t_floor.append(run(floor)[0])
             t_read.append(run(reading)[0])
-        from lumpdyn.ema.io import read_frf
-
-        read = read_frf(path)  # what the command identifies
-        with threadpool_limits(args.threads):
-            t_id = timed(lambda: identify(read, None, args.order), args.repeat)[0]
     f_ours = [m["frequency_hz"] for m in res_ours["modes"]]
     z_ours = [m["damping_ratio"] for m in res_ours["modes"]]
     fe, ze = errors(f_ours, z_ours, truth)
@@ -216,10 +211,11 @@ def whole(data, truth, args):
     print(f"  ratio sdypy-EMA / lumpdyn: medians {statistics.median(t_theirs) / statistics.median(t_ours):.1f}x, "
           f"fastest {min(t_theirs) / min(t_ours):.1f}x")
     budget = statistics.median(t_theirs) / 20
+    t_id = statistics.median(t_ours) - statistics.median(t_read)
     print(f"\n20x budget, start to JSON: {budget:.3f} s; start-up + read alone take "
           f"{statistics.median(t_read):.3f} s (fastest {min(t_read):.3f} s), which leaves "
-          f"{budget - statistics.median(t_read):.3f} s for the identification; it takes {t_id:.3f} s "
-          "in-process, warm (diagram, confirmed selection, NLS, shapes)")
+          f"{budget - statistics.median(t_read):.3f} s for the identification; it takes {t_id:.3f} s of the "
+          "whole process (its median less that of start-up + read: diagram, confirmed selection, NLS, shapes)")
     with threadpool_limits(args.threads):
         t_la = timed(lambda: bare_denominators(args.order // 2, data.n_outputs), args.repeat)[0]
     print(f"the diagram's bare linear algebra alone (the {args.order // 2} orders' rank-k updates and LU solves, "
