@@ -231,7 +231,7 @@ def figure_png(fig, dpi: int = 100) -> bytes:
 # ---------------------------------------------------------------------------- option types
 
 
-def _number(kind: str, test: Callable[[float], bool], cast=float):
+def number_type(kind: str, test: Callable[[float], bool], cast=float):
     def parse(text: str):
         try:
             value = cast(text)
@@ -246,11 +246,11 @@ def _number(kind: str, test: Callable[[float], bool], cast=float):
 
 
 #: argparse ``type=`` callables: the message names the option (argparse adds it) and the rule
-positive_float = _number("a positive number", lambda v: v > 0)
-non_negative_float = _number("zero or a positive number", lambda v: v >= 0)
-positive_int = _number("an integer, at least 1", lambda v: v >= 1, int)
-fraction = _number("between 0 and 1", lambda v: 0 <= v <= 1)
-finite_float = _number("a finite number", lambda v: True)
+positive_float = number_type("a positive number", lambda v: v > 0)
+non_negative_float = number_type("zero or a positive number", lambda v: v >= 0)
+positive_int = number_type("an integer, at least 1", lambda v: v >= 1, int)
+fraction = number_type("between 0 and 1", lambda v: 0 <= v <= 1)
+finite_float = number_type("a finite number", lambda v: True)
 
 
 def add_alias(parser, old: str, new: str, **kwargs) -> None:

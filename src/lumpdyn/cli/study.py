@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import (Outputs, _number, figure_png, finite_float, format_table, fraction, option_words,
-                                print_json)
+from lumpdyn.cli.common import (Outputs, figure_png, finite_float, format_table, fraction, number_type,
+                                option_words, print_json)
 from lumpdyn.cli.vehicle import add_model_options, config_from_args
 from lumpdyn.errors import InputError
 
@@ -27,7 +27,7 @@ SWEPT = {
 _UNSET = object()
 #: the fewest dh values a study can have (:func:`lumpdyn.studies.catalogue.dh_values` needs two)
 MIN_DH_STEPS = 2
-dh_steps = _number(f"an integer, at least {MIN_DH_STEPS}", lambda v: v >= MIN_DH_STEPS, int)
+dh_steps = number_type(f"an integer, at least {MIN_DH_STEPS}", lambda v: v >= MIN_DH_STEPS, int)
 DESCRIPTIONS = {
     "springs": "Every front/rear catalogue spring pair of Table 3.1.7 (thesis sections 4.2-4.9, Figures "
     "4.2.2-4.9.3): DIR/springs.csv and the figures (one axle's spring fixed and the other varied, sprung- and "
