@@ -5,7 +5,6 @@ import json
 import numpy as np
 import pytest
 
-from lumpdyn.cli.main import main
 from lumpdyn.ema.tabular import read_frf_csv
 from lumpdyn.ema.uff import read_uff_frf
 
@@ -34,16 +33,10 @@ def time_csv(tmp_path_factory):
     return path
 
 
-def cli(capsys, *argv):
-    rc = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return rc, out, err
-
-
 @pytest.mark.parametrize("estimator", ["H1", "H2", "Hv"])
-def test_estimators_match_the_exact_sdof_accelerance(capsys, tmp_path, time_csv, estimator):
+def test_estimators_match_the_exact_sdof_accelerance(cli, tmp_path, time_csv, estimator):
     out = tmp_path / "frf.csv"
-    rc, text, err = cli(capsys, "ema", "frf", time_csv, "--estimator", estimator, "--reference", "1+Z",
+    rc, text, err = cli("ema", "frf", time_csv, "--estimator", estimator, "--reference", "1+Z",
                         "--kind", "accelerance", "--averages", "16", "--out", out, "--json")
     assert rc == 0, err
     doc = json.loads(text)
@@ -58,9 +51,9 @@ def test_estimators_match_the_exact_sdof_accelerance(capsys, tmp_path, time_csv,
     assert np.min(frf.coherence[0, 0, band]) > 0.9
 
 
-def test_averages_overlap_and_window_are_applied(capsys, tmp_path, time_csv):
+def test_averages_overlap_and_window_are_applied(cli, tmp_path, time_csv):
     out = tmp_path / "frf.uff"
-    rc, text, err = cli(capsys, "ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
+    rc, text, err = cli("ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
                         "--averages", "8", "--overlap", "0", "--window", "none", "--out", out, "--json")
     assert rc == 0, err
     doc = json.loads(text)
@@ -70,11 +63,11 @@ def test_averages_overlap_and_window_are_applied(capsys, tmp_path, time_csv):
     assert frf.kind == "accelerance" and list(frf.outputs) == ["2+Z"] and list(frf.references) == ["1+Z"]
 
 
-def test_a_single_average_warns_that_its_coherence_says_nothing(capsys, tmp_path, time_csv):
+def test_a_single_average_warns_that_its_coherence_says_nothing(cli, tmp_path, time_csv):
     """One segment: gyx gyx* = gxx gyy holds exactly, so the coherence is 1 on every line whatever the
     noise; the command says so in one warning line (and says nothing with several averages)."""
     out = tmp_path / "frf.csv"
-    rc, text, err = cli(capsys, "ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
+    rc, text, err = cli("ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
                         "--averages", "1", "--out", out, "--json")
     assert rc == 0, err
     assert json.loads(text)["n_averages"] == 1
@@ -82,7 +75,7 @@ def test_a_single_average_warns_that_its_coherence_says_nothing(capsys, tmp_path
     assert "single average is 1" in err and "tells nothing" in err
     coherence = read_frf_csv(out).coherence[0, 0, 1:]  # line 0 (DC) aside
     assert np.allclose(coherence, 1.0, atol=1e-6)
-    rc, _, err = cli(capsys, "ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
+    rc, _, err = cli("ema", "frf", time_csv, "--reference", "1+Z", "--kind", "accelerance",
                      "--averages", "2", "--out", tmp_path / "two.csv")
     assert rc == 0 and err == ""
 
@@ -93,31 +86,31 @@ def test_a_single_average_warns_that_its_coherence_says_nothing(capsys, tmp_path
     ((), "no force channel"),  # CSV in SI without --channels: nothing says which channel is the force
     (("--reference", "1+Z", "--averages", "100000"), "--averages 100000"),
 ])
-def test_bad_input_one_line_nothing_written(capsys, tmp_path, time_csv, argv, needle):
+def test_bad_input_one_line_nothing_written(cli, tmp_path, time_csv, argv, needle):
     out = tmp_path / "frf.uff"
-    rc, text, err = cli(capsys, "ema", "frf", time_csv, "--kind", "accelerance", *argv, "--out", out)
+    rc, text, err = cli("ema", "frf", time_csv, "--kind", "accelerance", *argv, "--out", out)
     assert rc == 2 and needle in err and err.count("\n") == 1 and not text
     assert list(tmp_path.iterdir()) == []
 
 
-def test_shared_time_file_without_force_is_refused(capsys, tmp_path, real_time_path):
+def test_shared_time_file_without_force_is_refused(cli, tmp_path, real_time_path):
     # four accelerations, no force channel, the label 1+Z twice: no reference is usable
     out = tmp_path / "frf.uff"
     for argv, needle in [((), "no force channel"), (("--reference", "1+Z"), "is repeated (channels 1, 4)"),
                          (("--reference", "2+Z"), "is acceleration, not a force")]:
-        rc, text, err = cli(capsys, "ema", "frf", real_time_path, *argv, "--out", out)
+        rc, text, err = cli("ema", "frf", real_time_path, *argv, "--out", out)
         assert rc == 2 and needle in err and err.count("\n") == 1, err
     assert list(tmp_path.iterdir()) == []
 
 
 # ------------------------------------------------------------- .txt FRFs with point numbers
 
-def test_txt_frfs_with_points_write_uff55_and_synthesis(capsys, tmp_path, data_dir):
+def test_txt_frfs_with_points_write_uff55_and_synthesis(cli, tmp_path, data_dir):
     from lumpdyn.ema.uff55 import read_uff_modes
 
     files = [data_dir / f"meas_point_{k}.txt" for k in (1, 2, 3)]
     modes, synth = tmp_path / "m.uff", tmp_path / "s.uff"
-    rc, _, err = cli(capsys, "ema", "identify", *files, "--kind", "accelerance", "--df", "1", "--f0", "0",
+    rc, _, err = cli("ema", "identify", *files, "--kind", "accelerance", "--df", "1", "--f0", "0",
                      "--points", "1,2,3+Z", "--reference", "1", "--order", "30", "--uff", modes, "--synthesis", synth)
     assert rc == 0, err
     m = read_uff_modes(modes)
@@ -134,15 +127,15 @@ def test_txt_frfs_with_points_write_uff55_and_synthesis(capsys, tmp_path, data_d
     (("--points", "1,1,2"), "--points: a point is given twice"),
     (("--points", "a,b,c"), "--points: 'a' is not a point"),
 ])
-def test_bad_txt_points_one_line(capsys, tmp_path, data_dir, argv, needle):
+def test_bad_txt_points_one_line(cli, tmp_path, data_dir, argv, needle):
     files = [data_dir / f"meas_point_{k}.txt" for k in (1, 2, 3)]
-    rc, out, err = cli(capsys, "ema", "identify", *files, "--kind", "accelerance", "--df", "1", "--f0", "0",
+    rc, out, err = cli("ema", "identify", *files, "--kind", "accelerance", "--df", "1", "--f0", "0",
                        *argv, "--uff", tmp_path / "m.uff")
     assert rc == 2 and needle in err and err.count("\n") == 1 and not out
     assert list(tmp_path.iterdir()) == []
 
 
-def test_volts_with_a_channel_table_give_the_si_frf(capsys, tmp_path, time_csv):
+def test_volts_with_a_channel_table_give_the_si_frf(cli, tmp_path, time_csv):
     # the same signals as transducer voltages (load cell 2.316 mV/N, accelerometer 10.31 mV/g):
     # the channel table converts them, tells force from acceleration and relabels by point
     a = np.loadtxt(time_csv, delimiter=",", skiprows=1)
@@ -154,7 +147,7 @@ def test_volts_with_a_channel_table_give_the_si_frf(capsys, tmp_path, time_csv):
     table.write_text("channel,point,direction,quantity,sensitivity,sensitivity_unit\n"
                      "ch1,9,+Z,force,2.316,mV/N\nch2,3,+Z,acceleration,10.31,mV/g\n")
     out = tmp_path / "frf.csv"
-    rc, text, err = cli(capsys, "ema", "frf", raw, "--channels", table, "--averages", "16", "--out", out, "--json")
+    rc, text, err = cli("ema", "frf", raw, "--channels", table, "--averages", "16", "--out", out, "--json")
     assert rc == 0, err
     doc = json.loads(text)
     assert doc["references"] == ["9+Z"] and doc["outputs"] == ["3+Z"] and doc["kind"] == "accelerance"

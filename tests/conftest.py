@@ -1,4 +1,4 @@
-"""Shared helpers: run the ``lumpdyn`` command in-process."""
+"""Shared helpers of every test folder: run the ``lumpdyn`` command in-process."""
 
 import json
 
