@@ -41,11 +41,11 @@ def _gains(f, rhs, lam, kind, residuals, wt, leverage=False):
     ratio = wt / wt[:, :1]
     if np.allclose(ratio, ratio[:1], rtol=1e-9):  # one weight profile for all FRFs: one QR
         u, sc = wt[:, 0], ratio[0]
-        x, rr, misfit = _least_squares(a * u[:, None], rhs * u[:, None])  # x (n_col, n_frf)
+        aw = a * u[:, None]
+        x, rr, misfit = _least_squares(aw, rhs * u[:, None])  # x (n_col, n_frf)
         blocks = np.linalg.inv(rr[k[:, :, None], k[:, None, :]])  # (n, 2, 2)
         need = np.einsum("nac,nab,nbc->n", x[k] * sc, blocks, x[k] * sc)
         if leverage:
-            aw = a * u[:, None]
             hat = np.sum((aw @ rr) * aw, axis=1)
             return need, misfit * sc, np.broadcast_to(hat[:, None], misfit.shape)
         return need, misfit * sc
