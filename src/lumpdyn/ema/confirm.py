@@ -341,8 +341,7 @@ def _fits_better(frf, lam, before, band, residuals, noise) -> bool:
     f, rhs = _lines(frf, band)
     wt = _row_weights(noise, rhs.shape)
     with threadpool_limits(1):
-        chi2 = [float(np.sum(_gains(f, rhs, p, frf.kind, residuals, wt)[1] ** 2)) if p.size
-                else float(np.sum((rhs * wt) ** 2)) for p in (lam, before)]
+        chi2 = [float(np.sum(_gains(f, rhs, p, frf.kind, residuals, wt)[1] ** 2)) for p in (lam, before)]
     return chi2[1] - chi2[0] > (lam.size - before.size) * bic_penalty(f.size, rhs.shape[1])
 
 
