@@ -44,9 +44,9 @@ from threadpoolctl import threadpool_limits
 
 from _timing import run_timed  # benchmarks/ is the script's folder
 
-from lumpdyn.ema.plscf import plscf
-from lumpdyn.ema.select import select_auto
-from lumpdyn.ema.stabilization import stabilization
+from lumpdyn.ema.identification.plscf import plscf
+from lumpdyn.ema.identification.select import select_auto
+from lumpdyn.ema.identification.stabilization import stabilization
 from lumpdyn.ema.synthetic import car_like
 
 
@@ -147,7 +147,7 @@ READ_SCRIPT = """
 import json, sys
 from lumpdyn.cli import ema, main
 from lumpdyn.ema import identify
-from lumpdyn.ema.io import read_frf
+from lumpdyn.ema.io.read import read_frf
 data = read_frf(sys.argv[1])
 print(json.dumps({"outputs": list(data.outputs), "lines": int(data.frequency_hz.size)}))
 """
@@ -170,7 +170,7 @@ print(json.dumps({"frequency_hz": [float(v) for v in m.nat_freq], "damping_ratio
 
 def whole(data, truth, args):
     """Both whole processes on the same UFF file, medians of ``--whole-repeat`` runs each."""
-    from lumpdyn.ema.uff import write_uff58
+    from lumpdyn.ema.io.uff import write_uff58
 
     env = dict(os.environ, OPENBLAS_NUM_THREADS=str(args.threads), OMP_NUM_THREADS=str(args.threads),
                MKL_NUM_THREADS=str(args.threads))

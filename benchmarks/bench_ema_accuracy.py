@@ -1,12 +1,12 @@
-"""Accuracy benchmark of ``lumpdyn.ema.identify`` on FRF sets as hard as the thesis's (issue 10).
+"""Accuracy benchmark of ``lumpdyn.ema.identification.identify`` on FRF sets as hard as the thesis's (issue 10).
 
 For each class of :mod:`lumpdyn.ema.hard_sets` (weak heavily damped modes, a close pair, a narrow
 band, two roving acquisitions sharing points 1-4, order 300 on 181 lines, a 0.6 %-damped bounce
 mode under noise proportional to the response) and several noise seeds:
 
-* the noise limit: a nonlinear least-squares fit of the same FRFs (:func:`lumpdyn.ema.nls.refine`)
+* the noise limit: a nonlinear least-squares fit of the same FRFs (:func:`lumpdyn.ema.identification.nls.refine`)
   started from the true poles, weighted with the true noise levels (and profile along the lines);
-* lumpdyn: the whole automatic identification (:func:`lumpdyn.ema.identify.identify`) at the class's order.
+* lumpdyn: the whole automatic identification (:func:`lumpdyn.ema.identification.identify.identify`) at the class's order.
 
 Printed per class (worst over modes and seeds): frequency error [%], damping error (relative [%],
 and in percentage points below 2 % damping) of lumpdyn and of the limit, missed and extra modes,
@@ -30,10 +30,10 @@ from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import combine_frf
 from lumpdyn.ema.hard_sets import CLASSES, hard_case
-from lumpdyn.ema.identify import identify
-from lumpdyn.ema.lsfd import lsfd
-from lumpdyn.ema.nls import refine
-from lumpdyn.ema.tabular import read_frf_text
+from lumpdyn.ema.identification.identify import identify
+from lumpdyn.ema.identification.lsfd import lsfd
+from lumpdyn.ema.identification.nls import refine
+from lumpdyn.ema.io.tabular import read_frf_text
 from lumpdyn.fe.modes import mac
 
 HERE = os.path.dirname(os.path.abspath(__file__))

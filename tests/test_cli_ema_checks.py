@@ -9,7 +9,7 @@ import pytest
 
 from lumpdyn.ema.correlate import correlate
 from lumpdyn.ema.synthetic import car_like
-from lumpdyn.ema.tabular import write_frf_npz
+from lumpdyn.ema.io.tabular import write_frf_npz
 
 DATA = __import__("pathlib").Path(__file__).resolve().parent / "data" / "external"
 
@@ -37,7 +37,7 @@ def test_pair_far_apart_in_frequency_is_flagged():
 
 
 def test_rig_tolerance_default_covers_51_5_hz_against_a_50_hz_rig():
-    # the rule of lumpdyn.ema.select.flag_rig, |f - f_rig| <= tolerance f_rig, with the CLI default
+    # the rule of lumpdyn.ema.identification.select.flag_rig, |f - f_rig| <= tolerance f_rig, with the CLI default
     from lumpdyn.cli.ema import RIG_TOLERANCE_PCT
 
     f = np.array([51.5, 53.0])

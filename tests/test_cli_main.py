@@ -63,7 +63,7 @@ def test_ema_identify_runs_without_scipy_or_matplotlib(tmp_path):
     """The identification path is numpy only: scipy's and matplotlib's imports are most of a
     process's start (issue 10's whole-process speed)."""
     from lumpdyn.ema.synthetic import car_like
-    from lumpdyn.ema.uff import write_uff58
+    from lumpdyn.ema.io.uff import write_uff58
 
     data, _ = car_like("full", noise=0.01, seed=0)
     path = tmp_path / "full.uff"

@@ -143,8 +143,8 @@ def test_plotting_functions_return_a_figure_and_draw_on_a_given_ax():
     from matplotlib.figure import Figure
 
     from lumpdyn.ema.correlate import correlate, plot_mac
-    from lumpdyn.ema.plscf import plscf
-    from lumpdyn.ema.stabilization import plot_stabilization, stabilization
+    from lumpdyn.ema.identification.plscf import plscf
+    from lumpdyn.ema.identification.stabilization import plot_stabilization, stabilization
     from lumpdyn.ema.synthetic import car_like
     from lumpdyn.vehicles.analysis import analyse
     from lumpdyn.vehicles.config import VehicleConfig

@@ -58,7 +58,7 @@ def test_no_module_called_table_or_tables():
 
 
 def test_csv_table_has_its_own_name():
-    classes = {n.name for n in ast.walk(ast.parse((SRC / "ema" / "_textio.py").read_text())) if isinstance(n, ast.ClassDef)}
+    classes = {n.name for n in ast.walk(ast.parse((SRC / "ema" / "io" / "_textio.py").read_text())) if isinstance(n, ast.ClassDef)}
     assert "CsvTable" in classes and "Table" not in classes
 
 
@@ -99,12 +99,12 @@ def test_number_checks_live_in_one_module():
     with pytest.raises(DataFileError, match=r"^t.csv line 7, column 'reading_m': 'nan' is not a finite number$"):
         finite_number("nan", "t.csv line 7", column="reading_m", strict=False, error=DataFileError)
     for rel in ("vehicles/data.py", "vehicles/dampers.py", "vehicles/parameters.py", "studies/spec.py", "springs/theory.py",
-                "springs/tension.py", "ema/geometry.py"):
+                "springs/tension.py", "ema/io/geometry.py"):
         text = (SRC / rel).read_text(encoding="utf-8")
         assert "lumpdyn._checks" in text, rel
         assert "is not a finite number\")" not in text.replace("'", '"'), rel
     # no private number parser beside it (the twins of session 2: geometry._num, tension._parse_float)
-    parsers = {f"{rel}:{node.name}" for rel in ("ema/geometry.py", "springs/tension.py", "ema/_textio.py")
+    parsers = {f"{rel}:{node.name}" for rel in ("ema/io/geometry.py", "springs/tension.py", "ema/io/_textio.py")
                for node in ast.walk(ast.parse((SRC / rel).read_text(encoding="utf-8")))
                if isinstance(node, ast.FunctionDef) and node.name in ("_num", "_parse_float", "_float", "_number")}
     assert not parsers, parsers

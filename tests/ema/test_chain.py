@@ -13,8 +13,8 @@ import pytest
 
 from lumpdyn.cli.main import main
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.geometry import thesis_points
-from lumpdyn.ema.uff import write_uff58
+from lumpdyn.ema.io.geometry import thesis_points
+from lumpdyn.ema.io.uff import write_uff58
 from lumpdyn.fe import frf
 from lumpdyn.vehicles import build
 from lumpdyn.vehicles.analysis import analyse

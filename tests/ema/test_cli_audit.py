@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from lumpdyn.ema.synthetic import car_like
-from lumpdyn.ema.tabular import write_frf_npz
-from lumpdyn.ema.uff import write_uff58
+from lumpdyn.ema.io.tabular import write_frf_npz
+from lumpdyn.ema.io.uff import write_uff58
 
 
 @pytest.fixture(scope="module")
@@ -80,7 +80,7 @@ def test_recall_near_the_bottom_of_the_band_proposes_no_nan_pole():
     # asked for a damping ratio above 1, and the NaN pole went on into the refinement
     import warnings
 
-    from lumpdyn.ema.confirm import _noise_of, recall
+    from lumpdyn.ema.identification.confirm import _noise_of, recall
     from lumpdyn.ema.synthetic import synthetic_frf
 
     f = 0.5 + 0.05 * np.arange(191)
@@ -145,7 +145,7 @@ def test_frequency_lists_are_checked_and_named_before_the_work(body_uff, cli, op
 
 def test_reader_messages_name_the_kind_option(tmp_path, cli):
     data, _ = car_like("body", noise=0.005, seed=1)
-    from lumpdyn.ema.tabular import write_frf_csv
+    from lumpdyn.ema.io.tabular import write_frf_csv
 
     src = tmp_path / "nokind.csv"
     write_frf_csv(src, data)
@@ -162,7 +162,7 @@ def test_files_that_hold_no_frfs_say_what_they_hold(tmp_path, cli):
     for extra in ((), ("--kind", "accelerance")):
         code, _, err = cli("ema", "identify", tmp_path / "run.csv", *extra)
         one_line_error(code, err, "time histories", "lumpdyn ema frf")
-    from lumpdyn.ema._uffio import write_sets
+    from lumpdyn.ema.io._uffio import write_sets
 
     x = np.arange(64) / 128.0
     write_sets(tmp_path / "run.uff", [{
@@ -222,7 +222,7 @@ def test_roving_acquisitions_with_shared_points_write_every_output(tmp_path, cli
     # the thesis's Test 3 workflow: `identify a.uff b.uff --png/--uff/--synthesis` with points in both
     # stopped with "output 4+Z is in both ...; pass duplicates='first' or 'keep'" (the JSON run worked)
     from lumpdyn.ema.data import FRFData
-    from lumpdyn.ema.uff import read_uff_frf, read_uff_modes
+    from lumpdyn.ema.io.uff import read_uff_frf, read_uff_modes
 
     data, truth = car_like("body", noise=0.005, seed=1)
     paths = []
@@ -244,7 +244,7 @@ def test_roving_acquisitions_with_shared_points_write_every_output(tmp_path, cli
 
 def transmissibility_csv(path):
     """Road-input FRFs (response per base acceleration) as `lumpdyn frf --road ... --out F.csv` writes them."""
-    from lumpdyn.ema.tabular import write_frf_csv
+    from lumpdyn.ema.io.tabular import write_frf_csv
 
     data, _ = car_like("body", noise=0.005, seed=1)
     write_frf_csv(path, data)
@@ -256,7 +256,7 @@ def test_synthesis_of_transmissibilities_is_not_labelled_per_newton(tmp_path, cl
     # the synthesis UFF said "Accelerance m/s2 / Force N" for FRFs per base acceleration
     import pyuff
 
-    from lumpdyn.ema.uff import read_uff_frf
+    from lumpdyn.ema.io.uff import read_uff_frf
 
     src, syn = transmissibility_csv(tmp_path / "road.csv"), tmp_path / "syn.uff"
     code, _, err = cli("ema", "identify", src, "--order", 60, "--synthesis", syn)

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from lumpdyn.cli.main import main
-from lumpdyn.ema._uffio import write_sets
-from lumpdyn.ema.geometry import thesis_points
+from lumpdyn.ema.io._uffio import write_sets
+from lumpdyn.ema.io.geometry import thesis_points
 
 SENSORS = [f"{p}+Z" for p in range(1, 9)]
 MM = 1000.0  # file length unit per metre (UFF 164 length factor)

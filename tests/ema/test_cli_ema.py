@@ -9,7 +9,7 @@ import pytest
 from lumpdyn.cli.main import main
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.synthetic import car_like
-from lumpdyn.ema.tabular import write_frf_npz
+from lumpdyn.ema.io.tabular import write_frf_npz
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from lumpdyn.ema.tabular import read_frf_csv
-from lumpdyn.ema.uff import read_uff_frf
+from lumpdyn.ema.io.tabular import read_frf_csv
+from lumpdyn.ema.io.uff import read_uff_frf
 
 FS = 512.0  # Hz
 N = 2**15
@@ -106,7 +106,7 @@ def test_shared_time_file_without_force_is_refused(cli, tmp_path, real_time_path
 # ------------------------------------------------------------- .txt FRFs with point numbers
 
 def test_txt_frfs_with_points_write_uff55_and_synthesis(cli, tmp_path, data_dir):
-    from lumpdyn.ema.uff55 import read_uff_modes
+    from lumpdyn.ema.io.uff55 import read_uff_modes
 
     files = [data_dir / f"meas_point_{k}.txt" for k in (1, 2, 3)]
     modes, synth = tmp_path / "m.uff", tmp_path / "s.uff"

@@ -4,7 +4,7 @@ import numpy as np
 
 from lumpdyn.cli.main import main
 from lumpdyn.ema.synthetic import car_like
-from lumpdyn.ema.uff import read_uff_frf, read_uff_modes, write_uff58
+from lumpdyn.ema.io.uff import read_uff_frf, read_uff_modes, write_uff58
 
 
 def test_modes_and_synthesis_round_trip(tmp_path, capsys):

@@ -5,7 +5,7 @@ import pytest
 
 from lumpdyn.ema.data import FRFData, TimeData
 from lumpdyn.ema.estimate import auto_spectra, convert_frf, estimate_frf, frf_from_spectra, spectra, volts_to_si
-from lumpdyn.ema.tabular import Channel, sensitivity_si
+from lumpdyn.ema.io.tabular import Channel, sensitivity_si
 from lumpdyn.errors import InputError, SolverError
 
 FS = 512.0
@@ -168,7 +168,7 @@ def test_kind_conversion_follows_i_omega():
 
 
 def test_real_time_file_spectra(real_time_path):
-    from lumpdyn.ema.uff import read_uff_time
+    from lumpdyn.ema.io.uff import read_uff_time
 
     td = read_uff_time(real_time_path)
     f, psd = auto_spectra(td, nperseg=4096, detrend=None)

@@ -12,7 +12,7 @@ from scipy import signal
 
 from lumpdyn.ema.data import FRFData, TimeData
 from lumpdyn.ema.estimate import auto_spectra, convert_frf, estimate_frf, volts_to_si
-from lumpdyn.ema.tabular import read_channel_table, read_time_csv, sensitivity_si
+from lumpdyn.ema.io.tabular import read_channel_table, read_time_csv, sensitivity_si
 
 G0 = 9.80665
 FS = 256.0
@@ -166,7 +166,7 @@ def test_reference_order_is_respected_with_two_inputs():
 
 
 def test_psd_of_real_time_file_satisfies_parseval(real_time_path):
-    from lumpdyn.ema.uff import read_uff_time
+    from lumpdyn.ema.io.uff import read_uff_time
 
     td = read_uff_time(real_time_path)
     assert td.sample_rate_hz == pytest.approx(3200.0) and td.n_samples == 222400

@@ -8,9 +8,9 @@ import pytest
 
 from lumpdyn.ema.data import combine_frf
 from lumpdyn.ema.hard_sets import CLASSES, hard_case
-from lumpdyn.ema.identify import identify
-from lumpdyn.ema.lsfd import lsfd
-from lumpdyn.ema.nls import refine
+from lumpdyn.ema.identification.identify import identify
+from lumpdyn.ema.identification.lsfd import lsfd
+from lumpdyn.ema.identification.nls import refine
 from lumpdyn.fe.modes import mac
 
 

@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 
 from lumpdyn.cli.main import main
-from lumpdyn.ema.confirm import bic_penalty, confirm, recall
+from lumpdyn.ema.identification.confirm import bic_penalty, confirm, recall
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.hard_sets import hard_case
-from lumpdyn.ema.identify import identify
-from lumpdyn.ema.nls import refine
-from lumpdyn.ema.plscf import highest_order, plscf
+from lumpdyn.ema.identification.identify import identify
+from lumpdyn.ema.identification.nls import refine
+from lumpdyn.ema.identification.plscf import highest_order, plscf
 from lumpdyn.ema.synthetic import car_like, synthetic_frf
-from lumpdyn.ema.tabular import write_frf_npz
+from lumpdyn.ema.io.tabular import write_frf_npz
 from lumpdyn.fe.modes import mac
 
 

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.identify import AcquisitionWarning, IdentifiedModes, identify
+from lumpdyn.ema.identification.identify import AcquisitionWarning, IdentifiedModes, identify
 from lumpdyn.ema.synthetic import car_like, synthetic_frf
-from lumpdyn.ema.tabular import read_frf_text
+from lumpdyn.ema.io.tabular import read_frf_text
 from lumpdyn.errors import InputError
 from lumpdyn.fe.modes import mac
 

@@ -7,9 +7,9 @@ import pytest
 import pyuff
 
 from lumpdyn.ema.data import DataWarning, combine_frf
-from lumpdyn.ema.io import read_frf
-from lumpdyn.ema.tabular import read_channel_table, read_frf_csv, read_time_csv, sensitivity_si
-from lumpdyn.ema.uff import read_uff_frf, read_uff_time, write_uff55
+from lumpdyn.ema.io.read import read_frf
+from lumpdyn.ema.io.tabular import read_channel_table, read_frf_csv, read_time_csv, sensitivity_si
+from lumpdyn.ema.io.uff import read_uff_frf, read_uff_time, write_uff55
 from lumpdyn.errors import DataFileError, InputError
 
 F = 1.0 + 0.5 * np.arange(60)

@@ -5,9 +5,9 @@ import pytest
 
 from lumpdyn.ema.data import FRFData, combine_frf
 from lumpdyn.ema.estimate import convert_frf
-from lumpdyn.ema.geometry import parse_dof, read_points_csv, thesis_points
-from lumpdyn.ema.io import read_frf, read_frf_files
-from lumpdyn.ema.tabular import (
+from lumpdyn.ema.io.geometry import parse_dof, read_points_csv, thesis_points
+from lumpdyn.ema.io.read import read_frf, read_frf_files
+from lumpdyn.ema.io.tabular import (
     read_channel_table,
     read_frf_csv,
     read_frf_npz,
@@ -17,7 +17,7 @@ from lumpdyn.ema.tabular import (
     write_frf_csv,
     write_frf_npz,
 )
-from lumpdyn.ema.uff import read_uff_frf, write_uff58
+from lumpdyn.ema.io.uff import read_uff_frf, write_uff58
 from lumpdyn.errors import DataFileError, InputError
 
 BEAM_MODES_HZ = (51.5, 142.2, 278.7, 460.4, 687.2, 958.5)  # README of the external data (approximate)

@@ -9,8 +9,8 @@ import warnings
 import numpy as np
 import pytest
 
-from lumpdyn.ema.io import read_frf
-from lumpdyn.ema.tabular import read_channel_table, read_frf_csv, read_frf_text
+from lumpdyn.ema.io.read import read_frf
+from lumpdyn.ema.io.tabular import read_channel_table, read_frf_csv, read_frf_text
 from lumpdyn.errors import DataFileError
 
 F = np.linspace(1.0, 50.0, 120)

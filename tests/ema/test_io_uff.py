@@ -5,8 +5,8 @@ import pytest
 import pyuff
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.geometry import frame_from_points
-from lumpdyn.ema.uff import read_uff_frf, read_uff_geometry, read_uff_modes, read_uff_time, write_uff55, write_uff58
+from lumpdyn.ema.io.geometry import frame_from_points
+from lumpdyn.ema.io.uff import read_uff_frf, read_uff_geometry, read_uff_modes, read_uff_time, write_uff55, write_uff58
 from lumpdyn.errors import DataFileError, InputError
 
 GEOMETRY = "testlab_geometry_161_164_18_15_82.uff"

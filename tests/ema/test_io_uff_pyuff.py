@@ -12,7 +12,7 @@ import pytest
 import pyuff
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.uff import read_uff_frf, read_uff_geometry, write_uff55, write_uff58
+from lumpdyn.ema.io.uff import read_uff_frf, read_uff_geometry, write_uff55, write_uff58
 from lumpdyn.errors import DataFileError
 
 G0 = 9.80665

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from lumpdyn.ema.lsfd import _basis, _real_basis
-from lumpdyn.ema.nls import GRAM_CONDITION, _inverse_gram, _refined
-from lumpdyn.ema.select import _distinct, _median
+from lumpdyn.ema.identification.lsfd import _basis, _real_basis
+from lumpdyn.ema.identification.nls import GRAM_CONDITION, _inverse_gram, _refined
+from lumpdyn.ema.identification.select import _distinct, _median
 
 
 @pytest.mark.parametrize("kind", ["receptance", "mobility", "accelerance"])

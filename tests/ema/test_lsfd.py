@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.lsfd import (
+from lumpdyn.ema.identification.lsfd import (
     automac,
     lsfd,
     mode_significance,

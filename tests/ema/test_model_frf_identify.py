@@ -1,4 +1,4 @@
-"""A model FRF goes straight into ``lumpdyn.ema.identify``: one FRF class for model and test."""
+"""A model FRF goes straight into ``lumpdyn.ema.identification.identify``: one FRF class for model and test."""
 
 import numpy as np
 import pytest

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.plscf import PoleTable, band_slice, plscf
+from lumpdyn.ema.identification.plscf import PoleTable, band_slice, plscf
 from lumpdyn.ema.synthetic import car_like, synthetic_frf
 from lumpdyn.errors import InputError
 
@@ -118,7 +118,7 @@ def test_bad_input_raises_input_error():
 def test_a_conjugate_pair_of_seeds_can_split_into_two_real_roots():
     # from one order to the next a pair near the real axis may become two real roots; free seeds
     # that are exact conjugates stay conjugate under the iteration unless they are spread apart
-    from lumpdyn.ema import _polyroots
+    from lumpdyn.ema.identification import _polyroots
 
     rng = np.random.default_rng(5)
     pairs = rng.uniform(0.8, 0.99, 29) * np.exp(1j * np.sort(rng.uniform(0.05, np.pi - 0.05, 29)))
@@ -134,8 +134,8 @@ def test_a_conjugate_pair_of_seeds_can_split_into_two_real_roots():
 
 
 def test_lag_sums_by_fft_equal_the_direct_sums():
-    from lumpdyn.ema._polyroots import powers
-    from lumpdyn.ema.plscf import _lag_sums
+    from lumpdyn.ema.identification._polyroots import powers
+    from lumpdyn.ema.identification.plscf import _lag_sums
 
     rng = np.random.default_rng(0)
     uniform = 0.5 + 0.05 * np.arange(1391)  # lines k df up to the band top: one FFT

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.plscf import plscf
-from lumpdyn.ema.select import flag_rig, select_auto, select_near
-from lumpdyn.ema.stabilization import LETTERS, mode_indicator, plot_stabilization, stabilization, sum_frf
+from lumpdyn.ema.identification.plscf import plscf
+from lumpdyn.ema.identification.select import flag_rig, select_auto, select_near
+from lumpdyn.ema.identification.stabilization import LETTERS, mode_indicator, plot_stabilization, stabilization, sum_frf
 from lumpdyn.ema.synthetic import car_like, synthetic_frf
 from lumpdyn.errors import InputError
 

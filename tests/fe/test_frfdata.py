@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import lumpdyn.ema.data
-import lumpdyn.ema.geometry
+import lumpdyn.ema.io.geometry
 from lumpdyn.errors import InputError
 from lumpdyn.fe import FRFData, Model, frf
 from lumpdyn.fe.frfdata import dof_label, node_dofs, parse_dof
@@ -49,7 +49,7 @@ def test_rotational_dof_is_labelled_rx_and_read_back():
 
 
 def test_one_label_codec_for_kernel_and_test_dofs():
-    assert lumpdyn.ema.geometry.parse_dof is parse_dof and lumpdyn.ema.geometry.dof_label is dof_label
+    assert lumpdyn.ema.io.geometry.parse_dof is parse_dof and lumpdyn.ema.io.geometry.dof_label is dof_label
     labels = [dof_label(12, d) for d in range(1, 7)]
     assert labels == ["12+X", "12+Y", "12+Z", "12+RX", "12+RY", "12+RZ"]
     assert node_dofs(labels) == tuple((12, d) for d in range(1, 7))

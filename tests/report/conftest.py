@@ -96,7 +96,7 @@ def ema_files(tmp_path_factory, nominal_vm):
     (+Z) for a force at point 10, from the model's shapes at those sensors, as UFF 58, and its
     ``lumpdyn ema identify --json`` result."""
     from lumpdyn.ema.synthetic import synthetic_frf
-    from lumpdyn.ema.uff import write_uff58
+    from lumpdyn.ema.io.uff import write_uff58
     from lumpdyn.report.ema_data import TestModes, model_at_sensors
 
     d = tmp_path_factory.mktemp("ema")

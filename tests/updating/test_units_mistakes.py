@@ -44,7 +44,7 @@ def test_a_candidate_shaker_point_far_off_the_car_is_refused(tmp_path, cli):
 
 
 def test_place_keeps_points_on_and_near_the_car():
-    from lumpdyn.ema.geometry import thesis_points
+    from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.updating.modes import place
     from lumpdyn.vehicles import build
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from lumpdyn.cli import main as cli
-from lumpdyn.ema.io import read_frf
+from lumpdyn.ema.io.read import read_frf
 from lumpdyn.vehicles.damped import analyse_damped
 from lumpdyn.vehicles.losi5ive import build
 

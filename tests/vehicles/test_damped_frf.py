@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from lumpdyn.ema.geometry import thesis_points
+from lumpdyn.ema.io.geometry import thesis_points
 from lumpdyn.errors import InputError
 from lumpdyn.fe import frf as fe_frf
 from lumpdyn.vehicles.frf import ROAD_INPUTS, force_frf, point_rows, road_frf, tyre_coupling

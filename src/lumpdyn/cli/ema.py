@@ -155,7 +155,7 @@ def _input_files(paths) -> list:
 
 def _read(paths, kind, df=None, f0=None, points=None, reference=None):
     """FRF sets of the given files, with the package's readers (paths checked first)."""
-    from lumpdyn.ema.io import read_frf
+    from lumpdyn.ema.io.read import read_frf
 
     paths = _input_files(paths)
     text = [p for p in paths if p.suffix.lower() == ".txt"]
@@ -184,8 +184,8 @@ def _read(paths, kind, df=None, f0=None, points=None, reference=None):
 
 
 def run_identify(args) -> int:
-    from lumpdyn.ema.identify import AcquisitionWarning, identify
-    from lumpdyn.ema.stabilization import plot_stabilization
+    from lumpdyn.ema.identification.identify import AcquisitionWarning, identify
+    from lumpdyn.ema.identification.stabilization import plot_stabilization
 
     if args.order < 2:
         raise InputError(f"--order: {args.order} is too low (at least 2)")
@@ -205,7 +205,7 @@ def run_identify(args) -> int:
     with option_words(*READ_WORDS):
         sets = _read(args.files, args.kind, args.df, args.f0, args.points, args.reference)
     from lumpdyn._progress import progress
-    from lumpdyn.ema.identify import STAGES
+    from lumpdyn.ema.identification.identify import STAGES
 
     band_words = (("band [", "--band ["),) if args.band else ()  # the library names the band it was given
     with (warnings.catch_warnings(), option_words(*band_words),
@@ -265,8 +265,8 @@ def _made(write, suffix: str = ".uff") -> bytes:
 def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
     """UFF 55 modes and UFF 58 synthesis, made in memory and queued on ``outs``."""
     from lumpdyn.ema.data import READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, read_as_meta
-    from lumpdyn.ema.lsfd import synthesize
-    from lumpdyn.ema.uff import write_uff55, write_uff58
+    from lumpdyn.ema.identification.lsfd import synthesize
+    from lumpdyn.ema.io.uff import write_uff55, write_uff58
 
     if synthesis and result.lsfd is None:
         raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
@@ -294,7 +294,7 @@ _POINTS_HINT = " (name the points of .txt files with --points and --reference)"
 
 
 def _summed(sets):
-    """The acquisitions stacked as :func:`lumpdyn.ema.identify.identify` stacks them (shared points kept)."""
+    """The acquisitions stacked as :func:`lumpdyn.ema.identification.identify.identify` stacks them (shared points kept)."""
     from lumpdyn.ema.data import combine_frf
 
     return sets[0] if len(sets) == 1 else combine_frf(sets, duplicates="keep")

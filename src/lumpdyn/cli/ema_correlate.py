@@ -113,8 +113,8 @@ def _is_number(x) -> bool:
 def run(args) -> int:
     from lumpdyn.cli.vehicle import config_from_args
     from lumpdyn.ema.correlate import plot_mac
-    from lumpdyn.ema.geometry import read_points_csv, thesis_points
-    from lumpdyn.ema.uff import read_uff_geometry
+    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
+    from lumpdyn.ema.io.uff import read_uff_geometry
     from lumpdyn.updating.correlation import correlate_with_model
     from lumpdyn.vehicles.losi5ive import build
 

@@ -56,8 +56,8 @@ def _read_time(paths, channels):
     """One TimeData from every file, stacked channel by channel."""
     from lumpdyn.ema.data import TimeData
     from lumpdyn.ema.estimate import volts_to_si
-    from lumpdyn.ema.tabular import read_channel_table, read_time_csv
-    from lumpdyn.ema.uff import read_uff_time
+    from lumpdyn.ema.io.tabular import read_channel_table, read_time_csv
+    from lumpdyn.ema.io.uff import read_uff_time
     import numpy as np
 
     table = read_channel_table(channels) if channels else None
@@ -133,8 +133,8 @@ def _segment_length(n_samples: int, averages: int | None, overlap: float) -> int
 def run(args) -> int:
     from lumpdyn.cli.ema import _made
     from lumpdyn.ema.estimate import estimate_frf
-    from lumpdyn.ema.tabular import write_frf_csv
-    from lumpdyn.ema.uff import write_uff58
+    from lumpdyn.ema.io.tabular import write_frf_csv
+    from lumpdyn.ema.io.uff import write_uff58
     import numpy as np
 
     if not args.overlap < 100:

@@ -116,7 +116,7 @@ def run(args) -> int:
     import numpy as np
 
     from lumpdyn.cli.vehicle import config_from_args, damping_from_args
-    from lumpdyn.ema.geometry import thesis_points
+    from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.vehicles import frf as vfrf
     from lumpdyn.vehicles.damped import damping_values, with_damping
     from lumpdyn.vehicles.losi5ive import build
@@ -187,8 +187,8 @@ def _peaks(res) -> list[dict]:
 
 def _write(path: str, ext: str, res, built) -> None:
     from lumpdyn.ema.data import FRFData
-    from lumpdyn.ema.tabular import write_frf_csv
-    from lumpdyn.ema.uff import write_uff58
+    from lumpdyn.ema.io.tabular import write_frf_csv
+    from lumpdyn.ema.io.uff import write_uff58
 
     outs = [f"{o}+Z" for o in res.outputs]
     if res.kind != TRANSMISSIBILITY:
@@ -221,7 +221,7 @@ def _write_road(path, ext, res, built, outs) -> None:
         body = "\n".join(",".join(f"{v:.17g}" for v in row) for row in np.column_stack(cols))
         atomic_write_text(path, head + ",".join(names) + "\n" + body + "\n")
         return
-    from lumpdyn.ema._uffio import node_dir, write_sets
+    from lumpdyn.ema.io._uffio import node_dir, write_sets
 
     f = res.frequency_hz
     dsets = []

@@ -45,7 +45,7 @@ def run(args) -> int:
     import numpy as np
 
     from lumpdyn.cli.update import WORDS, built_from_args
-    from lumpdyn.ema.geometry import read_points_csv, thesis_points
+    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
     from lumpdyn.updating.modes import SENSOR_SETS, place
     from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
     from lumpdyn.vehicles.analysis import analyse

@@ -286,13 +286,13 @@ def run(args) -> int:
 
 def _sensors(base, measured, sensors):
     """Sensor layout of the measured points (or test3 for tracking label-paired modes)."""
-    from lumpdyn.ema.geometry import read_points_csv, thesis_points
+    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
     from lumpdyn.updating.modes import layout, place
 
     if measured.shapes is None:
         return layout(base, sensors or "test3")
     geo = thesis_points() if sensors in (None, "test1", "test3") else read_points_csv(input_file(sensors, "--sensors"))
-    from lumpdyn.ema.geometry import parse_dof
+    from lumpdyn.ema.io.geometry import parse_dof
 
     bad = [lab for lab in measured.points if abs(parse_dof(lab)[1]) != 3]
     if bad:

@@ -16,8 +16,8 @@ __all__ = lazy_exports(__name__, {
     "correlate": ("Correlation", "ModePair", "correlate", "plot_mac", "rigid_interpolate"),
     "data": ("FRF_KINDS", "FRFData", "TimeData", "combine_frf"),
     "estimate": ("convert_frf", "estimate_frf", "frf_from_spectra", "spectra"),
-    "geometry": ("Geometry", "read_points_csv", "thesis_points"),
-    "identify": ("IdentifiedModes", "identify"),
-    "io": ("read_frf", "read_frf_files"),
-    "uff": ("read_uff_frf", "read_uff_geometry", "read_uff_time", "write_uff55", "write_uff58"),
+    "io.geometry": ("Geometry", "read_points_csv", "thesis_points"),
+    "identification.identify": ("IdentifiedModes", "identify"),
+    "io.read": ("read_frf", "read_frf_files"),
+    "io.uff": ("read_uff_frf", "read_uff_geometry", "read_uff_time", "write_uff55", "write_uff58"),
 })

@@ -265,7 +265,7 @@ def volts_to_si(data: TimeData, channels) -> TimeData:
     data : TimeData
         Signals [V] labelled by channel name.
     channels : sequence of Channel
-        e.g. from :func:`lumpdyn.ema.tabular.read_channel_table`; every time-data label
+        e.g. from :func:`lumpdyn.ema.io.tabular.read_channel_table`; every time-data label
         must name one channel.
 
     Returns

@@ -1,7 +1,7 @@
 """Synthetic FRF sets as hard as the thesis's shaker data (issue 10), with known modes.
 
 Car-like real shapes (bounce, pitch, roll, wheel hop in and out of phase) evaluated at the thesis's
-sensor points (Tables 5.2.2 and 5.3.3.1, :func:`lumpdyn.ema.geometry.thesis_points`), the load cell at
+sensor points (Tables 5.2.2 and 5.3.3.1, :func:`lumpdyn.ema.io.geometry.thesis_points`), the load cell at
 point 10, one reference, accelerance.  Noise is complex Gaussian, additive, with a standard
 deviation of ``noise`` times each channel's largest magnitude in the band (a shaker test's noise
 floor per channel, not noise proportional to the response), so weak modes sit close to the noise;
@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.geometry import thesis_points
+from lumpdyn.ema.io.geometry import thesis_points
 from lumpdyn.ema.synthetic import ModalTruth, modal_frf, pole_from_modal
 from lumpdyn.errors import InputError
 

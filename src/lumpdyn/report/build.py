@@ -70,9 +70,9 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
     ema : sequence of path-like
         An identification JSON (``lumpdyn ema identify --json``) or FRF files to identify.
     ema_options : dict, optional
-        Keyword arguments of :func:`lumpdyn.ema.identify.identify` for FRF files.
+        Keyword arguments of :func:`lumpdyn.ema.identification.identify.identify` for FRF files.
     ema_points : path-like, optional
-        Sensor points CSV (:func:`lumpdyn.ema.geometry.read_points_csv`); default the thesis's.
+        Sensor points CSV (:func:`lumpdyn.ema.io.geometry.read_points_csv`); default the thesis's.
     sweep, study : path-like, optional
         A sweep folder (Parquet chunks, optional ``sobol.json``); a study folder (``springs.csv``,
         ``dh.csv``, ``tyres.csv``).
@@ -111,7 +111,7 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
             bar.update()
             geo = None
             if ema_points is not None:
-                from lumpdyn.ema.geometry import read_points_csv
+                from lumpdyn.ema.io.geometry import read_points_csv
 
                 geo = read_points_csv(ema_points)
             sections.extend(ema_sections.sections(test, vm, pngs if png else None, geo))

@@ -86,8 +86,8 @@ def read_result_json(path) -> TestModes:
 def identify_files(paths, options=None) -> TestModes:
     """Identify modes from FRF files (summed as one test), keeping the diagram and the FRFs."""
     from lumpdyn.ema.data import combine_frf
-    from lumpdyn.ema.identify import AcquisitionWarning, identify
-    from lumpdyn.ema.io import read_frf
+    from lumpdyn.ema.identification.identify import AcquisitionWarning, identify
+    from lumpdyn.ema.io.read import read_frf
 
     opts = {k: v for k, v in (options or {}).items() if v is not None}
     sets = [read_frf(p) for p in paths]
@@ -119,7 +119,7 @@ def sensor_layout(test: TestModes, geo=None):
 
     ``rows[i]`` is the point of shape row ``i``; ``geo`` defaults to the thesis's points.
     """
-    from lumpdyn.ema.geometry import parse_dof, thesis_points
+    from lumpdyn.ema.io.geometry import parse_dof, thesis_points
 
     geo = geo or thesis_points()
     try:
@@ -171,7 +171,7 @@ def model_at_sensors(vm, test: TestModes, geo=None) -> np.ndarray:
     InputError
         A rotational DOF, or a point the geometry does not have.
     """
-    from lumpdyn.ema.geometry import parse_dof, thesis_points
+    from lumpdyn.ema.io.geometry import parse_dof, thesis_points
     from lumpdyn.updating.modes import SensorLayout, place
 
     geo = geo or thesis_points()

@@ -26,7 +26,7 @@ def _png(fig) -> bytes:
 
 def stabilization_figure(result, frf) -> dict:
     """Poles per model order by stability letter, over the sum of the FRF magnitudes."""
-    from lumpdyn.ema.stabilization import sum_frf
+    from lumpdyn.ema.identification.stabilization import sum_frf
 
     d = result.diagram
     many = d.status.size > 4000
@@ -50,7 +50,7 @@ def stabilization_figure(result, frf) -> dict:
 
 
 def _band(result, frf):
-    from lumpdyn.ema.lsfd import synthesize
+    from lumpdyn.ema.identification.lsfd import synthesize
 
     lo, hi = result.band_hz
     keep = (frf.frequency_hz >= lo) & (frf.frequency_hz <= hi) & (frf.frequency_hz > 0)
@@ -157,7 +157,7 @@ def png_shape(xyz, edges, u, title) -> bytes:
 def sections(test, vm, pngs=None, geometry=None) -> list:
     """The test's sections against the model ``vm`` (PNG bytes added to ``pngs`` when given).
 
-    ``geometry`` (:class:`lumpdyn.ema.geometry.Geometry`) places the test's points; the thesis's
+    ``geometry`` (:class:`lumpdyn.ema.io.geometry.Geometry`) places the test's points; the thesis's
     points (Tables 5.2.2 and 5.3.3.1) by default.
     """
     s = Section("Test: identified modes", "test")
@@ -178,7 +178,7 @@ def sections(test, vm, pngs=None, geometry=None) -> list:
         if res.lsfd is not None:
             s.figure(frf_figure(res, frf), "Measured and synthesized FRFs (modal model of the identified modes)")
         if pngs is not None:
-            from lumpdyn.ema.stabilization import plot_stabilization
+            from lumpdyn.ema.identification.stabilization import plot_stabilization
 
             pngs["ema_stabilization.png"] = _png(plot_stabilization(res.diagram, frf, selected_hz=res.frequency_hz))
             if res.lsfd is not None:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.ema.correlate import MAX_FREQUENCY_ERROR_PCT, Correlation, correlate, rigid_interpolate
-from lumpdyn.ema.geometry import Geometry, parse_dof
+from lumpdyn.ema.io.geometry import Geometry, parse_dof
 from lumpdyn.errors import InputError
 
 

@@ -61,7 +61,7 @@ class SensorLayout:
 
 
 def _geometry(sensors):
-    from lumpdyn.ema.geometry import read_points_csv, thesis_points
+    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
 
     key = str(sensors).lower()
     if key in SENSOR_SETS:
@@ -99,7 +99,7 @@ def layout(built, sensors="test3", frame=None) -> SensorLayout:
 
 def place(built, geo, points, frame=None) -> SensorLayout:
     """A :class:`SensorLayout` of ``points`` of geometry ``geo`` (test frame) on ``built``."""
-    from lumpdyn.ema.geometry import thesis_points
+    from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.vehicles.sensors import carrier_nodes, shift_to_model
 
     ref = frame if frame is not None else geo

@@ -50,7 +50,7 @@ def defaults() -> dict:
 
 def shaker_position(built, point) -> np.ndarray:
     """Model coordinates [m] of a thesis shaker point (``"9"`` or ``"10"``, Table 5.2.2)."""
-    from lumpdyn.ema.geometry import thesis_points
+    from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.vehicles.sensors import shift_to_model
 
     geo = thesis_points()

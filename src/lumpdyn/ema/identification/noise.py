@@ -1,5 +1,5 @@
 """The noise of a set of FRFs, from the misfit of a modal fit (private to the confirmed selection,
-:mod:`lumpdyn.ema.confirm`): a variance per FRF and line, a floor plus a part proportional to the
+:mod:`lumpdyn.ema.identification.confirm`): a variance per FRF and line, a floor plus a part proportional to the
 response, fitted with each line's leverage in the fit allowed for."""
 
 from __future__ import annotations

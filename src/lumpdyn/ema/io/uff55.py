@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lumpdyn.ema._uffio import explaining, node_dir, noted, read_sets, write_sets
-from lumpdyn.ema.geometry import dof_label
+from lumpdyn.ema.io._uffio import explaining, node_dir, noted, read_sets, write_sets
+from lumpdyn.ema.io.geometry import dof_label
 from lumpdyn.errors import DataFileError, InputError
 
 
@@ -27,7 +27,7 @@ class UFFModes:
     dofs : tuple of str
         ``NODE+DIR`` labels of the rows of ``shapes``.
     meta : dict
-        ``source`` and, as for :func:`lumpdyn.ema.uff.read_uff_frf`, ``warnings``.
+        ``source`` and, as for :func:`lumpdyn.ema.io.uff.read_uff_frf`, ``warnings``.
     """
 
     frequency_hz: np.ndarray

@@ -1,4 +1,4 @@
-"""The notes :func:`lumpdyn.ema.identify.identify` adds to its result, and their warning class.
+"""The notes :func:`lumpdyn.ema.identification.identify.identify` adds to its result, and their warning class.
 
 * Acquisitions identified together (thesis Tests 3 and 4: two accelerometer sets, one load cell)
   are refined each alone from the joint poles; a mode whose poles from two acquisitions differ by
@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from lumpdyn.ema.nls import refine
-from lumpdyn.ema.select import _distinct, _median
+from lumpdyn.ema.identification.nls import refine
+from lumpdyn.ema.identification.select import _distinct, _median
 from lumpdyn.errors import InputError
 
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from lumpdyn.ema.stabilization import StabilizationDiagram
+from lumpdyn.ema.identification.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
 
 
@@ -281,7 +281,7 @@ def candidates(diagram: StabilizationDiagram, *, reach: float = 0.5, min_orders=
     poles of one order are split (close modes).  A cluster counts from ``min_orders`` orders on
     (10 % of the evaluated orders and at least 5 by default: a weak mode is often stable only over
     part of the order range).  Candidates are meant to be confirmed against the FRFs
-    (:func:`lumpdyn.ema.nls.confirm`): this step alone over-selects by design.
+    (:func:`lumpdyn.ema.identification.nls.confirm`): this step alone over-selects by design.
 
     Returns
     -------

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.plscf import band_slice
+from lumpdyn.ema.identification.plscf import band_slice
 from lumpdyn.errors import InputError
 from lumpdyn.fe.modes import mac
 

@@ -37,8 +37,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from lumpdyn.ema._normal import _lag_sums, _reduced_system, _solve_denominator  # noqa: F401 (_lag_sums: tests)
-from lumpdyn.ema._polyroots import arrange_blocks, block_values, next_roots, powers
+from lumpdyn.ema.identification._normal import _lag_sums, _reduced_system, _solve_denominator  # noqa: F401 (_lag_sums: tests)
+from lumpdyn.ema.identification._polyroots import arrange_blocks, block_values, next_roots, powers
 from lumpdyn.ema.data import FRFData
 from lumpdyn.errors import InputError
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.plscf import PoleTable, band_slice
+from lumpdyn.ema.identification.plscf import PoleTable, band_slice
 from lumpdyn.errors import InputError
 
 LETTERS = "ofdvs"
@@ -106,12 +106,12 @@ def _previous_nearest(poles: PoleTable) -> np.ndarray:
 
 def stabilization(poles: PoleTable, *, frequency: float = 0.01, damping: float = 0.05,
                   vector: float = 0.02) -> StabilizationDiagram:
-    """Classify every pole of a :class:`~lumpdyn.ema.plscf.PoleTable`.
+    """Classify every pole of a :class:`~lumpdyn.ema.identification.plscf.PoleTable`.
 
     Parameters
     ----------
     poles : PoleTable
-        Output of :func:`lumpdyn.ema.plscf.plscf`.
+        Output of :func:`lumpdyn.ema.identification.plscf.plscf`.
     frequency : float
         Relative frequency tolerance ``|f - f_prev| / f_prev`` [-].
     damping : float

@@ -5,7 +5,7 @@ load cell) are identified together, their outputs stacked as Test.Lab does when 
 basket.  Each acquisition is then also run alone, and a warning is given where the acquisitions'
 poles for a mode differ by more than that mode's half-power bandwidth ``2 zeta f_n``.  Those
 notes, and the one on likely modes the damping range leaves out, are made in
-:mod:`lumpdyn.ema.identify_notes`.
+:mod:`lumpdyn.ema.identification.identify_notes`.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData, convert_frf
-from lumpdyn.ema.lsfd import (
+from lumpdyn.ema.identification.lsfd import (
     LSFDResult,
     _rank_one,
     automac,
@@ -29,18 +29,18 @@ from lumpdyn.ema.lsfd import (
     real_shapes,
     synthesis_quality,
 )
-from lumpdyn.ema.plscf import plscf
-from lumpdyn.ema.confirm import select_confirmed
-from lumpdyn.ema.identify_notes import (  # noqa: F401 (re-exported: their home before)
+from lumpdyn.ema.identification.plscf import plscf
+from lumpdyn.ema.identification.confirm import select_confirmed
+from lumpdyn.ema.identification.identify_notes import (  # noqa: F401 (re-exported: their home before)
     BEYOND_SCATTER,
     BEYOND_SHARE,
     AcquisitionWarning,
     _beyond_damping,
     _cross_check,
 )
-from lumpdyn.ema.select import Selection, flag_rig, select_auto, select_near
-from lumpdyn.ema.shared import merge, stack
-from lumpdyn.ema.stabilization import DEFAULT_TOLERANCES, StabilizationDiagram, stabilization
+from lumpdyn.ema.identification.select import Selection, flag_rig, select_auto, select_near
+from lumpdyn.ema.identification.shared import merge, stack
+from lumpdyn.ema.identification.stabilization import DEFAULT_TOLERANCES, StabilizationDiagram, stabilization
 from lumpdyn.errors import InputError
 
 
@@ -84,7 +84,7 @@ class IdentifiedModes:
         Why modes are missing, if they are (empty otherwise).
     shared_points : tuple of str
         Outputs measured in several acquisitions: each is used from all of them in the fit and its
-        shape value is the inverse-variance weighted mean of its copies (:mod:`lumpdyn.ema.shared`).
+        shape value is the inverse-variance weighted mean of its copies (:mod:`lumpdyn.ema.identification.shared`).
     """
 
     frequency_hz: np.ndarray
@@ -231,9 +231,9 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         them, their shapes fitted together with every mode the automatic selection finds (the
         confirmed modes, or with ``method="clusters"`` the diagram's clusters).
     orders : sequence of int, optional
-        Orders of the diagram (see :func:`lumpdyn.ema.plscf.plscf`).
+        Orders of the diagram (see :func:`lumpdyn.ema.identification.plscf.plscf`).
     weighting : str or ndarray
-        pLSCF weighting (see :func:`lumpdyn.ema.plscf.plscf`).
+        pLSCF weighting (see :func:`lumpdyn.ema.identification.plscf.plscf`).
     damping_range : (float, float)
         Physical damping range [-]; poles outside are dropped.
     tolerances : dict, optional
@@ -253,13 +253,13 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         progress bar's ``update``.
     min_significance : float
         Selected poles whose modes explain less than this many times the synthesis misfit near
-        their frequency (:func:`lumpdyn.ema.lsfd.mode_significance`) are dropped as
+        their frequency (:func:`lumpdyn.ema.identification.lsfd.mode_significance`) are dropped as
         computational poles, and the shapes refitted [-].  0 keeps every selected pole.
     method : str
         ``confirmed`` (default): candidate clusters confirmed against the FRFs' noise, refined by
-        nonlinear least squares, missing modes recalled (:func:`lumpdyn.ema.confirm.select_confirmed`);
-        ``clusters``: the diagram's clusters of stable poles alone (:func:`lumpdyn.ema.select.select_auto`,
-        :func:`lumpdyn.ema.select.select_near`), as the first version did.
+        nonlinear least squares, missing modes recalled (:func:`lumpdyn.ema.identification.confirm.select_confirmed`);
+        ``clusters``: the diagram's clusters of stable poles alone (:func:`lumpdyn.ema.identification.select.select_auto`,
+        :func:`lumpdyn.ema.identification.select.select_near`), as the first version did.
     fit_kind : str, optional
         FRF kind (``receptance``, ``mobility``, ``accelerance``) the FRFs are converted to before
         the identification (:func:`lumpdyn.ema.data.convert_frf`): the poles do not depend on it,

@@ -31,8 +31,8 @@ from pathlib import Path
 import numpy as np
 
 from lumpdyn._files import package_data, write_atomic
-from lumpdyn.ema._textio import CsvTable, read_text
-from lumpdyn.ema._units import STANDARD_GRAVITY, UNITS, unit_key  # noqa: F401 (STANDARD_GRAVITY re-exported)
+from lumpdyn.ema.io._textio import CsvTable, read_text
+from lumpdyn.ema.io._units import STANDARD_GRAVITY, UNITS, unit_key  # noqa: F401 (STANDARD_GRAVITY re-exported)
 from lumpdyn.ema.data import (FRF_KINDS, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as,
                               read_as_meta)
 from lumpdyn.errors import DataFileError, InputError

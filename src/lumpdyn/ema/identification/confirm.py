@@ -1,6 +1,6 @@
 """Which candidate poles the FRFs need, and which modes they still hold: noise-weighted tests.
 
-Both tests compare the misfit of the modal model (LSFD with the poles fixed, :mod:`lumpdyn.ema.lsfd`)
+Both tests compare the misfit of the modal model (LSFD with the poles fixed, :mod:`lumpdyn.ema.identification.lsfd`)
 with the noise level of each FRF, estimated from the misfit per degree of freedom, and charge
 each pole the Bayesian information criterion of its parameters.  :func:`confirm` leaves out the
 candidates the data do not need (computational poles, a mode found twice); :func:`recall` looks at
@@ -16,11 +16,11 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.lsfd import _real_basis
-from lumpdyn.ema.nls import _inverse_gram, _lines, _project, _refined, refine
-from lumpdyn.ema.noise import LEVERAGE_FLOOR, PRECISION, Noise, noise_model  # noqa: F401 (their home before)
-from lumpdyn.ema.select import Selection, candidates, select_auto
-from lumpdyn.ema.stabilization import StabilizationDiagram
+from lumpdyn.ema.identification.lsfd import _real_basis
+from lumpdyn.ema.identification.nls import _inverse_gram, _lines, _project, _refined, refine
+from lumpdyn.ema.identification.noise import LEVERAGE_FLOOR, PRECISION, Noise, noise_model  # noqa: F401 (their home before)
+from lumpdyn.ema.identification.select import Selection, candidates, select_auto
+from lumpdyn.ema.identification.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
 from lumpdyn.fe.modes import mac
 
@@ -63,7 +63,7 @@ def _gains(f, rhs, lam, kind, residuals, wt, leverage=False):
 
 def _least_squares(a, y):
     """``min |a x - y|`` (``a`` (..., m, n), ``y`` (..., m, k)) by the corrected semi-normal
-    equations (:func:`lumpdyn.ema.nls._refined`): ``x``, ``(a^T a)^-1`` and the misfit ``y - a x``."""
+    equations (:func:`lumpdyn.ema.identification.nls._refined`): ``x``, ``(a^T a)^-1`` and the misfit ``y - a x``."""
     rr = _inverse_gram(a, degenerate=None)
     x, misfit = _refined(a, y, rr)
     return x, rr, misfit
@@ -188,12 +188,12 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
     """Physical poles: diagram candidates confirmed against the FRFs, refined by NLS, recalled.
 
     Noise-free FRFs (a model's; :attr:`Noise.noise_free`) leave a noise test nothing to weigh:
-    their poles are exact in the diagram, and :func:`lumpdyn.ema.select.select_auto` selects them.
+    their poles are exact in the diagram, and :func:`lumpdyn.ema.identification.select.select_auto` selects them.
 
-    1. :func:`lumpdyn.ema.select.candidates` (clusters of poles that stay within their own
+    1. :func:`lumpdyn.ema.identification.select.candidates` (clusters of poles that stay within their own
        bandwidth over part of the orders; over-selects);
     2. :func:`confirm` against the FRFs, with the noise levels of the fit with every candidate;
-    3. rounds of :func:`lumpdyn.ema.nls.refine` (all kept poles together), :func:`confirm` again
+    3. rounds of :func:`lumpdyn.ema.identification.nls.refine` (all kept poles together), :func:`confirm` again
        (a pole the refined others make unnecessary goes), then :func:`recall` (a pole where the
        model leaves more than noise), until nothing changes.  A pole refined out of the band or to
        a bound of ``damping_range`` [-] goes; a pole at a band edge (within its half-power

@@ -17,7 +17,7 @@ import numpy as np
 from lumpdyn._checks import finite_number
 from lumpdyn._files import package_data
 from lumpdyn.fe.frfdata import DIRECTIONS, dof_label, parse_dof  # the one DOF label codec (re-exported)
-from lumpdyn.ema._textio import CsvTable
+from lumpdyn.ema.io._textio import CsvTable
 from lumpdyn.errors import DataFileError, InputError
 
 

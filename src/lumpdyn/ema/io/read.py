@@ -19,7 +19,7 @@ def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
     kind : str, optional
         FRF kind where the file does not say it.
     **options
-        Passed on to :func:`lumpdyn.ema.tabular.read_frf_text` for ``.txt``.
+        Passed on to :func:`lumpdyn.ema.io.tabular.read_frf_text` for ``.txt``.
 
     Returns
     -------
@@ -32,7 +32,7 @@ def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
     DataFileError
         For an unknown extension or a file its reader refuses.
     """
-    from lumpdyn.ema import tabular, uff
+    from lumpdyn.ema.io import tabular, uff
 
     ext = Path(path).suffix.lower()
     if ext in (".uff", ".unv"):

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.ema.data import FRFData, combine_frf
-from lumpdyn.ema.lsfd import LSFDResult, _basis
-from lumpdyn.ema.nls import noise_levels
-from lumpdyn.ema.plscf import band_slice
+from lumpdyn.ema.identification.lsfd import LSFDResult, _basis
+from lumpdyn.ema.identification.nls import noise_levels
+from lumpdyn.ema.identification.plscf import band_slice
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from collections import Counter
 
 import numpy as np
 
-from lumpdyn.ema._uffio import (
+from lumpdyn.ema.io._uffio import (
     abscissa_scale,
     explaining,
     label_of,
@@ -24,11 +24,11 @@ from lumpdyn.ema._uffio import (
     unit_of,
     write_sets,
 )
-from lumpdyn.ema._units import lookup_unit
+from lumpdyn.ema.io._units import lookup_unit
 from lumpdyn.ema.data import (FRF_KINDS, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as,
                               read_as_meta)
-from lumpdyn.ema.geometry import GLOBAL, CoordinateSystem, Geometry, frame_from_points
-from lumpdyn.ema.uff55 import UFFModes, read_uff_modes, write_uff55
+from lumpdyn.ema.io.geometry import GLOBAL, CoordinateSystem, Geometry, frame_from_points
+from lumpdyn.ema.io.uff55 import UFFModes, read_uff_modes, write_uff55
 from lumpdyn.errors import DataFileError, InputError
 
 __all__ = ["read_uff_frf", "read_uff_time", "read_uff_geometry", "write_uff58", "write_uff55",

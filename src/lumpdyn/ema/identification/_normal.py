@@ -1,4 +1,4 @@
-"""The reduced normal equations of pLSCF (private to :mod:`lumpdyn.ema.plscf`, whose docstring
+"""The reduced normal equations of pLSCF (private to :mod:`lumpdyn.ema.identification.plscf`, whose docstring
 gives the model): the lags of the weighted FRFs by one inverse FFT, the Toeplitz blocks ``R_o``,
 ``S_o``, ``T_o``, the elimination of the numerators by the Cholesky factor of ``R_o``, and the monic
 denominator of one order from the reduced matrix."""
@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from lumpdyn.ema._polyroots import powers
+from lumpdyn.ema.identification._polyroots import powers
 
 
 def _lag_sums(theta, c, p_max):

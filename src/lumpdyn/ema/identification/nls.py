@@ -1,6 +1,6 @@
 """Nonlinear least-squares refinement of poles and residues against measured FRFs.
 
-For given poles the FRFs are linear in the residues and residuals (:mod:`lumpdyn.ema.lsfd`), so
+For given poles the FRFs are linear in the residues and residuals (:mod:`lumpdyn.ema.identification.lsfd`), so
 only the poles are iterated (variable projection): the residual is the LSFD misfit of every FRF,
 each FRF weighted by the inverse of its noise level, and the parameters are ``ln f_n`` and
 ``ln zeta`` of every pole (damping stays positive, frequency and damping are on comparable
@@ -8,7 +8,7 @@ scales).  The noise level of each FRF is its RMS misfit after a first fit, unles
 
 Started near the true poles this is the maximum-likelihood estimate for Gaussian noise of
 constant level per channel: it sets the noise limit of the accuracy benchmark and is the last
-step of :func:`lumpdyn.ema.identify.identify`.
+step of :func:`lumpdyn.ema.identification.identify.identify`.
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
-from lumpdyn.ema.lsfd import _POWER, _real_basis
-from lumpdyn.ema.plscf import band_slice
+from lumpdyn.ema.identification.lsfd import _POWER, _real_basis
+from lumpdyn.ema.identification.plscf import band_slice
 from lumpdyn.errors import InputError
 
 
@@ -209,7 +209,7 @@ def refine(frf: FRFData, poles, band_hz=None, *, noise=None, residuals: bool = T
         Upper bound of the damping ratios [-].
     line_weight : array (n_f,), optional
         Weight of each line of the band (the inverse of the noise's standard deviation profile
-        along frequency, :func:`lumpdyn.ema.confirm.noise_model`); uniform when None.
+        along frequency, :func:`lumpdyn.ema.identification.confirm.noise_model`); uniform when None.
     blas_threads : int or None
         BLAS threads (threadpoolctl): the matrices are tall and thin, where several threads
         cost tens of times more than they give; None leaves the setting alone.

@@ -11,9 +11,9 @@ from pathlib import Path
 import pyuff
 
 from lumpdyn._files import write_atomic
-from lumpdyn.ema._units import ABSCISSA_UNITS, NO_LABEL, lookup_unit, unit_key
+from lumpdyn.ema.io._units import ABSCISSA_UNITS, NO_LABEL, lookup_unit, unit_key
 from lumpdyn.ema.data import DataWarning
-from lumpdyn.ema.geometry import dof_label, parse_dof
+from lumpdyn.ema.io.geometry import dof_label, parse_dof
 from lumpdyn.errors import DataFileError, InputError
 
 # dataset types pyuff 2.5 reads (UFF.get_supported_sets); any other type in a file is reported skipped

@@ -1,0 +1,1 @@
+"""Modal identification: pLSCF poles, stabilization, noise-aware selection, NLS refinement, LSFD."""
