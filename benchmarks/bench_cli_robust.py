@@ -24,7 +24,7 @@ def _fmt(times):
 
 def complex_modes():
     from lumpdyn.fe import build_system, condense
-    from lumpdyn.fe.complex_modal import complex_eigen
+    from lumpdyn.fe.solution.complex_modal import complex_eigen
     from lumpdyn.springs import coil, data
 
     model, _ = coil.spring_model(data.spring("front-gold", "printed"), 16, 20.0)
@@ -40,7 +40,7 @@ def complex_modes():
 
 def convergence():
     from lumpdyn.fe import build_system
-    from lumpdyn.fe.solvers import load_vector
+    from lumpdyn.fe.solution.solvers import load_vector
     from lumpdyn.springs import coil, data
 
     spec = data.spring("front-gold", "printed")

@@ -18,7 +18,7 @@ from threadpoolctl import threadpool_limits
 from _timing import run_timed  # benchmarks/ is the script's folder
 
 from lumpdyn.fe import Model, build_system, solve_modal
-from lumpdyn.fe import system as fe_system
+from lumpdyn.fe.solution import system as fe_system
 
 
 def frame_tables(nx=5, ny=10, nz=10, pitch=0.5):
@@ -55,7 +55,7 @@ def main():
         t_sparse, res_s = timed(lambda: solve_modal(system, args.modes), args.repeat)
         limit = fe_system.DENSE_LIMIT
         try:
-            import lumpdyn.fe.solvers as solvers
+            import lumpdyn.fe.solution.solvers as solvers
 
             solvers.DENSE_LIMIT = fe_system.DENSE_LIMIT = 10**6
             t_dense, res_d = timed(lambda: solve_modal(system, args.modes), max(1, args.repeat // 3))

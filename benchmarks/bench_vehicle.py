@@ -7,7 +7,7 @@ process CPU time, per stage:
 * system    assembly, constraints (lumpdyn.fe.build_system)
 * solve     condensation and eigen-solve of the default modes (lumpdyn.fe.solve_modal)
 * total     build + system + solve (issue 8 target for the nominal case: < 10 ms)
-* named     total plus the energy-based mode names (lumpdyn.vehicles.analysis.analyse)
+* named     total plus the energy-based mode names (lumpdyn.vehicles.dynamics.analysis.analyse)
 * sweep     one spring set on the prebuilt structure (ParametricSystem, batches of 64), per set
 
 Both sides in one run: ``--before SRC`` also times another checkout's ``src`` folder (e.g. a
@@ -40,7 +40,7 @@ TARGET_MS = 10.0
 def measure(repeat: int) -> dict:
     """{case: {stage: (median ms, fastest ms, CPU median ms, CPU fastest ms)}} for the code on sys.path."""
     from lumpdyn.fe import build_system, solve_modal
-    from lumpdyn.vehicles.analysis import analyse, default_mode_count
+    from lumpdyn.vehicles.dynamics.analysis import analyse, default_mode_count
     from lumpdyn.vehicles.losi5ive import build, parametric
 
     out = {}

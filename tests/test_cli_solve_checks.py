@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lumpdyn.fe import Model, solve_complex, solve_modal
-from lumpdyn.fe.complex_modal import _dense, complex_eigen
+from lumpdyn.fe.solution.complex_modal import _dense, complex_eigen
 
 ROD = [1, 2, 0, 0, 0.02, 0.02, 0, 7800, 210e9, 0.3]
 FREE = {"Geo": [[1, 0, 0, 0], [2, 1, 0, 0]], "Mss": [[2, 1, 0, 0, 0, 0, 0, 0]], "Rod": [ROD]}

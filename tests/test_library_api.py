@@ -146,10 +146,10 @@ def test_plotting_functions_return_a_figure_and_draw_on_a_given_ax():
     from lumpdyn.ema.identification.plscf import plscf
     from lumpdyn.ema.identification.stabilization import plot_stabilization, stabilization
     from lumpdyn.ema.synthetic import car_like
-    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.vehicles.dynamics.analysis import analyse
     from lumpdyn.vehicles.config import VehicleConfig
     from lumpdyn.vehicles.losi5ive import build
-    from lumpdyn.vehicles.plot import mode_figure, model_figure
+    from lumpdyn.vehicles.dynamics.plot import mode_figure, model_figure
 
     data, truth = car_like("body", noise=0.0, seed=0)
     diagram = stabilization(plscf(data, None, 20))

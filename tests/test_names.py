@@ -112,7 +112,7 @@ def test_number_checks_live_in_one_module():
 
 def test_one_list_of_frf_kinds():
     from lumpdyn.ema.data import FRF_KINDS
-    from lumpdyn.fe.frf import KINDS
+    from lumpdyn.fe.solution.frf import KINDS
 
     assert FRF_KINDS is KINDS
 
@@ -133,10 +133,10 @@ def test_one_frf_class_for_model_and_test():
 def test_lazy_fe_package_keeps_every_name_and_frf_the_function():
     """lumpdyn.fe loads on use (lumpdyn._lazy); importing the submodule fe.frf must not rebind fe.frf."""
     import lumpdyn.fe
-    import lumpdyn.fe.frf  # noqa: F401  (the submodule of the same name)
+    import lumpdyn.fe.solution.frf  # noqa: F401  (the submodule of the same name)
     from lumpdyn.fe import frf
 
-    assert callable(frf) and lumpdyn.fe.frf is frf and frf.__module__ == "lumpdyn.fe.frf"
+    assert callable(frf) and lumpdyn.fe.frf is frf and frf.__module__ == "lumpdyn.fe.solution.frf"
     for name in lumpdyn.fe.__all__:
         assert getattr(lumpdyn.fe, name) is not None and name in dir(lumpdyn.fe)
 

@@ -14,7 +14,7 @@ import types
 class _LazyPackage(types.ModuleType):
     """A package whose exports are imported on first use.
 
-    A name exported from a submodule of the same name (``lumpdyn.fe.frf``, the function in
+    A name exported from a submodule of the same name (``lumpdyn.fe.solution.frf``, the function in
     ``lumpdyn/fe/frf.py``) stays the function when the submodule is imported later, as it was
     with eager imports: the import system's ``setattr(package, "frf", module)`` is redirected.
     """

@@ -17,7 +17,7 @@ from lumpdyn.ema.io.geometry import thesis_points
 from lumpdyn.ema.io.uff import write_uff58
 from lumpdyn.fe import frf
 from lumpdyn.vehicles import build
-from lumpdyn.vehicles.analysis import analyse
+from lumpdyn.vehicles.dynamics.analysis import analyse
 from lumpdyn.vehicles.sensors import carrier_nodes, shift_to_model
 
 SENSORS = [str(p) for p in range(1, 9)]

@@ -3,7 +3,7 @@
 The model's definition is taken as the assembled element matrices (``lumpdyn.fe.assemble``: double
 element matrices, rigid links assembled without stiffness) and its tables; everything after that is
 done here in ``np.longdouble``, with code that shares nothing with ``lumpdyn.fe.constraints``,
-``lumpdyn.fe.rigid``, ``lumpdyn.fe.system`` or ``lumpdyn.fe.solvers``:
+``lumpdyn.fe.rigid``, ``lumpdyn.fe.solution.system`` or ``lumpdyn.fe.solution.solvers``:
 
 1. every constraint as an equation on all node DOFs (RJs, RBE, Bcs, rigid links ``u2 = u1 +
    theta1 x r``, ``theta2 = theta1``), rotations scaled by a length;

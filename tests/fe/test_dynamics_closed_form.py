@@ -279,7 +279,7 @@ def _oscillators_and_spinning_link(link=True):
 
 def test_sparse_modal_path_against_closed_form(monkeypatch):
     """Force the sparse (n_q > DENSE_LIMIT) path on a small model: omega^2 = k_i / m."""
-    monkeypatch.setattr("lumpdyn.fe.solvers.DENSE_LIMIT", 5)
+    monkeypatch.setattr("lumpdyn.fe.solution.solvers.DENSE_LIMIT", 5)
     res = solve_modal(_oscillators_and_spinning_link(link=False), 5)
     np.testing.assert_allclose(res.omega2, [100.0, 200.0, 300.0, 400.0, 500.0], rtol=1e-10)
 
@@ -287,5 +287,5 @@ def test_sparse_modal_path_against_closed_form(monkeypatch):
 def test_sparse_modal_path_with_a_massless_spinning_link(monkeypatch):
     m = _oscillators_and_spinning_link(link=True)
     np.testing.assert_allclose(solve_modal(m, 5).omega2, [100.0, 200.0, 300.0, 400.0, 500.0], rtol=1e-10)
-    monkeypatch.setattr("lumpdyn.fe.solvers.DENSE_LIMIT", 5)
+    monkeypatch.setattr("lumpdyn.fe.solution.solvers.DENSE_LIMIT", 5)
     np.testing.assert_allclose(solve_modal(m, 5).omega2, [100.0, 200.0, 300.0, 400.0, 500.0], rtol=1e-10)

@@ -8,7 +8,7 @@ import pytest
 
 from lumpdyn.errors import InputError
 from lumpdyn.fe import Model, load_model, solve_modal, solve_static
-from lumpdyn.fe.complex_modal import zero_modes
+from lumpdyn.fe.solution.complex_modal import zero_modes
 
 #: two point masses on z springs (ground and between), every other DOF free: 4 rigid motions
 #: (ux, uy of each mass; the rotations carry no inertia and are condensed)

@@ -5,7 +5,7 @@ import pytest
 
 from lumpdyn.errors import InputError
 from lumpdyn.fe import Model, solve_modal
-from lumpdyn.fe.parametric import ParametricSystem
+from lumpdyn.fe.solution.parametric import ParametricSystem
 
 
 def _model():

@@ -9,8 +9,8 @@ import pytest
 
 from lumpdyn.errors import SolverError
 from lumpdyn.fe import Model, build_system, solve_static
-from lumpdyn.fe.equilibrium import check_equilibrium
-from lumpdyn.fe.solvers import load_vector
+from lumpdyn.fe.solution.equilibrium import check_equilibrium
+from lumpdyn.fe.solution.solvers import load_vector
 
 ROD = [1, 2, 0, 0, 0.02, 0.02, 0, 7800, 210e9, 0.3]
 FREE = {"Geo": [[1, 0, 0, 0], [2, 1, 0, 0]], "Mss": [[2, 1, 0, 0, 0, 0, 0, 0]], "Rod": [ROD], "Loads": [[2, 3, 100]]}

@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from lumpdyn.vehicles.analysis import analyse
+from lumpdyn.vehicles.dynamics.analysis import analyse
 from lumpdyn.vehicles.losi5ive import build, parametric
 
 #: damping ratios given to the synthetic test's body modes (fixture input, not a result)

@@ -51,7 +51,7 @@ def test_mode_viewer_frame_holds_the_largest_drawn_shape(nominal_report):
 
 
 def test_mode_pngs_have_equal_axis_scales(nominal_vm):
-    from lumpdyn.vehicles.plot import mode_figure
+    from lumpdyn.vehicles.dynamics.plot import mode_figure
 
     for k in (0, 2):
         ax = mode_figure(nominal_vm, k).axes[0]
@@ -162,7 +162,7 @@ def test_table_5_3_4_2_from_the_shipped_test4_modes(tmp_path):
     from lumpdyn._files import package_data
     from lumpdyn.report.ema_data import load
     from lumpdyn.report.ema_sections import sections
-    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.vehicles.dynamics.analysis import analyse
     from lumpdyn.vehicles.losi5ive import build
 
     test = load([package_data("test4_modes.json")])

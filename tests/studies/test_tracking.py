@@ -123,7 +123,7 @@ def test_the_cars_four_hop_modes_are_tracked_through_their_crossings():
     """
     from lumpdyn.fe import build_system, solve_modal
     from lumpdyn.vehicles import build, with_parameters
-    from lumpdyn.vehicles.labels import label_modes
+    from lumpdyn.vehicles.dynamics.labels import label_modes
 
     built = build()
     k_nom = built.values["spring_front_n_per_m"]

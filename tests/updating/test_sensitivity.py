@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from lumpdyn.updating.sensitivity import Evaluator, _repair
-from lumpdyn.vehicles.analysis import default_mode_count
+from lumpdyn.vehicles.dynamics.analysis import default_mode_count
 from lumpdyn.vehicles.losi5ive import build, parametric
 
 STIFFNESS = ("spring_front_n_per_m", "spring_rear_n_per_m", "tyre_n_per_m")

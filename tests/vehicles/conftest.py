@@ -4,7 +4,7 @@ import functools
 
 import pytest
 
-from lumpdyn.vehicles.analysis import modal
+from lumpdyn.vehicles.dynamics.analysis import modal
 from lumpdyn.vehicles.data import load
 
 

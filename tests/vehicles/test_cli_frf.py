@@ -8,7 +8,7 @@ import pytest
 
 from lumpdyn.cli import main as cli
 from lumpdyn.ema.io.read import read_frf
-from lumpdyn.vehicles.damped import analyse_damped
+from lumpdyn.vehicles.dynamics.damped import analyse_damped
 from lumpdyn.vehicles.losi5ive import build
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from lumpdyn.errors import InputError
 from lumpdyn.fe import Model, build_system, solve_complex
-from lumpdyn.vehicles.damped import DAMPING_PARAMETERS, analyse_damped, damping_values, quarter_cars, with_damping
+from lumpdyn.vehicles.dynamics.damped import DAMPING_PARAMETERS, analyse_damped, damping_values, quarter_cars, with_damping
 from lumpdyn.vehicles.dampers import shock_damping, tyre_damping
 from lumpdyn.vehicles.data import data_file
 from lumpdyn.vehicles.losi5ive import build

@@ -6,7 +6,7 @@ import pytest
 from lumpdyn.ema.io.geometry import thesis_points
 from lumpdyn.errors import InputError
 from lumpdyn.fe import frf as fe_frf
-from lumpdyn.vehicles.frf import ROAD_INPUTS, force_frf, point_rows, road_frf, tyre_coupling
+from lumpdyn.vehicles.dynamics.frf import ROAD_INPUTS, force_frf, point_rows, road_frf, tyre_coupling
 from lumpdyn.vehicles.geometry import corner_nodes
 from lumpdyn.vehicles.losi5ive import build
 

@@ -14,7 +14,7 @@ from lumpdyn.springs import coil, tension, theory
 from lumpdyn.springs import data as sdata
 from lumpdyn.vehicles import analyse, build, with_parameters
 from lumpdyn.vehicles.arb import laterally_held
-from lumpdyn.vehicles.labels import OTHER, mirror_pairs, opposite_share, vertical_share
+from lumpdyn.vehicles.dynamics.labels import OTHER, mirror_pairs, opposite_share, vertical_share
 from lumpdyn.vehicles.spring_rates import SOURCES
 
 

@@ -17,7 +17,7 @@ from threadpoolctl import threadpool_limits
 
 from lumpdyn.fe import solve_modal
 from lumpdyn.vehicles import build
-from lumpdyn.vehicles.analysis import default_mode_count
+from lumpdyn.vehicles.dynamics.analysis import default_mode_count
 from lumpdyn.vehicles.losi5ive import parametric
 from tests.fe.extended import reference_frequencies
 

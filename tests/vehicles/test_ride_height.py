@@ -46,7 +46,7 @@ def test_sag_is_linear_in_the_weight(data):
 
 def test_raising_the_car_stiffens_the_wheel_rate_a_little():
     """dh turns the low arms (eq. 3.1.2): the strut geometry changes and the hop modes move."""
-    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.vehicles.dynamics.analysis import analyse
 
     f0 = analyse(build()).frequencies_hz
     f1 = analyse(build(dh_m=0.01)).frequencies_hz

@@ -5,7 +5,7 @@ import pytest
 
 from lumpdyn.errors import InputError
 from lumpdyn.vehicles import scale
-from lumpdyn.vehicles.labels import SprungMotion, sprung_label
+from lumpdyn.vehicles.dynamics.labels import SprungMotion, sprung_label
 
 
 def test_froude_laws_keep_the_static_sag_in_scale():

@@ -14,7 +14,7 @@ import pytest
 from lumpdyn.cli.main import main
 from lumpdyn.errors import InputError
 from lumpdyn.vehicles import halfcar
-from lumpdyn.vehicles.analysis import analyse
+from lumpdyn.vehicles.dynamics.analysis import analyse
 from lumpdyn.vehicles.losi5ive import build
 
 MM = 1e-3

@@ -1,6 +1,6 @@
 """``lumpdyn frf``: the model's FRFs at the shaker-test points, as CSV or UFF 58.
 
-Parsing, writing and printing only; the work is in :mod:`lumpdyn.vehicles.frf`.
+Parsing, writing and printing only; the work is in :mod:`lumpdyn.vehicles.dynamics.frf`.
 """
 
 from __future__ import annotations
@@ -117,8 +117,8 @@ def run(args) -> int:
 
     from lumpdyn.cli.vehicle import config_from_args, damping_from_args
     from lumpdyn.ema.io.geometry import thesis_points
-    from lumpdyn.vehicles import frf as vfrf
-    from lumpdyn.vehicles.damped import damping_values, with_damping
+    from lumpdyn.vehicles.dynamics import frf as vfrf
+    from lumpdyn.vehicles.dynamics.damped import damping_values, with_damping
     from lumpdyn.vehicles.losi5ive import build
 
     if args.road and args.kind:

@@ -48,7 +48,7 @@ def run(args) -> int:
     from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
     from lumpdyn.updating.modes import SENSOR_SETS, place
     from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
-    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.vehicles.dynamics.analysis import analyse
 
     if args.band and not args.band[0] < args.band[1]:
         raise InputError(f"--band {args.band[0]:g} {args.band[1]:g}: need LO < HI")

@@ -76,7 +76,7 @@ def run(args) -> int:
     damping = damping_from_args(args)
     built = build(config_from_args(args))
     if damping:
-        from lumpdyn.vehicles.damped import with_damping
+        from lumpdyn.vehicles.dynamics.damped import with_damping
 
         built = with_damping(built, damping)
     with option_words(*words):

@@ -228,7 +228,7 @@ def run(args) -> int:
     from lumpdyn.updating.fit import inertia_checks, pairing_checks, update
     from lumpdyn.updating.modes import read_modes
     from lumpdyn.updating.sensitivity import Evaluator, with_values
-    from lumpdyn.vehicles.analysis import analyse, default_mode_count
+    from lumpdyn.vehicles.dynamics.analysis import analyse, default_mode_count
 
     outs = Outputs()
     out_dir = outs.directory(args.out, "--out") if args.out else None

@@ -82,7 +82,7 @@ def register(subparsers) -> None:
 # ---------------------------------------------------------------------------------- modal
 def _render_plots(vm) -> dict:
     """Every mode figure as PNG bytes, keyed by file name (nothing written yet)."""
-    from lumpdyn.vehicles.plot import mode_figure, mode_file_name
+    from lumpdyn.vehicles.dynamics.plot import mode_figure, mode_file_name
 
     out = {}
     for k in range(vm.modes.n_modes):
@@ -141,7 +141,7 @@ def _write_plots(vm, directory: str) -> list[str]:
 
 def run_modal(args) -> int:
     from lumpdyn.cli.update import built_from_args, set_values
-    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.vehicles.dynamics.analysis import analyse
 
     if args.modes is not None and args.modes < 1:
         raise InputError(f"--modes must be at least 1, got {args.modes}")
@@ -237,7 +237,7 @@ def _with_reference(rows: list[dict], ref: dict) -> list[dict]:
 
 def _run_damped(args, built, damping) -> int:
     """``lumpdyn modal --damped``: complex modes named after the real modes they pair with."""
-    from lumpdyn.vehicles.damped import analyse_damped, damping_values, with_damping
+    from lumpdyn.vehicles.dynamics.damped import analyse_damped, damping_values, with_damping
 
     built = with_damping(built, damping)
     dm = analyse_damped(built, args.modes)

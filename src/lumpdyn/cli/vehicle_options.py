@@ -71,7 +71,7 @@ def add_damping_option(p) -> None:
 
 def damping_from_args(args) -> dict:
     """The ``--damping NAME=VALUE`` overrides as ``{name: value}`` (checked)."""
-    from lumpdyn.vehicles.damped import check_damping
+    from lumpdyn.vehicles.dynamics.damped import check_damping
 
     out = {}
     for item in getattr(args, "damping", None) or []:

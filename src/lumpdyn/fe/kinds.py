@@ -4,5 +4,5 @@
 FRF_KINDS = ("receptance", "mobility", "accelerance")
 
 #: a motion over the same motion of a base (road input): a kind of FRF files and of
-#: :func:`lumpdyn.vehicles.frf.road_frf`, identified as an accelerance (:func:`lumpdyn.ema.data.kind_read_as`)
+#: :func:`lumpdyn.vehicles.dynamics.frf.road_frf`, identified as an accelerance (:func:`lumpdyn.ema.data.kind_read_as`)
 TRANSMISSIBILITY = "transmissibility"

@@ -117,7 +117,7 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
             sections.extend(ema_sections.sections(test, vm, pngs if png else None, geo))
             bar.update()
         if png:
-            from lumpdyn.vehicles.plot import mode_figure, mode_file_name
+            from lumpdyn.vehicles.dynamics.plot import mode_figure, mode_file_name
 
             for k in range(vm.modes.n_modes):
                 pngs[mode_file_name(vm, k)] = _png_bytes(mode_figure(vm, k))

@@ -137,7 +137,7 @@ def png_shape(xyz, edges, u, title) -> bytes:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from lumpdyn.vehicles.plot import equal_axes
+    from lumpdyn.vehicles.dynamics.plot import equal_axes
 
     amp = 0.08 * np.ptp(xyz, axis=0).max()
     moved = xyz + amp * u.real

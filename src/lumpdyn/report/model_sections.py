@@ -6,9 +6,9 @@ import numpy as np
 
 from lumpdyn.report.html import Section, esc
 from lumpdyn.report.modeview import viewer
-from lumpdyn.vehicles.analysis import analyse
+from lumpdyn.vehicles.dynamics.analysis import analyse
 from lumpdyn.vehicles.geometry import BARYCENTRE, BODY
-from lumpdyn.vehicles.plot import AMPLITUDE_SHARE, drawn_shape, edge_groups
+from lumpdyn.vehicles.dynamics.plot import AMPLITUDE_SHARE, drawn_shape, edge_groups
 
 _STIFFNESS_SOURCE = {
     "nominal": "catalogue rate, Table 3.1.7",
@@ -33,10 +33,10 @@ def analyse_model(built, n_modes=None):
     (VehicleModes, dict or None)
         The dict holds, per real mode, ``frequency_hz`` and ``damped_frequency_hz`` [Hz],
         ``damping_ratio`` [-] of its complex partner (NaN when it has none: overdamped or
-        unpaired, see :func:`lumpdyn.vehicles.damped.analyse_damped`) and ``shapes`` (n, 6, k):
+        unpaired, see :func:`lumpdyn.vehicles.dynamics.damped.analyse_damped`) and ``shapes`` (n, 6, k):
         the complex shapes, the real shape where there is no partner.
     """
-    from lumpdyn.vehicles.damped import DAMPING_PARAMETERS, analyse_damped
+    from lumpdyn.vehicles.dynamics.damped import DAMPING_PARAMETERS, analyse_damped
 
     if not any(built.values.get(name, 0.0) > 0 for name in DAMPING_PARAMETERS):
         return analyse(built, n_modes), None

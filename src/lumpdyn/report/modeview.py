@@ -30,7 +30,7 @@ def viewer(xyz, groups, modes, amplitude: float, masses=None, height: int = 520,
     xyz : (n, 3) undeformed point coordinates [m]
     groups : list of dict
         ``{"name", "color", "width", "dash", "rows"}``: edges as (m, 2) point rows, in one style
-        (see :func:`lumpdyn.vehicles.plot.edge_groups`).
+        (see :func:`lumpdyn.vehicles.dynamics.plot.edge_groups`).
     modes : list of (title, info, u)
         ``u`` (n, 3) real or complex displacement, largest drawn component about 1.
     amplitude : float

@@ -204,7 +204,7 @@ def axial_stiffness(model, layout) -> float:
     force = float(loads[row, 2].sum())
     if force == 0.0:
         raise InputError("the coil model carries no axial load; build it with a non-zero force")
-    from lumpdyn.fe.solvers import solve_static  # here: the coil's constants import without scipy
+    from lumpdyn.fe.solution.solvers import solve_static  # here: the coil's constants import without scipy
 
     uz = solve_static(model).displacement(layout.bottom_node, 3)
     return force / uz

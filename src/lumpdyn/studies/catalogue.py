@@ -123,7 +123,7 @@ def _csv_cell(v) -> str:
 
 
 def mode_kind(label: str) -> str:
-    """``"sprung"``, ``"bar"`` or ``"unsprung"`` for a mode name of :mod:`lumpdyn.vehicles.labels`."""
+    """``"sprung"``, ``"bar"`` or ``"unsprung"`` for a mode name of :mod:`lumpdyn.vehicles.dynamics.labels`."""
     if label.split(" #")[0] in SPRUNG:
         return "sprung"
     return "bar" if "ARB" in label else "unsprung"

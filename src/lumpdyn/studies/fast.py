@@ -5,7 +5,7 @@ Two methods give the same numbers:
 * ``naive``: for every configuration :func:`lumpdyn.vehicles.parameters.with_parameters` builds
   the whole model and :func:`lumpdyn.fe.solve_modal` solves it;
 * ``fast``: the nominal structure is built and split once
-  (:class:`lumpdyn.fe.parametric.LowRankSystem`): stiffness (Els) and lumped-mass (Mss)
+  (:class:`lumpdyn.fe.solution.parametric.LowRankSystem`): stiffness (Els) and lumped-mass (Mss)
   parameters are low-rank terms of a shifted inverse factored once, and the wanted modes of a
   whole chunk come from one batched subspace iteration.  Damping parameters do not move the
   undamped modes and are carried as columns only.  Parameters the low-rank form cannot vary
@@ -78,8 +78,8 @@ class Evaluator:
 
     def __post_init__(self):
         from lumpdyn.fe import build_system
-        from lumpdyn.fe.system import condense
-        from lumpdyn.vehicles.analysis import analyse, default_mode_count
+        from lumpdyn.fe.solution.system import condense
+        from lumpdyn.vehicles.dynamics.analysis import analyse, default_mode_count
         from lumpdyn.vehicles.parameters import list_parameters
 
         if self.method not in METHODS:
@@ -91,7 +91,7 @@ class Evaluator:
         self.nominal = np.array([known[n].nominal for n in self.names], dtype=float)
         k = default_mode_count(self.built) if self.n_modes is None else int(self.n_modes)
         if self.damped:
-            from lumpdyn.vehicles.damped import analyse_damped
+            from lumpdyn.vehicles.dynamics.damped import analyse_damped
 
             self.labels = _unique(analyse_damped(self.built, k).labels)
         else:
@@ -136,7 +136,7 @@ class Evaluator:
         return bool(cells) and all(c.table in ("els", "mss", "dmp") for c in cells)
 
     def _split(self) -> None:
-        from lumpdyn.fe.parametric import LowRankSystem
+        from lumpdyn.fe.solution.parametric import LowRankSystem
 
         stiff, mass = {}, {}
         for name in self.names:

@@ -65,7 +65,7 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
 
     built = build(spec.config())
     if spec.base.get("damping"):
-        from lumpdyn.vehicles.damped import check_damping
+        from lumpdyn.vehicles.dynamics.damped import check_damping
         from lumpdyn.vehicles.parameters import with_parameters
 
         built = with_parameters(built, check_damping(spec.base["damping"]))

@@ -41,7 +41,7 @@ def correlate_with_model(built, f_exp, labels, phi_exp, geometry: Geometry, n_mo
     geometry : Geometry
         Sensor points and directions, with a ``group`` column (``wheel``/``chassis``) where known.
     n_modes : int, optional
-        Model modes to consider (default :func:`lumpdyn.vehicles.analysis.default_mode_count`).
+        Model modes to consider (default :func:`lumpdyn.vehicles.dynamics.analysis.default_mode_count`).
     min_mac, max_frequency_error_pct : float
         As :func:`lumpdyn.ema.correlate.correlate`.
 
@@ -49,7 +49,7 @@ def correlate_with_model(built, f_exp, labels, phi_exp, geometry: Geometry, n_mo
     -------
     ModelCorrelation
     """
-    from lumpdyn.vehicles.analysis import analyse
+    from lumpdyn.vehicles.dynamics.analysis import analyse
     from lumpdyn.vehicles.sensors import carrier_nodes, shift_to_model
 
     labels = list(labels)

@@ -138,7 +138,7 @@ def _check_on_model(built, xyz, points) -> None:
 
 
 def model_modes(vm, sensors: SensorLayout, damping_ratios=None) -> dict:
-    """Modes of a :class:`~lumpdyn.vehicles.analysis.VehicleModes` in the shared mode form.
+    """Modes of a :class:`~lumpdyn.vehicles.dynamics.analysis.VehicleModes` in the shared mode form.
 
     Each shape is scaled so that its largest sensor component is ``1 + 0j`` (as ``ema identify``
     scales identified shapes); real modes have ``damping_ratio`` 0 unless ``damping_ratios``
@@ -155,7 +155,7 @@ def model_modes(vm, sensors: SensorLayout, damping_ratios=None) -> dict:
 
 
 def damped_model_modes(dm, sensors: SensorLayout) -> dict:
-    """Complex modes of a :class:`~lumpdyn.vehicles.damped.DampedModes` in the shared mode form.
+    """Complex modes of a :class:`~lumpdyn.vehicles.dynamics.damped.DampedModes` in the shared mode form.
 
     ``frequency_hz`` is ``|lambda| / 2 pi`` and ``damping_ratio`` ``-Re lambda / |lambda|``, as
     ``ema identify`` reports them; each complex shape at the sensors is scaled so that its largest

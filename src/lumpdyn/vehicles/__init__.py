@@ -7,7 +7,7 @@ One way through: :func:`build` (data file -> typed config -> :class:`lumpdyn.fe.
 from lumpdyn._lazy import lazy_exports
 
 __all__ = lazy_exports(__name__, {
-    "analysis": ("VehicleModes", "analyse", "modal"),
+    "dynamics.analysis": ("VehicleModes", "analyse", "modal"),
     "config": ("VehicleConfig",),
     "losi5ive": ("BuiltVehicle", "build", "parametric"),
     "parameters": ("ParameterInfo", "list_parameters", "with_parameters"),

@@ -167,7 +167,7 @@ def matrices(p: HalfCarParameters, form: str = "consistent") -> tuple[np.ndarray
 
 
 def _labels(p: HalfCarParameters, X: np.ndarray) -> list[str]:
-    from lumpdyn.vehicles.labels import SprungMotion, sprung_label
+    from lumpdyn.vehicles.dynamics.labels import SprungMotion, sprung_label
 
     out = []
     for k in range(X.shape[1]):

@@ -286,7 +286,7 @@ def build(cfg: VehicleConfig | None = None, data: VehicleData | None = None, **o
 
 
 def parametric(built: BuiltVehicle, names=("spring_front_n_per_m", "spring_rear_n_per_m", "tyre_n_per_m")):
-    """A :class:`lumpdyn.fe.parametric.ParametricSystem` of ``built`` for stiffness sweeps.
+    """A :class:`lumpdyn.fe.solution.parametric.ParametricSystem` of ``built`` for stiffness sweeps.
 
     Each parameter's Els cells (with their eq. 3.2.7-3.2.9 weights) become one column, so
     ``ps.frequencies([[k_front, k_rear, k_tyre], ...])`` solves many spring choices at once.
@@ -296,7 +296,7 @@ def parametric(built: BuiltVehicle, names=("spring_front_n_per_m", "spring_rear_
     InputError
         With ``strut="axial"`` (its stiffness is a Rod modulus, not an Els row).
     """
-    from lumpdyn.fe.parametric import ParametricSystem
+    from lumpdyn.fe.solution.parametric import ParametricSystem
 
     spec = {}
     for name in names:

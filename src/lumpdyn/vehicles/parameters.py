@@ -41,7 +41,7 @@ RATES = {
     "tyre_n_s_per_m": ("N s/m", "damping", "tyre vertical damping coefficient"),
 }
 
-#: the damping rates' names (what ``--damping NAME=VALUE`` and :mod:`lumpdyn.vehicles.damped` take)
+#: the damping rates' names (what ``--damping NAME=VALUE`` and :mod:`lumpdyn.vehicles.dynamics.damped` take)
 DAMPING_PARAMETERS = tuple(name for name, (_, kind, _) in RATES.items() if kind == "damping")
 
 #: name -> (unit, kind, description) of the named parameters: the rates, masses, inertias, barycentre

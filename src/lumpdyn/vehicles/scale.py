@@ -202,7 +202,7 @@ def comparison(factor: float | None = None, data: VehicleData | None = None, mod
         est = estimates(full["mass_kg"], full["length_m"], full["width_m"], full["roof_height_m"], data)
         out["car"][case] = {"model": model, "full_size": full, "estimates": est}
     if modes is None:
-        from lumpdyn.vehicles.analysis import modal
+        from lumpdyn.vehicles.dynamics.analysis import modal
 
         modes = {c: [(float(f), lab) for f, lab in zip(v.frequencies_hz, v.labels)]
                  for c, v in (("chassis", modal()), ("body", modal(body=True)))}  # fmt: skip

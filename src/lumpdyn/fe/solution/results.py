@@ -37,7 +37,7 @@ class StaticResult:
     displacements: np.ndarray
     reactions: np.ndarray
     fixed: np.ndarray
-    equilibrium: object = None  #: :class:`lumpdyn.fe.equilibrium.Equilibrium` of the solution
+    equilibrium: object = None  #: :class:`lumpdyn.fe.solution.equilibrium.Equilibrium` of the solution
 
     def displacement(self, node: int, dof: int) -> float:
         return float(self.displacements[_node_row(self.node_ids, node), int(dof) - 1])

@@ -23,8 +23,8 @@ import numpy as np
 
 from lumpdyn.errors import InputError, SolverError
 from lumpdyn.fe.model import Model
-from lumpdyn.fe.solvers import TWO_PI
-from lumpdyn.fe.system import NULL_TOL, build_system, condense, massless_blocks, scaled_eigh
+from lumpdyn.fe.solution.solvers import TWO_PI
+from lumpdyn.fe.solution.system import NULL_TOL, build_system, condense, massless_blocks, scaled_eigh
 
 
 @dataclass(frozen=True)

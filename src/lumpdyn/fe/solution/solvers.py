@@ -10,11 +10,11 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from lumpdyn.errors import InputError, SolverError
-from lumpdyn.fe.complex_modal import complex_eigen, zero_modes
-from lumpdyn.fe.equilibrium import check_equilibrium
+from lumpdyn.fe.solution.complex_modal import complex_eigen, zero_modes
+from lumpdyn.fe.solution.equilibrium import check_equilibrium
 from lumpdyn.fe.model import DOF_NAMES, Model
-from lumpdyn.fe.results import ComplexModalResult, ModalResult, StaticResult
-from lumpdyn.fe.system import DENSE_LIMIT, NULL_TOL, System, build_system, condense, scaled_eigh
+from lumpdyn.fe.solution.results import ComplexModalResult, ModalResult, StaticResult
+from lumpdyn.fe.solution.system import DENSE_LIMIT, NULL_TOL, System, build_system, condense, scaled_eigh
 
 TWO_PI = 2.0 * np.pi
 #: factorisation pivot relative to its diagonal entry below which the stiffness is checked for a
@@ -258,7 +258,7 @@ def _lowest_modes(K: np.ndarray, M: np.ndarray, k: int) -> np.ndarray:
 
 def _modal_sparse(system: System, n_modes) -> ModalResult:
     """Shift-invert Lanczos on the condensed system: massless DOFs condensed per component."""
-    from lumpdyn.fe.system import _empty_rows, massless_blocks
+    from lumpdyn.fe.solution.system import _empty_rows, massless_blocks
 
     n = system.n_q
     if n_modes is None:

@@ -4,7 +4,7 @@ Points are placed as :mod:`lumpdyn.vehicles.sensors` places them (a wheel point 
 wheel centre, every other point on the rigid chassis).  A point's vertical motion is a
 combination of its carrier node's DOFs, ``uz + rx (y_p - y_n) - ry (x_p - x_n)``; a vertical
 force at a point is the same combination of node forces and moments.  So every point FRF is
-``W_out H W_in^T`` with ``H`` the node-DOF FRFs of :func:`lumpdyn.fe.frf`.
+``W_out H W_in^T`` with ``H`` the node-DOF FRFs of :func:`lumpdyn.fe.solution.frf`.
 
 Road input (base motion at a tyre's contact patch, vertical): the contact node is tied to the
 wheel centre by the tyre's spring ``k_t`` and dashpot ``c_t`` only, so a road displacement

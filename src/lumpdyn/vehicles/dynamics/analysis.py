@@ -8,8 +8,8 @@ import numpy as np
 
 from lumpdyn.errors import InputError
 from lumpdyn.fe import System, build_system, solve_modal
-from lumpdyn.fe.results import ModalResult
-from lumpdyn.vehicles.labels import energy_shares, label_modes
+from lumpdyn.fe.solution.results import ModalResult
+from lumpdyn.vehicles.dynamics.labels import energy_shares, label_modes
 from lumpdyn.vehicles.losi5ive import BuiltVehicle, build, thesis_reference
 
 
@@ -28,7 +28,7 @@ class VehicleModes:
     modes : lumpdyn.fe.ModalResult
         Frequencies [Hz] and mass-normalised shapes on every node.
     labels : tuple of str
-        One name per mode (:data:`lumpdyn.vehicles.labels.LABELS`).
+        One name per mode (:data:`lumpdyn.vehicles.dynamics.labels.LABELS`).
     shares : dict name -> (k,) kinetic-energy shares of the node groups
     system : lumpdyn.fe.System
         The assembled system the modes came from (for energies and plots).

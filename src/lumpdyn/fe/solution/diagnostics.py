@@ -9,9 +9,9 @@ import numpy as np
 from lumpdyn.errors import InputError
 from lumpdyn.fe.assembly import lumped_pairs
 from lumpdyn.fe.model import DOF_NAMES, Model
-from lumpdyn.fe.results import ModalResult
-from lumpdyn.fe.solvers import _system
-from lumpdyn.fe.system import NULL_TOL, condense
+from lumpdyn.fe.solution.results import ModalResult
+from lumpdyn.fe.solution.solvers import _system
+from lumpdyn.fe.solution.system import NULL_TOL, condense
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ def find_mechanisms(model, rel_tol: float = NULL_TOL, top: int = 8) -> list[Mech
     list of Mechanism
         Empty for a well-supported structure.
     """
-    from lumpdyn.fe.solvers import null_space
+    from lumpdyn.fe.solution.solvers import null_space
 
     system = _system(model)
     cond = condense(system)

@@ -8,8 +8,8 @@ import scipy.linalg as sla
 from lumpdyn.fe.frfdata import FRF_KINDS as KINDS  # the one list of FRF kinds
 from lumpdyn.fe.frfdata import FRFData, dof_label, frequency_lines
 from lumpdyn.errors import InputError
-from lumpdyn.fe.solvers import TWO_PI, _system
-from lumpdyn.fe.system import condense
+from lumpdyn.fe.solution.solvers import TWO_PI, _system
+from lumpdyn.fe.solution.system import condense
 
 _CHUNK_BYTES = 128 * 2**20
 

@@ -161,7 +161,7 @@ def mode_figure(vm, k: int, amplitude: float | None = None, ax=None) -> Figure:
 
     Parameters
     ----------
-    vm : lumpdyn.vehicles.analysis.VehicleModes
+    vm : lumpdyn.vehicles.dynamics.analysis.VehicleModes
     k : int
         Mode index.
     amplitude : float, optional

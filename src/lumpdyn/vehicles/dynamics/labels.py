@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.fe import kinetic_energy_fractions
-from lumpdyn.fe.results import ModalResult
+from lumpdyn.fe.solution.results import ModalResult
 
 LABELS = (
     "bounce",

@@ -15,8 +15,8 @@ import numpy as np
 
 from lumpdyn.errors import InputError
 from lumpdyn.fe import mac, solve_complex
-from lumpdyn.fe.results import ComplexModalResult
-from lumpdyn.vehicles.analysis import VehicleModes, analyse
+from lumpdyn.fe.solution.results import ComplexModalResult
+from lumpdyn.vehicles.dynamics.analysis import VehicleModes, analyse
 from lumpdyn.vehicles.losi5ive import BuiltVehicle
 from lumpdyn.vehicles.parameters import DAMPING_PARAMETERS  # re-exported: the names of the damping rates
 
@@ -138,7 +138,7 @@ def analyse_damped(built: BuiltVehicle, n_modes: int | None = None) -> DampedMod
     Raises
     ------
     InputError
-        As :func:`lumpdyn.vehicles.analysis.analyse`.
+        As :func:`lumpdyn.vehicles.dynamics.analysis.analyse`.
     """
     from scipy.optimize import linear_sum_assignment
 

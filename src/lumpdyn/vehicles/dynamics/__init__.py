@@ -1,0 +1,1 @@
+"""What a built vehicle does: modes named and analysed, damped modes, model FRFs, mode-shape pictures."""
