@@ -22,7 +22,7 @@ class DataWarning(UserWarning):
     """
 
 
-QUANTITIES = ("displacement", "velocity", "acceleration", "force", "voltage", "unknown")
+QUANTITIES = ("displacement", "velocity", "acceleration", "force", "pressure", "voltage", "unknown")
 
 
 def kind_read_as(kind: str | None) -> str | None:
@@ -53,7 +53,7 @@ class TimeData:
     Attributes
     ----------
     signals : ndarray (n_ch, n_t)
-        Samples, in SI units for physical quantities (m, m/s, m/s^2, N) and in V for
+        Samples, in SI units for physical quantities (m, m/s, m/s^2, N, Pa) and in V for
         ``voltage``.
     sample_rate_hz : float
         Sampling rate [Hz].
@@ -61,7 +61,7 @@ class TimeData:
         One label per channel: a DOF label such as ``"3+Z"`` or a channel name. Labels
         need not be unique (the same point may be recorded twice).
     quantities : tuple of str
-        One of ``displacement``, ``velocity``, ``acceleration``, ``force``, ``voltage``,
+        One of ``displacement``, ``velocity``, ``acceleration``, ``force``, ``pressure``, ``voltage``,
         ``unknown`` per channel.
     start_s : float
         Time of the first sample [s].

@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import re
 import tempfile
 import warnings
 from collections import Counter
 from contextlib import contextmanager
 from pathlib import Path
 
+import numpy as np
 import pyuff
 
 from lumpdyn._files import write_atomic
-from lumpdyn.ema.io._units import ABSCISSA_UNITS, NO_LABEL, lookup_unit, unit_key
+from lumpdyn.ema.io._units import ABSCISSA_UNITS, NO_LABEL, Units, UnitsError, parse_units, unit_key
 from lumpdyn.ema.data import DataWarning
 from lumpdyn.ema.io.geometry import dof_label, parse_dof
 from lumpdyn.errors import DataFileError, InputError
@@ -31,29 +33,23 @@ _ROW_SHAPE = {"ref_o": (3,), "x_point": (3,), "xz_point": (3,), "CS_matrices": (
 _NOT_AN_AXIS = {19: "rpm", 20: "order"}
 
 
-def unit_of(label, path, d, what: str = "ordinate") -> tuple[str | None, float]:
-    """Quantity and SI factor of a units label; ``(None, 1.0)`` when there is no label.
-
-    Parameters
-    ----------
-    label : str or None
-        The units label as read (``"g"``, ``"mm/s"``, ``"ft/s^2"``, ``"NONE"``...).
-    path, d : path-like, dict
-        File and dataset, named in the error.
-    what : str
-        Which label it is (``ordinate``, ``denominator``), for the error.
+def units_of(d, path, which: str = "ordinate") -> Units | None:
+    """The parsed units label of a dataset-58 axis (``ordinate``, ``orddenom``); None when it has none.
 
     Raises
     ------
     DataFileError
-        For a non-empty label that is not in the unit table: a guessed factor of 1 would
-        change the values silently.
+        For a non-empty label the parser cannot read, naming the file, the dataset, the label and
+        what in it is not understood: a guessed factor of 1 would change the values silently.
     """
-    found = lookup_unit(label)
-    if found is None:
+    label = d.get(f"{which}_axis_units_lab")
+    try:
+        return parse_units(label)
+    except UnitsError as exc:
+        what = {"ordinate": "ordinate", "orddenom": "denominator"}.get(which, which)
         raise DataFileError(f"{path}: dataset {d['_index']}: unknown {what} units label {str(label).strip()!r} "
-                            "(known: m, mm, in, m/s, mm/s, m/s2, cm/s2, mm/s2, ft/s2, in/s2, g, N, kN, lbf, V, mV...)")
-    return found
+                            f"({exc.reason}; known: m, mm, in, m/s, m/s^2, g, N, kN, lbf, Pa, V, mV and their "
+                            "products and ratios such as (1/N)*(m/s^2) or g/N)") from None
 
 
 def abscissa_scale(d, path, quantity: str) -> float:
@@ -108,7 +104,7 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
         raise DataFileError(f"{path}: cannot read ({exc.strerror or exc})") from None
     if raw.strip() and b"    -1" not in raw:
         raise DataFileError(f"{path}: not a UFF file (no '    -1' dataset delimiters)")
-    if raw.strip() and raw.rstrip().rsplit(b"\n", 1)[-1].strip() != b"-1":
+    if raw.strip() and not _closed(raw):
         raise DataFileError(f"{path}: truncated UFF file (the last dataset has no closing '-1' line)")
     try:
         with warnings.catch_warnings():
@@ -136,10 +132,66 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
         if t == 58 and len(d.get("data", ())) != int(d.get("num_pts", -1)):
             raise DataFileError(f"{path}: dataset {i + 1} (type 58) holds {len(d.get('data', ()))} values "
                                 f"but its header says {d.get('num_pts')} (truncated or corrupt)")
+        if t == 58 and int(d.get("binary", 0)):
+            _check_binary(path, i, d)
         _check_lengths(path, i, t, d)
+        if t == 58:
+            d["_encoding"] = _decode_labels(raw, d)
         d["_index"] = i + 1
         out.append(d)
     return out
+
+
+def _closed(raw: bytes) -> bool:
+    """Whether the file ends with a dataset delimiter: a ``-1`` line, or (UFF 58b) ``    -1`` right after
+    the binary block, which ends in any bytes and need not end in a line break."""
+    tail = raw.rstrip()
+    return tail.rsplit(b"\n", 1)[-1].strip() == b"-1" or tail.endswith(b"    -1")
+
+
+_BYTE_ORDER = {1: "little", 2: "big"}
+
+
+def _check_binary(path, i: int, d: dict) -> None:
+    """A 58b header's byte order and value size, checked against what it holds (pyuff reads any)."""
+    order = int(d.get("byte_ordering", 0) or 0)
+    if order not in _BYTE_ORDER:
+        raise DataFileError(f"{path}: dataset {i + 1} (type 58b) has byte ordering {order} "
+                            "(1 little-endian or 2 big-endian expected)")
+    size = 4 if int(d.get("ord_data_type", 0)) in (2, 5) else 8
+    n_values = len(d.get("data", ())) * (2 if np.iscomplexobj(d.get("data")) else 1)
+    if int(d.get("abscissa_spacing", 1)) == 0:
+        n_values += len(d.get("data", ()))
+    declared = int(d.get("n_bytes", 0) or 0)
+    if declared and declared != n_values * size:
+        raise DataFileError(f"{path}: dataset {i + 1} (type 58b) declares {declared} bytes of data but holds "
+                            f"{n_values} values of {size} bytes (truncated or corrupt)")
+    d["_binary"] = {"byte_order": _BYTE_ORDER[order], "value_bytes": size}
+
+
+_LABELS = ("ordinate_axis_units_lab", "orddenom_axis_units_lab", "abscissa_axis_units_lab", "ordinate_axis_lab",
+           "orddenom_axis_lab", "abscissa_axis_lab", "id1", "id2", "id3", "id4", "id5", "rsp_ent_name",
+           "ref_ent_name")
+
+
+def _decode_labels(raw: bytes, d: dict) -> str:
+    """Re-read header text pyuff decoded as UTF-8 with replacements: an 8-bit ``²`` (Latin-1,
+    Windows-1252) comes back as itself, found by the label's ASCII context in the file's bytes.
+    Returns the encoding the header text was found in (``ascii``, ``utf-8`` or ``latin-1``)."""
+    found = "ascii"
+    for key in _LABELS:
+        text = d.get(key)
+        if not isinstance(text, str) or text.isascii():
+            continue
+        if "\ufffd" not in text:
+            found = "utf-8" if found == "ascii" else found
+            continue
+        parts = [re.escape(p.encode("utf-8")) for p in text.split("\ufffd")]
+        m = re.search(b"([\x80-\xff])".join(parts), raw)
+        if m:
+            d[key] = m.group(0).decode("latin-1")
+            found = "latin-1"
+    return found
 
 
 def _what(skipped: Counter) -> str:

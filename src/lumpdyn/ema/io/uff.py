@@ -21,12 +21,12 @@ from lumpdyn.ema.io._uffio import (
     node_dir,
     noted,
     read_sets,
-    unit_of,
+    units_of,
     write_sets,
 )
-from lumpdyn.ema.io._units import lookup_unit
-from lumpdyn.ema.data import (FRF_KINDS, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as,
-                              read_as_meta)
+from lumpdyn.ema.io._units import FRF_OF_MOTION, MOTIONS
+from lumpdyn.ema.data import (FRF_KINDS, QUANTITIES, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData,
+                              kind_read_as, read_as_meta)
 from lumpdyn.ema.io.geometry import GLOBAL, CoordinateSystem, Geometry, frame_from_points
 from lumpdyn.ema.io.uff55 import UFFModes, read_uff_modes, write_uff55
 from lumpdyn.errors import DataFileError, InputError
@@ -35,47 +35,79 @@ __all__ = ["read_uff_frf", "read_uff_time", "read_uff_geometry", "write_uff58", 
            "read_uff_modes", "UFFModes"]
 
 # UFF 58 specific data types (records 8-11) and the quantities they stand for
-_SPEC = {8: "displacement", 11: "velocity", 12: "acceleration", 9: "force", 13: "force"}
+_SPEC = {8: "displacement", 11: "velocity", 12: "acceleration", 9: "force", 13: "force", 15: "pressure",
+         21: "pressure"}
 _SPEC_OF_KIND = {"receptance": 8, "mobility": 11, "accelerance": 12}
-_KIND_OF = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}
 _UNIT_LABEL = {"receptance": "m", "mobility": "m/s", "accelerance": "m/s2"}
 FUNC_TIME, FUNC_FRF, FUNC_COHERENCE = 1, 4, 6
+#: function types of dataset 58 that are no FRF, named in the refusal of a file holding only them
+_FUNCTIONS = {0: "general or unknown function", 1: "time history", 2: "auto spectrum", 3: "cross spectrum",
+              4: "FRF",
+              5: "transmissibility", 6: "coherence", 7: "auto-correlation", 8: "cross-correlation",
+              9: "power spectral density (PSD)", 10: "energy spectral density", 11: "probability density function",
+              12: "spectrum", 13: "cumulative frequency distribution", 14: "peaks valley", 15: "stress/cycles",
+              16: "strain/cycles", 17: "orbit", 18: "mode indicator function", 19: "force pattern",
+              20: "partial power", 21: "partial coherence", 22: "eigenvalue", 23: "eigenvector",
+              24: "shock response spectrum", 25: "finite impulse response filter", 26: "multiple coherence",
+              27: "order function"}
+#: dataset types that hold geometry, named when a file holds nothing else
+_GEOMETRY = {15, 18, 82, 151, 164, 2411, 2412, 2420}
 _LENGTHS = {0: [0, 1, 2], 1: [0, 2], 2: [0]}  # length components per coordinate-system type
 
 
-def _quantity(d, path, which: str, found) -> tuple[str | None, float]:
-    """A label's (quantity, factor), checked against the record's specific data type."""
-    q, scale = found
+def _side(d, path, which: str):
+    """(quantity, SI factor, label) of one side of a record: its units label checked against its data type."""
+    u = units_of(d, path, which)
     spec = _SPEC.get(int(d.get(f"{which}_spec_data_type", 0) or 0))
+    q = None if u is None else u.quantity
+    if q in FRF_OF_MOTION.values() and which == "ordinate":  # one label for the ratio: "g/N", "(1/N)*(m/s^2)"
+        q = next(m for m, k in FRF_OF_MOTION.items() if k == q)
     if spec and q and spec != q:
         raise DataFileError(f"{path}: dataset {d['_index']}: {which} specific data type says {spec} but its "
-                            f"units label {str(d.get(f'{which}_axis_units_lab')).strip()!r} is {q}")
-    return spec or q, scale
+                            f"units label {u.label!r} is {q}")
+    return spec or q, (1.0 if u is None else u.scale), u
 
 
-def _frf_kind_and_scale(d, path) -> tuple[str | None, float]:
-    """FRF kind (None if the record does not say) and the factor to SI, from data types and labels.
+def _frf_kind_and_scale(d, path) -> tuple[str | None, float, str]:
+    """FRF kind (None if the record does not say), the factor to SI, and what told the kind.
 
     Raises :class:`~lumpdyn.errors.DataFileError` for unknown labels and for anything but a
     motion (displacement, velocity, acceleration) over a force, or over the same motion of a base
     (a transmissibility, read in accelerance form), e.g. volts per newton.
     """
-    num_lab, den_lab = d.get("ordinate_axis_units_lab"), d.get("orddenom_axis_units_lab")
-    num, den = lookup_unit(num_lab), lookup_unit(den_lab)
-    if num is None and "/" in str(num_lab) and den == (None, 1.0):  # one label for the ratio: "g/N"
-        a, b = str(num_lab).rsplit("/", 1)
-        if (lookup_unit(b) or (None,))[0] == "force" and lookup_unit(a) is not None:
-            num, den = lookup_unit(a), lookup_unit(b)
-    num = num or unit_of(num_lab, path, d, "ordinate")  # unit_of raises for the unknown label
-    den = den or unit_of(den_lab, path, d, "denominator")
-    (num_q, num_s), (den_q, den_s) = _quantity(d, path, "ordinate", num), _quantity(d, path, "orddenom", den)
-    if den_q in _KIND_OF and num_q == den_q:  # a response to a base motion of the same quantity
-        return TRANSMISSIBILITY, num_s / den_s
-    if den_q not in (None, "force") or num_q not in (None, *_KIND_OF):
+    num_q, num_s, num_u = _side(d, path, "ordinate")
+    ratio = num_u is not None and num_u.quantity in FRF_OF_MOTION.values()
+    den_q, den_s, den_u = _side(d, path, "orddenom")
+    if ratio and den_u is None:
+        den_q = den_q or "force"
+    elif ratio:
+        raise DataFileError(f"{path}: dataset {d['_index']}: ordinate units {num_u.label!r} are already a ratio "
+                            f"but the denominator has units {den_u.label!r} too")
+    told = "units labels" if (num_u is not None or den_u is not None) else "specific data types"
+    if den_q in MOTIONS and num_q == den_q:  # a response to a base motion of the same quantity
+        return TRANSMISSIBILITY, num_s / den_s, told
+    if den_q not in (None, "force") or num_q not in (None, *MOTIONS):
         raise DataFileError(f"{path}: dataset {d['_index']} is {num_q or 'unknown'} over {den_q or 'unknown'}, "
                             "not a response (displacement, velocity, acceleration) over a force or over the "
                             "same motion of a base")
-    return _KIND_OF.get(num_q), num_s / den_s
+    kind = FRF_OF_MOTION.get(num_q)
+    return kind, num_s / den_s, (told if kind else "nothing")
+
+
+def _input_meta(path, records, kind: str, told: str) -> dict:
+    """What the reader recognised in a UFF file: dialect, encoding, units, and what told the kind."""
+    d = records[0]
+    binary = d.get("_binary")
+    meta = {"format": "UFF 58b" if binary else "UFF 58", "encoding": d.get("_encoding", "ascii"),
+            "kind": kind, "kind_from": told,
+            "ordinate_units": str(d.get("ordinate_axis_units_lab", "")).strip(),
+            "denominator_units": str(d.get("orddenom_axis_units_lab", "")).strip()}
+    if binary:
+        meta.update(binary)
+    enc = {r.get("_encoding", "ascii") for r in records}
+    if len(enc) > 1:
+        meta["encoding"] = "latin-1" if "latin-1" in enc else "utf-8"
+    return meta
 
 
 def read_uff_frf(path, *, kind: str | None = None) -> FRFData:
@@ -119,15 +151,14 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
     functions.update(int(d["func_type"]) for d in every if int(d["func_type"]) not in (FUNC_FRF, FUNC_COHERENCE))
     frfs = [d for d in sets if int(d["func_type"]) == FUNC_FRF]
     if not frfs:
-        times = functions.get(FUNC_TIME, 0)
         raise DataFileError(f"{path}: no FRF datasets (UFF 58, function type 4) in the file"
-                            + (f"; it holds {times} time histories (function type 1): estimate the FRFs from it "
-                               "first" if times else ""))
-    kinds = set()
+                            + _holds_instead(path, functions))
+    kinds, told = set(), set()
     h, c = {}, {}
     for d in frfs:
-        k, scale = _frf_kind_and_scale(d, path)
+        k, scale, why = _frf_kind_and_scale(d, path)
         kinds.add(k)
+        told.add(why)
         key = (label_of(d, "rsp"), label_of(d, "ref"))
         if key in h:
             raise DataFileError(f"{path}: FRF {key[0]} / {key[1]} appears twice (dataset {d['_index']})")
@@ -137,6 +168,7 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
         if int(d["func_type"]) == FUNC_COHERENCE:
             c[(label_of(d, "rsp"), label_of(d, "ref"))] = np.asarray(d["data"]).real
     known = {k for k in kinds if k}
+    how = "given" if not known else ("specific data types" if told == {"specific data types"} else "units labels")
     if len(known) > 1:
         raise DataFileError(f"{path}: mixed FRF kinds {sorted(known)} in one file")
     if known and kind and kind_read_as(kind) != kind_read_as(next(iter(known))):
@@ -163,10 +195,35 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
         if any(v.size != f.size for v in c.values()) or not set(c) <= set(h):
             raise DataFileError(f"{path}: coherence records do not match the FRFs or their lines")
         coh = np.array([[c.get((o, r), np.full(f.size, np.nan)) for r in refs] for o in outs])
+    meta = {"source": str(path), **read_as_meta(given), "input": _input_meta(path, frfs, given, how)}
     try:
-        return FRFData(f, arr, outs, refs, kind, coh, {"source": str(path), **read_as_meta(given)})
+        return FRFData(f, arr, outs, refs, kind, coh, meta)
     except InputError as exc:
         raise DataFileError(f"{path}: {exc}") from None
+
+
+def _holds_instead(path, functions: Counter, wanted: str = "an FRF") -> str:
+    """What a file without FRFs holds instead, for the refusal: other functions, geometry, or nothing."""
+    if functions.get(FUNC_TIME) and wanted == "an FRF":
+        return (f"; it holds {functions[FUNC_TIME]} time histories (function type 1): estimate the FRFs from it "
+                "first")
+    if functions:
+        what = ", ".join(f"{n} {_FUNCTIONS.get(t, 'function')} (function type {t})" for t, n in sorted(functions.items()))
+        return f"; it holds {what}, not {wanted}"
+    try:
+        import pyuff  # the types only, to say what the file is
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            types = sorted({int(t) for t in pyuff.UFF(str(path)).get_set_types()})
+    except Exception:
+        return ""
+    if types and set(types) <= _GEOMETRY | {2412, 2414, 2429, 2467}:
+        return f"; it holds geometry only (datasets {', '.join(map(str, types))})"
+    if types == [1858]:
+        return "; it holds only FRF qualifiers (dataset 1858), not the FRFs they describe"
+    return f"; it holds datasets of types {', '.join(map(str, types))}" if types else ""
 
 
 def read_uff_time(path) -> TimeData:
@@ -195,7 +252,8 @@ def _read_time(path, skipped: Counter, functions: Counter) -> TimeData:
     every = read_sets(path, {58}, skipped)
     recs = [d for d in every if int(d["func_type"]) == FUNC_TIME]
     if not recs:
-        raise DataFileError(f"{path}: no time-history datasets (UFF 58, function type 1) in the file")
+        raise DataFileError(f"{path}: no time-history datasets (UFF 58, function type 1) in the file"
+                            + _holds_instead(path, Counter(int(d["func_type"]) for d in every), "time histories"))
     functions.update(int(d["func_type"]) for d in every if int(d["func_type"]) != FUNC_TIME)
     first = recs[0]
     if len(first["data"]) < 2:
@@ -212,13 +270,19 @@ def _read_time(path, skipped: Counter, functions: Counter) -> TimeData:
         step = float(d["x"][1] - d["x"][0]) * abscissa_scale(d, path, "time")
         if len(d["data"]) != len(first["data"]) or abs(step - dt) > 1e-9 * abs(dt):
             raise DataFileError(f"{path}: time history in dataset {d['_index']} has another length or rate")
-        q, s = _quantity(d, path, "ordinate", unit_of(d.get("ordinate_axis_units_lab"), path, d))
+        q, s, u = _side(d, path, "ordinate")
+        if q is not None and q not in QUANTITIES:
+            raise DataFileError(f"{path}: dataset {d['_index']}: ordinate units {u.label!r} are {q}, not a "
+                                "measured channel (displacement, velocity, acceleration, force, pressure, voltage)")
         sig.append(np.asarray(d["data"], float) * s)
         labels.append(label_of(d, "rsp"))
         qs.append(q or "unknown")
     try:
         return TimeData(np.array(sig), 1.0 / dt, labels, qs, float(x0[0]),
-                        {"source": str(path), "id1": [d.get("id1", "") for d in recs]})
+                        {"source": str(path), "id1": [d.get("id1", "") for d in recs],
+                         "input": {"format": "UFF 58b" if first.get("_binary") else "UFF 58",
+                                   "encoding": first.get("_encoding", "ascii"), **first.get("_binary", {}),
+                                   "units": [str(d.get("ordinate_axis_units_lab", "")).strip() for d in recs]}})
     except InputError as exc:
         raise DataFileError(f"{path}: {exc}") from None
 
