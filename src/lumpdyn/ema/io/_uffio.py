@@ -163,7 +163,8 @@ def _check_binary(path, i: int, d: dict) -> None:
     if int(d.get("abscissa_spacing", 1)) == 0:
         n_values += len(d.get("data", ()))
     declared = int(d.get("n_bytes", 0) or 0)
-    if declared and declared != n_values * size:
+    # pyuff 2.5 writes num_pts * 8 for complex records (half their bytes): taken as well
+    if declared and declared not in (n_values * size, len(d.get("data", ())) * size):
         raise DataFileError(f"{path}: dataset {i + 1} (type 58b) declares {declared} bytes of data but holds "
                             f"{n_values} values of {size} bytes (truncated or corrupt)")
     d["_binary"] = {"byte_order": _BYTE_ORDER[order], "value_bytes": size}
