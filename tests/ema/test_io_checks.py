@@ -146,6 +146,7 @@ def test_csv_messages(tmp_path):
     p.write_text("frequency_hz,re(1+Z/9+Z),im(1+Z/9+Z)\n1,0.5,0.1\n")
     with pytest.raises(DataFileError, match=r"give the FRF kind"):
         read_frf_csv(p)
+    (tmp_path / "x.txt").write_text("1\t0.5\t0.1\n2\t0.4\t0.2\n")  # a file that does not say its kind
     with pytest.raises(DataFileError, match=r"give the FRF kind"):
         read_frf(tmp_path / "x.txt")
     p.write_text("# kind: mobility\n# kind: receptance\nfrequency_hz,re(1+Z/9+Z),im(1+Z/9+Z)\n1,0.5,0.1\n")

@@ -50,7 +50,8 @@ def register(sub) -> None:
                    help=f"how near counts as near for --rig [%%] (default {RIG_TOLERANCE_PCT:g})")
     i.add_argument("--min-mpc", type=fraction, default=MIN_MPC, metavar="MPC",
                    help=f"modes with a lower modal phase collinearity are flagged 'low-MPC' (default {MIN_MPC:g})")
-    i.add_argument("--kind", choices=FRF_KINDS, help="FRF kind where the file does not say it (.txt; default none)")
+    i.add_argument("--kind", choices=FRF_KINDS, help="FRF kind where the file does not say it (text files without units; default: "
+                   "from the file)")
     i.add_argument("--df", type=positive_float, default=None, metavar="HZ",
                    help=".txt FRFs: line spacing [Hz] (default 1, with a warning)")
     i.add_argument("--f0", type=non_negative_float, default=None, metavar="HZ",
@@ -110,7 +111,8 @@ def _frequencies(text: str, option: str) -> list[float]:
 WORDS = (("the upper bound of damping_range", "--damping-max"),)
 #: the readers' words for the FRF kind they were not told (files that do not say it)
 READ_WORDS = (("give the FRF kind", "give --kind"), ("estimate the FRFs from it first", "estimate the FRFs from it "
-              "first (lumpdyn ema frf)"))
+              "first (lumpdyn ema frf)"), ("give the line spacing (df) and the first line (f0)", "give --df (and --f0)"),
+              ("a line spacing (df) is for files without one", "--df and --f0 are for files without one"))
 RIG_TOLERANCE_PCT = 5.0  #: default of --rig-tolerance [%]: 51.5 Hz is near a 50 Hz rig mode
 MIN_MPC = 0.5  #: default of --min-mpc
 UFF_SUFFIXES = (".uff", ".unv")
@@ -154,32 +156,33 @@ def _input_files(paths) -> list:
 
 
 def _read(paths, kind, df=None, f0=None, points=None, reference=None):
-    """FRF sets of the given files, with the package's readers (paths checked first)."""
-    from lumpdyn.ema.io.read import read_frf
+    """FRF sets of the given files, with the package's readers (paths checked first).
+
+    Text files (.txt and other exports) say their kind and frequency axis where they hold them;
+    the reader refuses, in one line, what they leave unsaid and the options do not give."""
+    from lumpdyn.ema.io.read import TEXT_SUFFIXES, read_frf
 
     paths = _input_files(paths)
     text = [p for p in paths if p.suffix.lower() == ".txt"]
     labels, ref = _txt_labels(text, points, reference)
-    if text and kind is None:
-        raise InputError(f"{text[0]}: a .txt FRF file does not say its FRF kind; give --kind, one of "
-                         f"{', '.join(FRF_KINDS)}")
-    if text and (df is None or f0 is None):
-        warnings.warn(f"{text[0].name}: a .txt FRF has no frequency axis; assumed "
-                      f"{'first line 0 Hz' if f0 is None else ''}{', ' if f0 is None and df is None else ''}"
-                      f"{'1 Hz spacing' if df is None else ''} (give --f0 and --df)", UserWarning, stacklevel=1)
-    if (df is not None or f0 is not None) and not text:
-        raise InputError("--df and --f0 apply to .txt FRF files only")
-    options = {"df_hz": 1.0 if df is None else df, "f0_hz": 0.0 if f0 is None else f0}
+    exports = [p for p in paths if p.suffix.lower() in TEXT_SUFFIXES]
+    if (df is not None or f0 is not None) and not exports:
+        raise InputError("--df and --f0 apply to text FRF files (.txt) only")
+    options = {"df_hz": df, "f0_hz": f0} if df is not None or f0 is not None else {}
     if ref:
         options["reference"] = ref
     out, k = [], 0
     for p in paths:
-        if p.suffix.lower() != ".txt":
+        if p.suffix.lower() not in TEXT_SUFFIXES:
             out.append(read_frf(p, kind=kind))
             continue
-        named = {"outputs": [labels[k]]} if labels else {}
+        named = {"outputs": [labels[k]]} if labels and p.suffix.lower() == ".txt" else {}
         out.append(read_frf(p, kind=kind, **options, **named))
-        k += 1
+        if p.suffix.lower() == ".txt":
+            k += 1
+    if f0 is None and any(v.meta.get("input", {}).get("frequency_from") for v in out):
+        warnings.warn(f"{text[0].name}: a .txt FRF has no frequency axis; assumed first line 0 Hz (give --f0)",
+                      UserWarning, stacklevel=1)
     return out
 
 
@@ -234,6 +237,7 @@ def run_identify(args) -> int:
         doc["warnings"] = notes
         for mode, f in zip(doc.get("modes", []), flags):
             mode["flags"] = list(f)
+        doc["input"] = [{"file": str(p), **s.meta.get("input", {})} for p, s in zip(args.files, sets)]
         doc["rig_tolerance_pct"] = args.rig_tolerance
         doc["min_mpc"] = args.min_mpc
         print_json(doc)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lumpdyn.ema.data import FRF_KINDS, FRFData, combine_frf
+from lumpdyn.ema.data import FRFData, combine_frf
 from lumpdyn.errors import DataFileError
 
 
@@ -14,12 +14,15 @@ def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
     Parameters
     ----------
     path : path-like
-        ``.uff``/``.unv`` (UFF 58), ``.csv``, ``.npz``, or ``.txt`` (one complex value per
-        line; pass ``kind`` and optionally ``df_hz``, ``f0_hz``, ``reference``).
+        ``.uff``/``.unv`` (UFF 58 or 58b), ``.csv`` (lumpdyn's FRF CSV, comma- or semicolon-separated,
+        or any text export :func:`lumpdyn.ema.io.textfrf.read_frf_table` reads), ``.npz``, or
+        ``.txt``/``.dat``/``.asc``/``.tsv`` (text exports: a header, then frequency with real and
+        imaginary parts or magnitude and phase; or one complex value per line).
     kind : str, optional
         FRF kind where the file does not say it.
     **options
-        Passed on to :func:`lumpdyn.ema.io.tabular.read_frf_text` for ``.txt``.
+        For text files: ``df_hz``, ``f0_hz`` (files without a frequency column), ``outputs``
+        (one label) and ``reference``, passed on to :func:`~lumpdyn.ema.io.textfrf.read_frf_table`.
 
     Returns
     -------
@@ -32,21 +35,27 @@ def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
     DataFileError
         For an unknown extension or a file its reader refuses.
     """
-    from lumpdyn.ema.io import tabular, uff
+    from lumpdyn.ema.io import tabular, textfrf, uff
 
     ext = Path(path).suffix.lower()
     if ext in (".uff", ".unv"):
         return uff.read_uff_frf(path, kind=kind)
-    if ext == ".csv":
-        return tabular.read_frf_csv(path, kind=kind)
+    if ext == ".csv" and tabular.is_frf_csv(path):
+        return tabular.read_frf_csv(path, kind=kind)  # lumpdyn's own CSV: its header names every FRF
     if ext == ".npz":
         return tabular.read_frf_npz(path)
-    if ext == ".txt":
-        if kind is None:
-            raise DataFileError(f"{path}: a one-complex-per-line file does not say its FRF kind; give the FRF kind, "
-                                f"one of {', '.join(FRF_KINDS)}")
-        return tabular.read_frf_text([path], kind=kind, **options)
-    raise DataFileError(f"{path}: unknown FRF file type {ext!r} (expected .uff, .unv, .csv, .npz, .txt)")
+    if ext in TEXT_SUFFIXES:
+        outputs = options.pop("outputs", None)
+        if outputs is not None and len(outputs) != 1:
+            raise DataFileError(f"{path}: {len(outputs)} output labels for one text file")
+        return textfrf.read_frf_table(path, kind=kind, output=outputs[0] if outputs else None, **options)
+    raise DataFileError(f"{path}: unknown FRF file type {ext!r} (expected .uff, .unv, .csv, .npz, "
+                        f"{', '.join(s for s in TEXT_SUFFIXES if s != '.csv')})")
+
+
+#: suffixes of the text FRF exports :func:`lumpdyn.ema.io.textfrf.read_frf_table` reads (a .csv not in
+#: lumpdyn's own FRF CSV form too)
+TEXT_SUFFIXES = (".txt", ".dat", ".asc", ".tsv", ".csv")
 
 
 def read_frf_files(paths, *, kind: str | None = None, duplicates: str = "error") -> FRFData:

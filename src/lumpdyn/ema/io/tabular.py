@@ -194,6 +194,35 @@ def read_time_csv(path, *, time_column: str = "time_s", quantity: str = "voltage
         raise DataFileError(f"{path}: {exc}") from None
 
 
+def _frf_csv_text(path) -> tuple[str, str]:
+    """The text of an FRF CSV with commas between cells and points as decimal marks, and its dialect.
+
+    A semicolon-separated file (spreadsheets in decimal-comma locales write them) is turned into the
+    comma form; its decimal commas become points."""
+    text = read_text(path)
+    lines = text.splitlines()
+    head = next((s for s in lines if s.strip() and not s.lstrip().startswith("#")), "")
+    if ";" not in head or "," in head.split(";")[0]:
+        return text, "comma-separated"
+    out = []
+    for s in lines:
+        if not s.strip() or s.lstrip().startswith("#"):
+            out.append(s)
+        else:
+            out.append(",".join(c.strip().replace(",", ".") for c in s.split(";")))
+    return "\n".join(out), "semicolon-separated, decimal comma"
+
+
+def is_frf_csv(path) -> bool:
+    """Whether a CSV is in lumpdyn's FRF form (its first header cell is ``frequency_hz``)."""
+    try:
+        text = read_text(path)
+    except DataFileError:
+        return True  # its reader says what is wrong
+    head = next((s for s in text.splitlines() if s.strip() and not s.lstrip().startswith("#")), "")
+    return re.split(r"[,;]", head.strip(), 1)[0].strip().strip('"').lower() in ("frequency_hz", "time_s") or not head
+
+
 def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
     """Read FRFs from CSV (see the module notes).
 
@@ -208,9 +237,22 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
     Returns
     -------
     FRFData
-        Values as written (SI); ``meta["source"]`` is the path.
+        Values as written (SI); ``meta["source"]`` is the path, ``meta["input"]`` the dialect read
+        (comma-separated, or semicolon-separated with decimal commas).
     """
-    table = CsvTable(path)
+    text, dialect = _frf_csv_text(path)
+    try:
+        return _read_frf_csv(path, kind, text, dialect)
+    except DataFileError as exc:
+        if dialect == "comma-separated" and not re.search(r"\brow\b|column|values", str(exc)):
+            raise
+        if dialect == "comma-separated":  # a decimal comma splits a number in two: say how the file was read
+            dialect += ", decimal point; a decimal comma would split each number in two"
+        raise DataFileError(f"{exc} (read as {dialect})") from None
+
+
+def _read_frf_csv(path, kind, text, dialect) -> FRFData:
+    table = CsvTable(path, text)
     found = list(dict.fromkeys(m.group(1).lower() for m in map(_KIND_LINE.match, table.comments) if m))
     if len(found) > 1:
         raise DataFileError(f"{path}: '# kind:' lines disagree ({', '.join(found)})")
@@ -256,8 +298,11 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
     if len(cols) != len(outs) * len(refs):
         raise DataFileError(f"{path}: not every output/reference pair has an FRF")
     coh = None if np.all(np.isnan(c)) else c
+    meta = {"source": str(path), **read_as_meta(given),
+            "input": {"format": "lumpdyn FRF CSV", "encoding": "utf-8", "delimiter": dialect.split("-")[0],
+                      "decimal": "," if "decimal comma" in dialect else ".", "kind": given, "kind_from": "kind line" if found else "given"}}
     try:
-        return FRFData(a[:, 0], h, outs, refs, kind, coh, {"source": str(path), **read_as_meta(given)})
+        return FRFData(a[:, 0], h, outs, refs, kind, coh, meta)
     except InputError as exc:
         raise DataFileError(f"{path}: {exc}") from None
 
