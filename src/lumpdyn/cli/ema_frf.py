@@ -97,6 +97,8 @@ def _references(data, option: str | None) -> list[str]:
         raise InputError(f"--reference {option}: {', '.join(twice)} named twice (each force channel once)")
     for r in refs:
         hits = [i for i, s in enumerate(labels) if s == r]
+        forces = [i for i in hits if quantities[i] == "force"]
+        hits = forces if len(hits) > 1 and len(forces) == 1 else hits  # the driving point: force and motion
         if len(hits) != 1:
             where = f"is repeated (channels {', '.join(str(i + 1) for i in hits)})" if hits else "is not a channel"
             raise InputError(f"--reference {r}: {where} of the time data ({', '.join(labels)})")
@@ -108,10 +110,17 @@ def _references(data, option: str | None) -> list[str]:
 
 
 def _unique_responses(data, refs) -> None:
-    """Refuse response channels that share a label: an FRF file holds one FRF per response and reference."""
+    """Refuse response channels that share a label: an FRF file holds one FRF per response and reference.
+
+    Channels are told apart by quantity as well as label: a force and an acceleration at one point and
+    direction (the driving point) are a reference and a response."""
+    from lumpdyn.ema.estimate import channel_rows
+
     labels = list(data.labels)
-    for r in dict.fromkeys(s for s in labels if s not in refs):
-        hits = [i + 1 for i, s in enumerate(labels) if s == r]
+    ref_rows = set(channel_rows(data, refs, "reference", ("force",)))
+    responses = [i for i in range(len(labels)) if i not in ref_rows]
+    for r in dict.fromkeys(labels[i] for i in responses):
+        hits = [i + 1 for i in responses if labels[i] == r]
         if len(hits) > 1:
             raise InputError(f"response {r} is recorded twice (channels {', '.join(map(str, hits))} of "
                              f"{', '.join(labels)}): an FRF file holds one FRF per response and reference; "

@@ -167,6 +167,31 @@ def frf_from_spectra(sp: Spectra, method: str = "H1") -> tuple[np.ndarray, np.nd
     return h, np.broadcast_to(np.moveaxis(coh, 0, -1)[:, None, :], h.shape).copy()
 
 
+MOTIONS = ("displacement", "velocity", "acceleration")
+
+
+def channel_rows(data: TimeData, names, what: str = "reference", quantities=("force",)) -> list[int]:
+    """Channel indices of ``names``, told apart by quantity where a label repeats.
+
+    The driving point of a shaker test records a force and an acceleration at one point and
+    direction (both ``"1+Z"``): a reference label then means its force channel, a response label
+    its motion channel. A label is refused when it is missing, or repeated among channels of the
+    wanted ``quantities`` (or of none of them).
+    """
+    labels = list(data.labels)
+    out = []
+    for n in names:
+        hits = [i for i, s in enumerate(labels) if s == n]
+        if len(hits) > 1:
+            wanted = [i for i in hits if data.quantities[i] in quantities]
+            hits = wanted if len(wanted) == 1 else hits
+        if len(hits) != 1:
+            raise InputError(f"{what} channel {n!r} {'is missing' if not hits else 'is repeated'} "
+                             f"in the time data ({', '.join(labels)})")
+        out.append(hits[0])
+    return out
+
+
 def estimate_frf(data: TimeData, references, responses=None, *, method: str = "H1", nperseg=None,
                  df_hz=None, overlap: float = 0.5, window="hann", band_hz=None, kind=None) -> FRFData:
     """FRFs with coherence from time histories, by H1, H2 or Hv.
@@ -176,9 +201,11 @@ def estimate_frf(data: TimeData, references, responses=None, *, method: str = "H
     data : TimeData
         Signals in SI units (convert volts first with :func:`volts_to_si`).
     references : sequence of str
-        Labels of the input (force) channels.
+        Labels of the input (force) channels; where a label repeats (the driving point: force and
+        acceleration at one point and direction), its force channel.
     responses : sequence of str, optional
-        Labels of the output channels; every non-reference channel by default.
+        Labels of the output channels (where a label repeats, its motion channel); every channel
+        but the references by default, so the driving point's response gives the FRF ``1+Z / 1+Z``.
     method : {"H1", "H2", "Hv"}
     nperseg : int, optional
         Samples per segment. Default: from ``df_hz``, else the largest power of two giving
@@ -201,19 +228,11 @@ def estimate_frf(data: TimeData, references, responses=None, *, method: str = "H
     """
     refs = [str(r) for r in ([references] if isinstance(references, str) else references)]
     labels = list(data.labels)
-
-    def rows(names, what):
-        out = []
-        for n in names:
-            hits = [i for i, s in enumerate(labels) if s == n]
-            if len(hits) != 1:
-                raise InputError(f"{what} channel {n!r} {'is missing' if not hits else 'is repeated'} "
-                                 f"in the time data ({', '.join(labels)})")
-            out.append(hits[0])
-        return out
-
-    ri = rows(refs, "reference")
-    oi = [i for i in range(len(labels)) if i not in ri] if responses is None else rows(responses, "response")
+    ri = channel_rows(data, refs, "reference", ("force",))
+    if responses is None:
+        oi = [i for i in range(len(labels)) if i not in ri]
+    else:
+        oi = [i for i in channel_rows(data, [str(r) for r in responses], "response", MOTIONS) if i not in ri]
     if not oi:
         raise InputError("no response channels")
     q_in = {data.quantities[i] for i in ri}
