@@ -217,6 +217,11 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
     delim, decimal = _dialect([s for _, s in rows if _is_data(s)])
     dialect = _dialect_words(delim, decimal)
     if late:
+        def width(line):
+            return len([c for c in (line.split(delim) if delim else line.split()) if c.strip()])
+
+        if width(late[1]) == width(rows[0][1]):  # a row with a bad cell: name the cell
+            _parse_rows(path, [r for r in rows if r[0] <= late[0]], delim, decimal, dialect)
         raise DataFileError(f"{path}: line {late[0]}: {late[1].strip()[:40]!r} where a row of numbers was expected "
                             f"(the data start at line {rows[0][0]}, read as {dialect})")
     a = _parse_rows(path, rows, delim, decimal, dialect)
