@@ -23,6 +23,7 @@ the line and what was expected there.
 from __future__ import annotations
 
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +35,6 @@ from lumpdyn.errors import DataFileError, InputError
 __all__ = ["read_frf_table", "decode_text"]
 
 _DELIMITERS = {"\t": "tab", ";": "semicolon", ",": "comma", None: "whitespace"}
-_DATA_CHARS = re.compile(r"^[\s0-9eEjJ+\-.,;()]*$")
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^[+-]?(nan|inf)$", re.IGNORECASE)
 _REF_RESP = re.compile(r"ref\w*\.?\s*(?:chan\w*\.?)?\s*:\s*resp\w*\.?\s*(?:chan\w*\.?)?\s*[:=]?\s*(.*)$", re.I)
 _REF = re.compile(r"^\s*(?:ref|reference)\s*(?:chan\w*|point|dof|node)?\.?\s*[:=]\s*(\S.*?)\s*$", re.I)
@@ -59,9 +59,13 @@ def decode_text(raw: bytes) -> tuple[str, str]:
         return raw.decode("latin-1"), "latin-1"
 
 
+_DATA_LINE = re.compile(r"^[\s0-9eEjJ+\-.,;()]*\d[\s0-9eEjJ+\-.,;()]*$")
+
+
 def _is_data(line: str) -> bool:
-    s = line.strip()
-    return bool(s) and any(c.isdigit() for c in s) and bool(_DATA_CHARS.match(s)) or _is_nan_row(s)
+    if _DATA_LINE.match(line):
+        return True
+    return ("n" in line or "N" in line) and _is_nan_row(line.strip())
 
 
 def _is_nan_row(s: str) -> bool:
@@ -120,7 +124,8 @@ def _units_in(line: str, delim) -> list:
     m = re.match(r"^\s*units?\s*[:=]\s*(.+?)\s*$", line, re.I)
     if m:
         return parsed([m.group(1)]) or []
-    brackets = [u for c in re.findall(r"\[([^\]]+)\]", line) for u in (parsed([c]) or [])]
+    brackets = [u for c in re.findall(r"\[([^\]]+)\]|[A-Za-z]\s*\(([^()]*(?:\([^()]*\)[^()]*)*)\)\s*$", line)
+                for u in (parsed([c[0] or c[1]]) or [])]
     cells = [c for c in _header_cells(line, delim) if c.lower() not in ("deg", "degree", "degrees", "rad", "°")]
     whole = parsed(cells) if cells else None
     return brackets + (whole or [])
@@ -140,6 +145,9 @@ def _frequency_scale(header, delim) -> float:
 
 def _parse_rows(path, rows, delim, decimal, dialect) -> np.ndarray:
     """The data rows as an array (n_rows, n_columns), complex where a cell is a complex literal."""
+    fast = _parse_fast([s for _, s in rows], delim, decimal)
+    if fast is not None:
+        return fast
     out, width, is_complex = [], None, False
     for n, line in rows:
         cells = [c.strip() for c in (line.split(delim) if delim else line.split())]
@@ -169,6 +177,34 @@ def _parse_rows(path, rows, delim, decimal, dialect) -> np.ndarray:
             vals.append(v)
         out.append(vals)
     return np.array(out, dtype=complex if is_complex else float)
+
+
+def _parse_fast(texts, delim, decimal) -> np.ndarray | None:
+    """Rows of real numbers in one numpy conversion; None where a row needs the cell-by-cell reading
+    (complex literals, ragged or empty cells, a bad or non-finite value), which names the cell."""
+    joined = "\n".join(texts)
+    if "j" in joined or "J" in joined:
+        return None
+    if decimal == ",":
+        joined = joined.replace(",", ".")
+    if delim is not None:
+        joined = joined.replace(delim, " ")
+    lines = joined.split("\n")
+    widths = {len(s.split()) for s in lines}
+    if len(widths) != 1 or (delim is not None and {t.rstrip(delim).count(delim) + 1 for t in texts} != widths):
+        return None
+    width = widths.pop()
+    if not width:
+        return None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a bad token ends the conversion early: the size tells
+            a = np.fromstring(joined, dtype=float, sep=" ")
+    except ValueError:
+        return None
+    if a.size != len(lines) * width or not np.all(np.isfinite(a)):
+        return None
+    return a.reshape(len(lines), width)
 
 
 def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None, f0_hz: float | None = None,
@@ -214,7 +250,7 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
     header = [s for _, s in numbered[:first]]
     rows = numbered[first:]
     late = next(((n, s) for n, s in rows if not _is_data(s)), None)
-    delim, decimal = _dialect([s for _, s in rows if _is_data(s)])
+    delim, decimal = _dialect([s for _, s in (rows if late is None else [r for r in rows if _is_data(r[1])])])
     dialect = _dialect_words(delim, decimal)
     if late:
         def width(line):
