@@ -69,3 +69,23 @@ def test_frf_kind_follows_from_the_ratio(num, den, kind, scale):
 def test_ratios_that_are_not_frfs_are_refused(num, den, needle):
     with pytest.raises(UnitsError, match=needle):
         frf_units(num, den)
+
+
+@pytest.mark.parametrize("unit, volts_per_si, quantity", [
+    ("mV/g", 1e-3 / G0, "acceleration"), ("mV/(m/s^2)", 1e-3, "acceleration"), ("V/(m/s²)", 1.0, "acceleration"),
+    ("mV/N", 1e-3, "force"), ("V/lbf", 1 / LBF, "force"), ("mV/(mm/s)", 1.0, "velocity"), ("mV/um", 1e3, "displacement"),
+])
+def test_channel_sensitivities_through_the_same_parser(unit, volts_per_si, quantity):
+    from lumpdyn.ema.io.tabular import sensitivity_si
+
+    v, q = sensitivity_si(1.0, unit)
+    assert q == quantity and v == pytest.approx(volts_per_si, rel=1e-12)
+
+
+@pytest.mark.parametrize("unit", ["mV", "g/N", "mV/Pa", "pC/N", "mV/bananas"])
+def test_sensitivities_that_are_not_volts_per_measured_quantity(unit):
+    from lumpdyn.ema.io.tabular import sensitivity_si
+    from lumpdyn.errors import InputError
+
+    with pytest.raises(InputError, match="unknown sensitivity unit"):
+        sensitivity_si(1.0, unit)

@@ -225,21 +225,6 @@ def unit_key(label) -> str:
     return u
 
 
-# normalised label -> (quantity, SI value of one unit): the channel tables' sensitivity units
-UNITS = {
-    "m": ("displacement", 1.0), "cm": ("displacement", 1e-2), "mm": ("displacement", 1e-3),
-    "um": ("displacement", 1e-6), "in": ("displacement", _IN),
-    "mil": ("displacement", 1e-3 * _IN), "ft": ("displacement", _FT),
-    "m/s": ("velocity", 1.0), "cm/s": ("velocity", 1e-2), "mm/s": ("velocity", 1e-3),
-    "um/s": ("velocity", 1e-6), "in/s": ("velocity", _IN), "ft/s": ("velocity", _FT),
-    "m/s2": ("acceleration", 1.0), "cm/s2": ("acceleration", 1e-2), "mm/s2": ("acceleration", 1e-3),
-    "in/s2": ("acceleration", _IN), "ft/s2": ("acceleration", _FT), "g": ("acceleration", STANDARD_GRAVITY),
-    "gn": ("acceleration", STANDARD_GRAVITY), "gal": ("acceleration", 1e-2),
-    "n": ("force", 1.0), "kn": ("force", 1e3), "lbf": ("force", _LBF), "kgf": ("force", STANDARD_GRAVITY),
-    "v": ("voltage", 1.0), "mv": ("voltage", 1e-3), "uv": ("voltage", 1e-6),
-}
-
-
 def frf_units(num, den=None) -> tuple[str | None, float, str]:
     """FRF kind, SI factor and what was found, from an ordinate label and its denominator label.
 

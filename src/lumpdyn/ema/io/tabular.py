@@ -32,12 +32,12 @@ import numpy as np
 
 from lumpdyn._files import package_data, write_atomic
 from lumpdyn.ema.io._textio import CsvTable, read_text
-from lumpdyn.ema.io._units import STANDARD_GRAVITY, UNITS, unit_key  # noqa: F401 (STANDARD_GRAVITY re-exported)
+from lumpdyn.ema.io._units import STANDARD_GRAVITY, QUANTITY_OF, UnitsError, parse_units  # noqa: F401 (STANDARD_GRAVITY re-exported)
 from lumpdyn.ema.data import (FRF_KINDS, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as,
                               read_as_meta)
 from lumpdyn.errors import DataFileError, InputError
 
-_VOLT = {"v": 1.0, "mv": 1e-3}
+_SENSED = ("acceleration", "velocity", "displacement", "force")  # what a channel table's transducers measure
 _CSV_COL = re.compile(r"^\s*(re|im|coh)\((.+)\)\s*$", re.IGNORECASE)
 _KIND_LINE = re.compile(r"^\s*#\s*kind\s*:\s*(.*?)\s*$", re.IGNORECASE)
 
@@ -59,13 +59,17 @@ def sensitivity_si(value: float, unit: str) -> tuple[float, str]:
     quantity : str
         ``acceleration``, ``velocity``, ``displacement`` or ``force``.
     """
-    num, _, den = unit_key(unit).partition("/")
-    if num not in _VOLT or UNITS.get(den, ("voltage",))[0] == "voltage":
+    try:
+        u = parse_units(unit)
+    except UnitsError:
+        u = None
+    # volts over the measured quantity: the quantity's dimension is the volt's less the label's
+    quantity = None if u is None else QUANTITY_OF.get(tuple(a - b for a, b in zip((0, 0, 0, 1), u.dims)))
+    if quantity not in _SENSED:
         raise InputError(f"unknown sensitivity unit {unit!r}; use e.g. mV/g, mV/N, V/(m/s2)")
     if not np.isfinite(value) or value <= 0:
         raise InputError(f"sensitivity must be a positive number, got {value!r} {unit}")
-    quantity, si = UNITS[den]
-    return value * _VOLT[num] / si, quantity
+    return value * u.scale, quantity
 
 
 @dataclass(frozen=True)
