@@ -19,5 +19,6 @@ __all__ = lazy_exports(__name__, {
     "io.geometry": ("Geometry", "read_points_csv", "thesis_points"),
     "identification.identify": ("IdentifiedModes", "identify"),
     "io.read": ("read_frf", "read_frf_files"),
+    "io.textfrf": ("read_frf_table",),
     "io.uff": ("read_uff_frf", "read_uff_geometry", "read_uff_time", "write_uff55", "write_uff58"),
 })
