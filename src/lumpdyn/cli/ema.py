@@ -53,9 +53,11 @@ def register(sub) -> None:
     i.add_argument("--kind", choices=FRF_KINDS, help="FRF kind where the file does not say it (text files without units; default: "
                    "from the file)")
     i.add_argument("--df", type=positive_float, default=None, metavar="HZ",
-                   help=".txt FRFs: line spacing [Hz] (default 1, with a warning)")
+                   help="text FRFs without a frequency column (one complex value per line): line spacing [Hz], "
+                        "required for them (default none)")
     i.add_argument("--f0", type=non_negative_float, default=None, metavar="HZ",
-                   help=".txt FRFs: frequency of the first line [Hz] (default 0, with a warning)")
+                   help="text FRFs without a frequency column: frequency of the first line [Hz] (default 0, with a "
+                        "warning)")
     i.add_argument("--points", default=None, metavar="P1,P2,...",
                    help=".txt FRFs: the DOF of each .txt file in order, as NODE+DIR (3+Z) or a node number "
                         "(3, read as 3+Z); needed for --uff and --synthesis (default: the file names)")
