@@ -201,3 +201,38 @@ def test_ascii_and_binary_58_of_the_same_frfs_agree(tmp_path):
 def test_struct_check_of_the_repacker():
     # the test's own re-packing: a big-endian 4-byte 1.5 is 3f c0 00 00
     assert struct.pack(">f", 1.5) == np.array([1.5], ">f4").tobytes() == b"\x3f\xc0\x00\x00"
+
+
+# ------------------------------------------------------------- ASCII 58 values in one conversion
+
+@pytest.mark.parametrize("spacing", [1, 0])
+@pytest.mark.parametrize("func, data", [(4, H[0]), (1, np.sin(F))])
+def test_ascii_58_fast_values_equal_pyuffs_field_by_field_read(tmp_path, spacing, func, data):
+    rec = dict(frf_set(0, 0, spacing), func_type=func, data=data)
+    if func == 1:
+        rec.update(abscissa_spec_data_type=17, abscissa_axis_units_lab="s", orddenom_spec_data_type=0,
+                   orddenom_axis_units_lab="NONE")
+    path = tmp_path / "a.uff"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        pyuff.UFF(str(path)).write_sets([rec], mode="overwrite")
+    ref = pyuff_sets(path)[0]
+    got = read_uff_frf(path) if func == 4 else read_uff_time(path)
+    values = got.frf[0, 0] / G0 if func == 4 else got.signals[0] / G0
+    np.testing.assert_array_equal(values * G0, np.asarray(ref["data"]) * G0)
+
+
+def test_fields_that_run_together_are_left_to_pyuff(tmp_path):
+    # E13.5 with three-digit exponents: '-1.00000e-100-2.00000e-100' has no blank between the fields
+    rec = dict(frf_set(0, 0, 1), func_type=1, data=-1e-100 * np.arange(1.0, F.size + 1), ordinate_axis_units_lab="m/s2",
+               abscissa_spec_data_type=17, abscissa_axis_units_lab="s", orddenom_spec_data_type=0,
+               orddenom_axis_units_lab="NONE")
+    rec["ord_data_type"] = 2
+    path = tmp_path / "g.uff"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        pyuff.UFF(str(path)).write_sets([rec], mode="overwrite", force_double=False)
+    assert b"e-100-" in path.read_bytes()
+    t = read_uff_time(path)
+    np.testing.assert_array_equal(t.signals[0], pyuff_sets(path)[0]["data"])
+    np.testing.assert_allclose(t.signals[0], rec["data"], rtol=1e-5)

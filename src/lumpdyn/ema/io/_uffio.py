@@ -115,6 +115,8 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
         raise DataFileError(f"{path}: not a readable UFF file ({exc})") from None
     if not types:
         raise DataFileError(f"{path}: no UFF datasets found (is it a universal file?)")
+    blocks = _blocks(raw)
+    blocks = blocks if len(blocks) == len(types) else None
     out = []
     for i, t in enumerate(types):
         if t <= 0:
@@ -126,7 +128,8 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                d = u.read_sets(i)
+                d = _ascii_58(u, i, raw, blocks[i]) if t == 58 and blocks else None
+                d = u.read_sets(i) if d is None else d
         except Exception as exc:
             raise DataFileError(f"{path}: dataset {i + 1} (type {t}) is corrupt or truncated ({exc})") from None
         if t == 58 and len(d.get("data", ())) != int(d.get("num_pts", -1)):
@@ -140,6 +143,49 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
         d["_index"] = i + 1
         out.append(d)
     return out
+
+
+def _blocks(raw: bytes) -> list[tuple[int, int]]:
+    """``(start, end)`` byte offsets of each dataset, by the rule pyuff 2.5 finds them: a ``    -1`` tag
+    followed by a line end, the end of the file, or blanks to column 80; tags paired in order."""
+    tags, k, n = [], -1, len(raw)
+    while True:
+        k = raw.find(b"    -1", k + 1)
+        if k < 0:
+            break
+        if k + 6 == n or (k + 6 < n and raw[k + 6] in (10, 13)) or (k + 80 < n and raw[k + 6:k + 80] == b" " * 74):
+            tags.append(k)
+    return list(zip(tags[:-1:2], tags[1::2]))
+
+
+def _ascii_58(u, i: int, raw: bytes, block: tuple[int, int]) -> dict | None:
+    """An ASCII dataset 58 with its values read in one numpy conversion (pyuff parses them field by field,
+    seconds for 9 x 50,000 lines); None (pyuff reads it) for 58b, or where the count of whitespace-separated
+    values is not what the header says (fields run together, a short or truncated block)."""
+    d = u.read_sets(i, header_only=True)
+    if int(d.get("binary", 0)):
+        return None
+    lines = raw[block[0]:block[1]].splitlines()
+    if len(lines) < 13:
+        return None
+    n, odt, even = int(d["num_pts"]), int(d["ord_data_type"]), int(d["abscissa_spacing"]) == 1
+    if odt not in (2, 4, 5, 6):
+        return None
+    per = (1 if odt in (2, 4) else 2) + (0 if even else 1)
+    text = b" ".join(lines[13:])
+    if b"," in text:  # np.fromstring would take a decimal comma as the end of a number
+        return None
+    try:
+        values = np.fromstring(text.decode("ascii"), dtype=float, sep=" ")
+    except (ValueError, UnicodeDecodeError):
+        return None
+    if values.size != n * per or not np.all(np.isfinite(values)):
+        return None
+    v = values.reshape(n, per)
+    d["x"] = d["abscissa_min"] + np.arange(n) * d["abscissa_inc"] if even else v[:, 0].copy()
+    data = v[:, -2:] if per - (0 if even else 1) == 2 else v[:, -1:]
+    d["data"] = data[:, 0] + 1j * data[:, 1] if data.shape[1] == 2 else data[:, 0].copy()
+    return d
 
 
 def _closed(raw: bytes) -> bool:
