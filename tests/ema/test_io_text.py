@@ -182,3 +182,12 @@ def test_ema_identify_refuses_plain_text_in_one_line(cli, tmp_path, beam, argv, 
 def test_ema_identify_refuses_complex_literals_without_df(cli, data_dir):
     rc, out, err = cli("ema", "identify", data_dir / "meas_point_1.txt", "--kind", "accelerance")
     assert rc == 2 and "no frequency axis" in err and "--df" in err and err.count("\n") == 1
+
+
+def test_kind_comment_line_is_read(tmp_path):
+    p = tmp_path / "k.txt"
+    p.write_text("# kind: mobility\nf re im\n1 0.5 0.1\n2 0.4 0.2\n")
+    d = read_frf(p)
+    assert d.kind == "mobility" and d.meta["input"]["kind_from"] == "kind line"
+    with pytest.raises(DataFileError, match="not accelerance"):
+        read_frf(p, kind="accelerance")

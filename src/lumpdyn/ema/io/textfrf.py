@@ -270,6 +270,18 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
                             f"({', '.join(sorted({u.label for u in frf_units}))})")
     stated = frf_units[0] if frf_units else None
     found_kind = None if stated is None else stated.quantity
+    said = sorted({m.group(1).lower() for m in (re.match(r"^\s*#\s*kind\s*:\s*(\w+)", s) for s in lines) if m})
+    line_kind = said[0] if said else None
+    if len(said) > 1 or (line_kind and found_kind and kind_read_as(line_kind) != found_kind):
+        raise DataFileError(f"{path}: '# kind:' lines and header units disagree "
+                            f"({', '.join(said + ([found_kind] if found_kind else []))})")
+    if line_kind and line_kind not in (*FRF_KINDS, "transmissibility"):
+        raise DataFileError(f"{path}: '# kind: {line_kind}' is not an FRF kind ({', '.join(FRF_KINDS)})")
+    if line_kind and kind and kind_read_as(kind) != kind_read_as(line_kind):
+        raise DataFileError(f"{path}: the file says '# kind: {line_kind}', not {kind}")
+    kind_line = bool(line_kind) and not found_kind
+    if kind_line:
+        kind = line_kind
     if stated is not None and kind and kind_read_as(kind) != found_kind:
         raise DataFileError(f"{path}: the header states units {stated.label!r} ({found_kind}), not {kind}")
     given = found_kind or kind
@@ -285,7 +297,7 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
     meta = {"source": str(path), **read_as_meta(given), "input": {
         "format": "text", "encoding": encoding, "delimiter": _DELIMITERS[delim], "decimal": decimal,
         "header_lines": len(header), "columns": columns, "kind": given,
-        "kind_from": "header units" if stated is not None else "given", "units": None if stated is None else
+        "kind_from": "header units" if stated is not None else ("kind line" if kind_line else "given"), "units": None if stated is None else
         stated.label, "scale_to_si": scale}}
     if df_hz is not None or "frequency" not in columns:
         meta["input"]["frequency_from"] = f"given: first line {0.0 if f0_hz is None else f0_hz:g} Hz, " \
