@@ -23,3 +23,8 @@ class SolverError(LumpdynError):
 
 class DataFileError(InputError):
     """A data file (CSV, UFF, JSON, TOML) that cannot be read or is malformed."""
+
+
+class Cancelled(LumpdynError):
+    """A long call stopped at a safe point because its caller cancelled it
+    (:meth:`lumpdyn.progress.Progress.cancel`); nothing half-written is left behind."""

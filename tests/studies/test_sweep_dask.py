@@ -10,6 +10,7 @@ import numpy as np
 from lumpdyn.studies.spec import parse_spec
 from lumpdyn.studies.store import results
 from lumpdyn.studies.sweep import prepare, run_sweep
+from lumpdyn.threads import blas_threads
 
 
 class KillOnce:
@@ -40,7 +41,8 @@ def test_two_local_workers_equal_serial_and_a_lost_chunk_is_written_once(tmp_pat
         {"name": "spring_front_n_per_m", "range": [1600.0, 2400.0], "steps": 5},
         {"name": "chassis_mass_kg", "values": [11.0, 12.0, 13.0, 14.0]}]}})  # fmt: skip
     prep = prepare(spec, "fast")
-    serial = run_sweep(prep, tmp_path / "serial")
+    with blas_threads(1):  # as a Dask worker runs its chunks: the BLAS threads move the last bits
+        serial = run_sweep(prep, tmp_path / "serial")
     flag = tmp_path / "killed"
     killer = replace(prep, evaluator=KillOnce(prep.evaluator, flag, prep.chunk(2)[0]))
     summary = run_sweep(killer, tmp_path / "dask", workers=2)

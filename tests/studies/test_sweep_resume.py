@@ -11,6 +11,7 @@ import numpy as np
 from lumpdyn.studies.spec import read_spec
 from lumpdyn.studies.store import CHUNK_RE, results
 from lumpdyn.studies.sweep import prepare, run_sweep
+from lumpdyn.threads import blas_threads
 
 SPEC = """
 [sweep]
@@ -51,7 +52,8 @@ def test_sigkill_then_resume_gives_every_configuration_once(tmp_path):
     done = subprocess.run(_sweep(spec, out, "--resume", "--json"), capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     whole = tmp_path / "whole"
-    run_sweep(prepare(read_spec(spec), "naive"), whole)  # uninterrupted, in this process
+    with blas_threads(1):  # as the command runs it: BLAS threads are the caller's, and move the last bits
+        run_sweep(prepare(read_spec(spec), "naive"), whole)  # uninterrupted, in this process
     a, b = results(out), results(whole)
     assert a.column("config_id").to_pylist() == list(range(30))
     assert not list(out.glob(".chunk-*"))  # no temporary file left behind

@@ -362,6 +362,15 @@ def progress_quiet(args) -> bool:
     return bool(getattr(args, "json", False))
 
 
+def progress_bar(args, description: str, total: int | None = None, unit: str = "it"):
+    """The command's context for one long library call: yields a :class:`lumpdyn.progress.Progress`
+    to pass as ``progress=``, drawn as a bar on a terminal, silent when piped or with ``--json``;
+    BLAS runs on one thread inside (the command owns its process: :mod:`lumpdyn._progress`)."""
+    from lumpdyn._progress import progress
+
+    return progress(total, description, quiet=progress_quiet(args), unit=unit)
+
+
 def note(message: str) -> None:
     """One ``lumpdyn: note:`` line on stderr."""
     print(f"lumpdyn: note: {message}", file=sys.stderr)

@@ -4,6 +4,8 @@
 :func:`build_report` computes every section and figure in memory (HTML text and, if asked, PNG
 bytes), which the caller writes whole (``lumpdyn report`` does it through
 :class:`lumpdyn.cli.common.Outputs`, atomically, so a failure leaves no partial HTML).
+It writes no file itself: a cancelled build (``progress=``, :class:`lumpdyn.progress.Progress`)
+raises :class:`~lumpdyn.errors.Cancelled` between two steps and leaves nothing to write.
 """
 
 from __future__ import annotations
@@ -13,8 +15,8 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lumpdyn._progress import progress
 from lumpdyn.errors import InputError
+from lumpdyn.progress import as_progress
 from lumpdyn.report.html import assemble
 
 
@@ -58,7 +60,7 @@ def _png_bytes(fig) -> bytes:
 
 
 def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=None, sweep=None, study=None,
-                 png: bool = False, quiet: bool = False) -> Report:
+                 png: bool = False, quiet: bool | None = None, progress=None) -> Report:
     """Compute every section of the report.
 
     Parameters
@@ -78,56 +80,78 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
         ``dh.csv``, ``tyres.csv``).
     png : bool
         Also render the figures as PNG (matplotlib).
-    quiet : bool
-        No progress bar.
+    progress : lumpdyn.progress.Progress, optional
+        One unit per step (model, modal table, study, sweep, test, its sections, figures, page);
+        cancel it to stop between steps (:class:`~lumpdyn.errors.Cancelled`).
+    quiet : bool, optional
+        Deprecated: the library draws no bar; a front end passes ``progress=`` (the CLI's from
+        ``lumpdyn._progress.progress``).  ``quiet=False`` still draws the terminal bar.
 
     Returns
     -------
     Report
     """
+    steps = 3 + bool(ema) * 2 + (sweep is not None) + (study is not None) + bool(png)
+    args = (built, n_modes, ema, ema_options, ema_points, sweep, study, png, steps)
+    if quiet is not None and progress is None:  # deprecated (the CLI still passes it): the old terminal bar
+        from lumpdyn._progress import progress as terminal
+
+        with terminal(steps, "report", quiet=quiet, unit="step", blas_threads=None) as bar:
+            return _build(*args, bar)
+    return _build(*args, as_progress(progress, description="report"))
+
+
+def _build(built, n_modes, ema, ema_options, ema_points, sweep, study, png, steps, progress) -> Report:
     from lumpdyn.report import model_sections as ms
 
-    steps = 3 + bool(ema) * 2 + (sweep is not None) + (study is not None) + bool(png)
+    def step(name: str) -> None:  # one unit per step; a cancel is honoured before the next
+        progress.advance(1)
+        progress.check()
+        progress.stage(name)
+
     pngs = {}
-    with progress(steps, "report", quiet=quiet, unit="step") as bar:
-        vm, damped = ms.analyse_model(built, n_modes)
-        bar.update()
-        sections = [ms.summary_section(built), ms.modal_section(vm, damped)]
-        bar.update()
-        if study is not None:
-            from lumpdyn.report import study_sections
+    progress.start(steps, unit="step")
+    progress.stage("model")
+    progress.check()
+    vm, damped = ms.analyse_model(built, n_modes)
+    step("modal table")
+    sections = [ms.summary_section(built), ms.modal_section(vm, damped)]
+    if study is not None:
+        from lumpdyn.report import study_sections
 
-            sections.append(study_sections.study_section(study, pngs if png else None))
-            bar.update()
-        if sweep is not None:
-            from lumpdyn.report import study_sections
+        step("study")
+        sections.append(study_sections.study_section(study, pngs if png else None))
+    if sweep is not None:
+        from lumpdyn.report import study_sections
 
-            sections.append(study_sections.sweep_section(sweep, pngs if png else None))
-            bar.update()
-        if ema:
-            from lumpdyn.report import ema_sections
+        step("sweep")
+        sections.append(study_sections.sweep_section(sweep, pngs if png else None))
+    if ema:
+        from lumpdyn.report import ema_sections
 
-            test = ema_sections.load(ema, ema_options)
-            bar.update()
-            geo = None
-            if ema_points is not None:
-                from lumpdyn.ema.io.geometry import read_points_csv
+        step("test")
+        test = ema_sections.load(ema, ema_options)
+        step("test sections")
+        geo = None
+        if ema_points is not None:
+            from lumpdyn.ema.io.geometry import read_points_csv
 
-                geo = read_points_csv(ema_points)
-            sections.extend(ema_sections.sections(test, vm, pngs if png else None, geo))
-            bar.update()
-        if png:
-            from lumpdyn.vehicles.dynamics.plot import mode_figure, mode_file_name
+            geo = read_points_csv(ema_points)
+        sections.extend(ema_sections.sections(test, vm, pngs if png else None, geo))
+    if png:
+        from lumpdyn.vehicles.dynamics.plot import mode_figure, mode_file_name
 
-            for k in range(vm.modes.n_modes):
-                pngs[mode_file_name(vm, k)] = _png_bytes(mode_figure(vm, k))
-            bar.update()
-        cfg = built.config
-        sub = (f"{'Body' if cfg.body else 'Chassis'} case, anti-roll bars: {cfg.arb}; springs front {cfg.front}, "
-               f"rear {cfg.rear}; tyre {cfg.tyre}" + (f"; test: {', '.join(map(str, ema))}" if ema else "")
-               + (f"; sweep: {sweep}" if sweep else "") + (f"; study: {study}" if study else ""))  # fmt: skip
-        text = assemble(f"lumpdyn report: Losi 5ive-T {cfg.key}", sections, sub)
-        bar.update()
+        step("figures")
+        for k in range(vm.modes.n_modes):
+            pngs[mode_file_name(vm, k)] = _png_bytes(mode_figure(vm, k))
+    step("page")
+    cfg = built.config
+    sub = (f"{'Body' if cfg.body else 'Chassis'} case, anti-roll bars: {cfg.arb}; springs front {cfg.front}, "
+           f"rear {cfg.rear}; tyre {cfg.tyre}" + (f"; test: {', '.join(map(str, ema))}" if ema else "")
+           + (f"; sweep: {sweep}" if sweep else "") + (f"; study: {study}" if study else ""))  # fmt: skip
+    text = assemble(f"lumpdyn report: Losi 5ive-T {cfg.key}", sections, sub)
+    progress.advance(1)
+    progress.finish()
     return Report(text, pngs, tuple(s.title for s in sections))
 
 

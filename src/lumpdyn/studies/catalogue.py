@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.errors import InputError
+from lumpdyn.progress import as_progress
 from lumpdyn.studies.tracking import TrackedModes, track
 from lumpdyn.vehicles import VehicleConfig, analyse, build
 from lumpdyn.vehicles.data import load
@@ -149,7 +150,8 @@ def thesis_section(cfg: VehicleConfig, data=None) -> str | None:
     return hit.group(1) if hit else None
 
 
-def run_configurations(name, base, configs, keys, points, nominal, data=None, threshold=0.8, step=None) -> Study:
+def run_configurations(name, base, configs, keys, points, nominal, data=None, threshold=0.8, step=None, *,
+                       progress=None) -> Study:  # fmt: skip
     """Build, solve and name every configuration, then track the nominal one's modes through all.
 
     Parameters
@@ -166,8 +168,15 @@ def run_configurations(name, base, configs, keys, points, nominal, data=None, th
     threshold : float
         MAC below which a tracked mode is reported lost.
     step : callable, optional
-        Called once after each configuration is solved (a progress bar's ``update``).
+        Deprecated: ``progress=``.
+    progress : lumpdyn.progress.Progress, optional
+        One unit per configuration; a cancel stops between configurations
+        (:class:`~lumpdyn.errors.Cancelled`; nothing is written, the study is in memory).
     """
+    progress = as_progress(progress, legacy=step, legacy_name="step", description=f"study {name}")
+    progress.start(len(configs), unit="config")
+    progress.stage("solving")
+    progress.check()
     data = data or load()
     first = analyse(build(configs[nominal], data))
     k = first.modes.n_modes
@@ -180,16 +189,19 @@ def run_configurations(name, base, configs, keys, points, nominal, data=None, th
         freqs.append(vm.frequencies_hz)
         shapes.append(W @ vm.modes.vector())
         own.append(vm.labels)
-        if step is not None:
-            step(1)
+        progress.advance(1)
+        progress.check()
+    progress.stage("tracking")
     F, S = np.array(freqs), np.array(shapes)
     numeric = [j for j, v in enumerate(points[0]) if not isinstance(v, str)]
     coords = np.array([[p[j] for j in numeric] for p in points], dtype=float)
     labels = _unique(own[nominal][:k])
     tracked = track(coords, F, S, labels, nominal=nominal, threshold=threshold)
     own_t = tuple(tuple(own[b][i] for i in tracked.index[b]) for b in range(len(configs)))
-    return Study(name, base, tuple(keys), tuple(tuple(p) for p in points), tracked,
-                 tuple(mode_kind(lab) for lab in labels), own_t, int(nominal), thesis_section(base, data))  # fmt: skip
+    study = Study(name, base, tuple(keys), tuple(tuple(p) for p in points), tracked,
+                  tuple(mode_kind(lab) for lab in labels), own_t, int(nominal), thesis_section(base, data))  # fmt: skip
+    progress.finish()
+    return study
 
 
 def mass_weights(vm, rtol: float = 1e-12) -> np.ndarray:
@@ -214,7 +226,8 @@ def _base(cfg, data, **fixed) -> VehicleConfig:
     return (cfg or VehicleConfig()).with_(**fixed).validated(data)
 
 
-def spring_study(cfg: VehicleConfig | None = None, data=None, threshold: float = 0.8, step=None) -> Study:
+def spring_study(cfg: VehicleConfig | None = None, data=None, threshold: float = 0.8, step=None, *,
+                 progress=None) -> Study:  # fmt: skip
     """Every front/rear catalogue spring pair (Table 3.1.7) of one case (sections 4.2-4.9).
 
     Parameters
@@ -226,7 +239,9 @@ def spring_study(cfg: VehicleConfig | None = None, data=None, threshold: float =
     threshold : float
         MAC threshold of :func:`~lumpdyn.studies.tracking.track`.
     step : callable, optional
-        Progress callback, called once per configuration.
+        Deprecated: ``progress=``.
+    progress : lumpdyn.progress.Progress, optional
+        One unit per configuration; cancel it to stop (:class:`~lumpdyn.errors.Cancelled`).
 
     Returns
     -------
@@ -246,7 +261,8 @@ def spring_study(cfg: VehicleConfig | None = None, data=None, threshold: float =
             points.append((front, rear, float(kf), float(kr)))
     nominal = next(i for i, c in enumerate(configs) if (c.front, c.rear) == (base.front, base.rear))
     keys = ("front", "rear", "spring_front_n_per_m", "spring_rear_n_per_m")
-    return run_configurations("springs", base, configs, keys, points, nominal, data, threshold, step)
+    return run_configurations("springs", base, configs, keys, points, nominal, data, threshold,
+                              progress=_progress(progress, step))  # fmt: skip
 
 
 def dh_range(data=None) -> tuple[float, float]:
@@ -287,11 +303,12 @@ def dh_values(data=None, steps: int = DH_STEPS, low: float | None = None, high: 
     return np.linspace(a, b, int(steps))
 
 
-def dh_study(cfg: VehicleConfig | None = None, values=None, data=None, threshold: float = 0.8, step=None) -> Study:
+def dh_study(cfg: VehicleConfig | None = None, values=None, data=None, threshold: float = 0.8, step=None, *,
+             progress=None) -> Study:  # fmt: skip
     """The ring-nut preload: one configuration per dh (default :func:`dh_values`).
 
     ``cfg``'s own dh and ride height are replaced; the configuration nearest dh = 0 names the
-    modes.  Keys: ``dh_m``.
+    modes.  Keys: ``dh_m``.  ``progress`` as :func:`spring_study` (``step`` deprecated).
     """
     data = data or load()
     base = _base(cfg, data, dh_m=0.0, ride_height="measured")
@@ -301,11 +318,14 @@ def dh_study(cfg: VehicleConfig | None = None, values=None, data=None, threshold
     configs = [base.with_(dh_m=float(v)) for v in dh]
     nominal = int(np.argmin(np.abs(dh)))
     points = [(float(v),) for v in dh]
-    return run_configurations("dh", base, configs, ("dh_m",), points, nominal, data, threshold, step)
+    return run_configurations("dh", base, configs, ("dh_m",), points, nominal, data, threshold,
+                              progress=_progress(progress, step))  # fmt: skip
 
 
-def tyre_study(cfg: VehicleConfig | None = None, data=None, threshold: float = 0.8, step=None) -> Study:
-    """The four tyres of Table 3.1.6; the nominal tyre names the modes.  Keys ``tyre``, ``tyre_n_per_m``."""
+def tyre_study(cfg: VehicleConfig | None = None, data=None, threshold: float = 0.8, step=None, *,
+               progress=None) -> Study:  # fmt: skip
+    """The four tyres of Table 3.1.6; the nominal tyre names the modes.  Keys ``tyre``, ``tyre_n_per_m``.
+    ``progress`` as :func:`spring_study` (``step`` deprecated)."""
     data = data or load()
     base = _base(cfg, data, tyre=None)
     names = list(data.tyres)
@@ -313,7 +333,12 @@ def tyre_study(cfg: VehicleConfig | None = None, data=None, threshold: float = 0
     points = [(n, float(data.tyres[n])) for n in names]
     nominal = names.index(data.nominal_tyre)
     return run_configurations("tyres", base, configs, ("tyre", "tyre_n_per_m"), points, nominal, data, threshold,
-                              step)  # fmt: skip
+                              progress=_progress(progress, step))  # fmt: skip
+
+
+def _progress(progress, step):
+    """``progress=`` of a study, from the deprecated ``step=`` hook where one is given (warned)."""
+    return as_progress(progress, legacy=step, legacy_name="step", stacklevel=4) if step is not None else progress
 
 
 STUDIES = {"springs": spring_study, "dh": dh_study, "tyres": tyre_study}

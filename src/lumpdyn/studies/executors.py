@@ -2,8 +2,14 @@
 
 Chunks are the unit of work.  Every result comes back to the client, which alone writes it
 (:class:`~lumpdyn.studies.store.ResultStore`), so a chunk whose worker died is simply re-run by
-Dask on another worker and still written once.  Each task limits BLAS to one thread
-(``threadpoolctl``): one process per core, no oversubscription.
+Dask on another worker and still written once.  A Dask task limits BLAS to one thread in its
+own worker process (``threadpoolctl``): one process per core, no oversubscription.  The serial
+executor runs in the caller's process and leaves its BLAS setting alone: a thread limit there is
+the caller's (:func:`lumpdyn.threads.blas_threads`).
+
+Cancelling (:class:`lumpdyn.progress.Progress`): the serial executor checks before each chunk;
+the Dask one after each result, then cancels the chunks not yet done.  Results already handed
+to ``on_result`` stay written, so a cancelled sweep keeps whole chunks and can be resumed.
 """
 
 from __future__ import annotations
@@ -12,25 +18,29 @@ from lumpdyn.errors import InputError, LumpdynError, SolverError
 
 
 def _task(evaluator, chunk_id: int, P):
-    """Solve one chunk with one BLAS thread; returns ``(chunk_id, columns)``."""
+    """Solve one chunk in a Dask worker process, with one BLAS thread; returns ``(chunk_id, columns)``."""
     from threadpoolctl import threadpool_limits
 
-    with threadpool_limits(limits=1):
+    with threadpool_limits(limits=1):  # the worker's own process: one thread per worker
         return chunk_id, evaluator.evaluate(P)
 
 
-def run_serial(evaluator, chunks: dict, on_result) -> None:
-    """Solve ``chunks`` (id -> (n, n_p) values) here, in id order, calling ``on_result(id, columns)``."""
+def run_serial(evaluator, chunks: dict, on_result, progress=None) -> None:
+    """Solve ``chunks`` (id -> (n, n_p) values) here, in id order, calling ``on_result(id, columns)``;
+    ``progress.check()`` before each chunk (a cancel stops between chunks)."""
     for cid in sorted(chunks):
-        on_result(*_task(evaluator, cid, chunks[cid]))
+        if progress is not None:
+            progress.check()
+        on_result(cid, evaluator.evaluate(chunks[cid]))
 
 
 def run_dask(evaluator, chunks: dict, on_result, workers: int | None = None, scheduler: str | None = None,
-             timeout_s: float = 10.0) -> None:  # fmt: skip
+             timeout_s: float = 10.0, progress=None) -> None:  # fmt: skip
     """Solve ``chunks`` on Dask: a new local cluster of ``workers`` processes (one thread each), or
     the cluster whose scheduler listens at ``scheduler`` (``tcp://HOST:PORT``).
 
-    Results are handed to ``on_result`` as they complete (any order).
+    Results are handed to ``on_result`` as they complete (any order); after each,
+    ``progress.check()``: a cancel drops the chunks still running or queued.
 
     Raises
     ------
@@ -65,18 +75,22 @@ def run_dask(evaluator, chunks: dict, on_result, workers: int | None = None, sch
                 raise SolverError(f"a sweep chunk failed on the cluster: {type(exc).__name__}: {exc}") from None
             on_result(cid, columns)
             fut.release()
+            if progress is not None and progress.cancelled:
+                client.cancel([f for f in futures if not f.done()])
+                progress.check()
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
 
 
-def run(evaluator, chunks: dict, on_result, workers: int | None = None, scheduler: str | None = None) -> str:
+def run(evaluator, chunks: dict, on_result, workers: int | None = None, scheduler: str | None = None,
+        progress=None) -> str:  # fmt: skip
     """Serial without ``workers`` and ``scheduler``, else Dask; returns what ran (for the summary)."""
     if workers is None and scheduler is None:
-        run_serial(evaluator, chunks, on_result)
+        run_serial(evaluator, chunks, on_result, progress)
         return "serial"
-    run_dask(evaluator, chunks, on_result, workers, scheduler)
+    run_dask(evaluator, chunks, on_result, workers, scheduler, progress=progress)
     return f"dask {scheduler}" if scheduler else f"dask local, {workers} workers"
 
 

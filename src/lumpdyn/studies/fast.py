@@ -162,14 +162,12 @@ class Evaluator:
 
     def evaluate(self, P: np.ndarray) -> dict:
         """Tracked columns for the configurations ``P`` (B, n_p): the nominal point is solved in
-        front of them and is the root the modes are tracked from.  BLAS runs on one thread (many
-        small products: threads only oversubscribe the cores)."""
-        from threadpoolctl import threadpool_limits
-
+        front of them and is the root the modes are tracked from.  Many small products: one BLAS
+        thread is fastest, which the caller sets (:func:`lumpdyn.threads.blas_threads`; a Dask
+        task does it in its worker), not this call (a process-wide setting)."""
         P = np.atleast_2d(np.asarray(P, dtype=float))
         Q = np.vstack([self.nominal, P])
-        with threadpool_limits(limits=1):
-            f, shapes, zeta = self.solve(Q)
+        f, shapes, zeta = self.solve(Q)
         tr = track_modes(Q, f, shapes, self.labels)
         out = {column_name(lab): tr.frequencies_hz[1:, j] for j, lab in enumerate(self.labels)}
         if zeta is not None:

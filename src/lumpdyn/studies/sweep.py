@@ -5,6 +5,11 @@ the configurations, split the model for the fast path) before anything is writte
 :func:`run_sweep` then solves the chunks that are missing in the results folder and, for a
 Sobol' sweep, writes the first- and total-order indices of every tracked frequency to
 ``DIR/sobol.json``.  See ``docs/sweeps.md``.
+
+Progress and cancel (``progress=``, :class:`lumpdyn.progress.Progress`): the unit is one
+configuration; a cancel stops between chunks and raises :class:`~lumpdyn.errors.Cancelled`.
+Every chunk solved before it is written whole (with the manifest), no ``sobol.json`` is
+written, and ``resume=True`` finishes the folder.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.errors import InputError
+from lumpdyn.progress import as_progress
 from lumpdyn.studies import executors
 from lumpdyn.studies.fast import Evaluator
 from lumpdyn.studies.spec import SweepSpec, check_values, points, sobol_problem
@@ -83,7 +89,7 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
 
 
 def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: str | None = None,
-              resume: bool = False, on_progress=None) -> dict:  # fmt: skip
+              resume: bool = False, on_progress=None, *, progress=None) -> dict:  # fmt: skip
     """Solve the missing chunks into ``out`` and return a summary (one JSON-ready dict).
 
     Parameters
@@ -92,11 +98,29 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
     out : path
         Results folder (new, empty, or with ``resume`` one holding this spec's chunks).
     workers, scheduler : see :func:`lumpdyn.studies.executors.run`
+    progress : lumpdyn.progress.Progress, optional
+        Counts configurations (``total`` = the sweep's, the ones already in the folder counted
+        done); cancel it to stop between chunks (:class:`~lumpdyn.errors.Cancelled`, whole
+        chunks kept, resumable).
     on_progress : callable(n_configs_done), optional
+        Deprecated: ``progress=``.
+
+    Raises
+    ------
+    Cancelled
+        ``progress`` was cancelled; the chunks written so far are whole and ``resume=True``
+        continues the folder.
     """
+    progress = as_progress(progress, legacy=on_progress, legacy_name="on_progress", description="sweep")
     store = ResultStore(out, prepared.manifest(), resume=resume)
     done = store.done()
     todo = {cid: prepared.chunk(cid) for cid in range(prepared.n_chunks) if cid not in done}
+    n_done = int(sum(prepared.chunk(c).shape[0] for c in done if c < prepared.n_chunks))
+    progress.start(int(prepared.values.shape[0]), unit="config")
+    if not progress.legacy:  # the configurations a resumed folder holds (an old hook counted new ones only)
+        progress.advance(n_done)
+    progress.stage("solving")
+    progress.check()
     names = prepared.spec.names
     size = prepared.spec.chunk_size
     written = []
@@ -108,11 +132,12 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
         cols.update(columns)
         if store.write(cid, cols):
             written.append(cid)
-        if on_progress is not None:
-            on_progress(P.shape[0])
+        progress.advance(P.shape[0])
 
     t0 = time.perf_counter()
-    where = executors.run(prepared.evaluator, todo, on_result, workers, scheduler) if todo else "nothing to do"
+    # a cancel (Cancelled) leaves the chunks written so far, each whole, and the manifest the first one wrote
+    where = (executors.run(prepared.evaluator, todo, on_result, workers, scheduler, progress)
+             if todo else "nothing to do")  # fmt: skip
     wall = time.perf_counter() - t0
     store.write_manifest()
     n_new = int(sum(prepared.chunk(c).shape[0] for c in written))
@@ -124,8 +149,11 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
     if prepared.evaluator.note:
         summary["note"] = prepared.evaluator.note
     if prepared.spec.mode == "sobol":
+        progress.stage("Sobol' indices")
+        progress.check()
         path = write_json(out, "sobol.json", sobol_indices(prepared, results(out)))
         summary["sobol"] = str(path)
+    progress.finish()
     return summary
 
 

@@ -161,7 +161,7 @@ def _relative_std(S: np.ndarray) -> np.ndarray:
 
 def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_of=None, min_mac: float = 0.6,
            mac_weight: float = 0.0, regularisation: float = 0.0, frequency_std: float = DEFAULT_FREQUENCY_STD,
-           max_nfev: int = 60) -> UpdateResult:  # fmt: skip
+           max_nfev: int = 60, *, progress=None) -> UpdateResult:  # fmt: skip
     """Update parameters ``names`` of the model of ``evaluator`` against ``measured`` modes.
 
     Parameters
@@ -185,6 +185,10 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
         Tikhonov weight ``alpha`` on ``x - x0``; required when more parameters than pairs.
     frequency_std : float
         Relative frequency uncertainty used where the measured file gives no ``frequency_std_hz``.
+    progress : lumpdyn.progress.Progress, optional
+        One unit per model solve (the total is not known ahead); cancel it to stop at the next
+        solve (:class:`~lumpdyn.errors.Cancelled`; nothing is written, the result is in memory).
+        ``evaluator.on_solve`` (the old hook) is still called.
 
     Returns
     -------
@@ -196,6 +200,29 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
         No pair above ``min_mac``, an unknown parameter, bounds that exclude the start, more
         parameters than pairs without regularisation, a label not among the model's modes.
     """
+    from lumpdyn.progress import as_progress
+
+    progress = as_progress(progress, description="update")
+    progress.start(None, unit="solve")
+    hook = evaluator.on_solve
+
+    def solved() -> None:  # every solve of the evaluator, the finite differences' included
+        if hook is not None:
+            hook()
+        progress.advance(1)
+        progress.check()
+
+    evaluator.on_solve = solved
+    try:
+        return _update(evaluator, measured, sensors, names, bounds, labels_of, min_mac, mac_weight, regularisation,
+                       frequency_std, max_nfev, progress)  # fmt: skip
+    finally:
+        evaluator.on_solve = hook
+
+
+def _update(evaluator, measured, sensors, names, bounds, labels_of, min_mac, mac_weight, regularisation,
+            frequency_std, max_nfev, progress) -> UpdateResult:  # fmt: skip
+    progress.stage("start")
     names = list(dict.fromkeys(names))
     if not names:
         raise InputError("no parameter to update: give at least one")
@@ -267,6 +294,7 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
         return np.vstack(parts)
 
     cost_before = 0.5 * float(np.sum(((sol0.modes.frequencies_hz[cols] - f_meas) / sigma) ** 2))
+    progress.stage("fit")
     if free.size:
         res = least_squares(residuals, x0[free], jac=jacobian, bounds=(lo[free] / scale[free], hi[free] / scale[free]),
                             method="trf", x_scale="jac", xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=max_nfev)  # fmt: skip
@@ -274,6 +302,7 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
         iterations, message = int(res.nfev), str(res.message)
     else:
         x, iterations, message = x0, 0, "no parameter the data can determine; nothing fitted"
+    progress.stage("uncertainty")
     sol, phi, values, c, mc = freq_rows(x)
     labels = tuple(labels_of(sol)) if labels_of else ()
     pairs_after = _pairs(problem, sol, phi, np.array(active), c, mc, labels)
@@ -292,6 +321,7 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
         for k, n in enumerate(names)
     )  # fmt: skip
     cost_after = 0.5 * float(np.sum(((sol.modes.frequencies_hz[c] - f_meas) / sigma) ** 2))
+    progress.finish()
     return UpdateResult(results, pairs_before, pairs_after, np.linalg.svd(S, compute_uv=False), cost_before,
                         cost_after, iterations, message, {r.name: r.updated for r in results if r.determined})  # fmt: skip
 

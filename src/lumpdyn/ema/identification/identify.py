@@ -10,12 +10,10 @@ notes, and the one on likely modes the damping range leaves out, are made in
 
 from __future__ import annotations
 
-import contextlib
 import warnings
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData, convert_frf
 from lumpdyn.ema.identification.lsfd import (
@@ -213,8 +211,8 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
              weighting="output", damping_range=(0.0, 0.25), tolerances=None, min_support: float = 0.3,
              select_tolerance: float = 0.05, rig_frequencies_hz=(), rig_tolerance: float = 0.03,
              residuals: bool = True, min_significance: float = 1.0,
-             method: str = "confirmed", fit_kind: str | None = None, blas_threads: int | None = 1,
-             on_progress=None) -> IdentifiedModes:
+             method: str = "confirmed", fit_kind: str | None = None, blas_threads: int | None = None,
+             on_progress=None, progress=None) -> IdentifiedModes:
     """Identify modes from FRFs in one call.
 
     Parameters
@@ -248,9 +246,12 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         Relative distance [-] for the rig flag.
     residuals : bool
         LSFD with lower and upper residuals.
+    progress : lumpdyn.progress.Progress, optional
+        One unit per stage of :data:`STAGE_NAMES` (diagram, selection, shapes), each named with
+        ``progress.stage``; cancel it to stop after the stage running
+        (:class:`~lumpdyn.errors.Cancelled`).
     on_progress : callable(n), optional
-        Called with 1 after each of the :data:`STAGES` stages (diagram, selection, shapes), e.g. a
-        progress bar's ``update``.
+        Deprecated: ``progress=`` (called with 1 after each stage).
     min_significance : float
         Selected poles whose modes explain less than this many times the synthesis misfit near
         their frequency (:func:`lumpdyn.ema.identification.lsfd.mode_significance`) are dropped as
@@ -268,23 +269,48 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         high-frequency modes are lost; its accelerance form keeps them.  Residues, shapes and the
         LSFD fit are then of the converted FRFs (``lsfd.kind``).  The data's kind by default.
     blas_threads : int or None
-        BLAS threads for the whole identification (threadpoolctl): its matrices are small or tall
-        and thin, where several threads cost more than they give; None leaves the setting alone.
+        None (default): the BLAS setting is the caller's, a process-wide one this call leaves
+        alone; its matrices are small or tall and thin, where one thread is fastest, so set it
+        around the call: ``with lumpdyn.threads.blas_threads(1): identify(...)`` (the CLI does).
+        An int still limits BLAS for the call (through that same thread-safe context).
 
     Returns
     -------
     IdentifiedModes
         With no modes and a ``message`` when nothing was found.
+
+    Raises
+    ------
+    Cancelled
+        ``progress`` was cancelled.
     """
-    limit = threadpool_limits(blas_threads) if blas_threads else contextlib.nullcontext()
-    with limit:
-        return _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances,
-                         min_support, select_tolerance, rig_frequencies_hz, rig_tolerance, residuals,
-                         min_significance, method, fit_kind, on_progress or (lambda n=1: None))
+    # -- progress, cancel and BLAS threads (issue 18): the protocol of lumpdyn.progress; the thread
+    #    limit is a context the caller owns (lumpdyn.threads), entered here only when asked for
+    from lumpdyn.progress import as_progress
+    from lumpdyn.threads import blas_threads as limit
+
+    progress = as_progress(progress, legacy=on_progress, legacy_name="on_progress", description="identify")
+    progress.start(STAGES, unit="stage")
+    names = iter(STAGE_NAMES[1:] + ("done",))
+
+    def step(n=1):
+        progress.advance(n)
+        progress.check()
+        progress.stage(next(names))
+
+    progress.stage(STAGE_NAMES[0])
+    progress.check()
+    with limit(blas_threads):
+        result = _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances,
+                           min_support, select_tolerance, rig_frequencies_hz, rig_tolerance, residuals,
+                           min_significance, method, fit_kind, step)
+    progress.finish()
+    return result
 
 
-#: stages :func:`identify` reports to ``on_progress``: diagram, selection, shapes
-STAGES = 3
+#: the stages :func:`identify` reports to ``progress``, one unit each
+STAGE_NAMES = ("diagram", "selection", "shapes")
+STAGES = len(STAGE_NAMES)
 
 
 def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances, min_support,
