@@ -106,8 +106,8 @@ def _build(built, n_modes, ema, ema_options, ema_points, sweep, study, png, step
 
     def step(name: str) -> None:  # one unit per step; a cancel is honoured before the next
         progress.advance(1)
-        progress.check()
         progress.stage(name)
+        progress.check()
 
     pngs = {}
     progress.start(steps, unit="step")

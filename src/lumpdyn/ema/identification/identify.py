@@ -295,8 +295,8 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
 
     def step(n=1):
         progress.advance(n)
-        progress.check()
         progress.stage(next(names))
+        progress.check()
 
     progress.stage(STAGE_NAMES[0])
     progress.check()
