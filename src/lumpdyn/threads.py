@@ -31,7 +31,9 @@ def blas_threads(n: int | None):
     """Limit BLAS to ``n`` threads while the block runs (``None``: leave the setting alone).
 
     Thread-safe and re-entrant: concurrent and nested blocks share the first block's limit, and
-    the setting from before the first is restored when the last block ends.
+    the setting from before the first is restored when the last block ends.  It covers the BLAS
+    libraries loaded when the first block starts (numpy's, and scipy's once scipy is imported:
+    import what the work uses first).
     """
     global _holders, _limiter
     if n is None:
