@@ -145,3 +145,29 @@ def test_report_interrupted_writes_no_file(tmp_path):
         pytest.skip("the report finished before the interrupt (a fast machine)")
     assert not out.exists() and not (tmp_path / "figs").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == [], err
+
+
+def test_a_sweep_cancelled_on_dask_keeps_whole_chunks_and_resumes(tmp_path):
+    import pyarrow.parquet as pq
+
+    from lumpdyn.studies.spec import parse_spec
+    from lumpdyn.studies.store import CHUNK_RE, results
+    from lumpdyn.studies.sweep import prepare, run_sweep
+    from lumpdyn.threads import blas_threads
+
+    prep = prepare(parse_spec(SOBOL), "fast")
+    out = tmp_path / "dask"
+    p, t = cancelled_at(lambda q: q.done >= 4)  # after the first result has come back and been written
+    with pytest.raises(Cancelled):
+        run_sweep(prep, out, workers=1, progress=p)
+    t.join()
+    chunks = sorted(f.name for f in out.iterdir() if CHUNK_RE.match(f.name))
+    assert 1 <= len(chunks) < prep.n_chunks and all(pq.read_table(out / c).num_rows == 4 for c in chunks)
+    assert not (out / "sobol.json").exists() and not list(out.glob(".chunk-*"))
+    with blas_threads(1):  # as the Dask worker solved its chunks
+        summary = run_sweep(prep, out, resume=True)
+        run_sweep(prep, tmp_path / "whole")
+    assert summary["chunks_already_done"] == len(chunks)
+    a, b = results(out), results(tmp_path / "whole")
+    for name in a.column_names:
+        np.testing.assert_array_equal(a.column(name).to_numpy(), b.column(name).to_numpy(), err_msg=name)
