@@ -156,3 +156,52 @@ def test_no_library_module_sets_blas_threads_outside_the_callers_context():
         if {"threadpool_limits", "ThreadpoolController"} & (names | attrs):
             found.add(rel)
     assert found - THREAD_SETTERS == KNOWN_SETTERS
+
+
+def test_warnings_silenced_by_overlapping_blocks_leave_the_filters_as_found():
+    from lumpdyn._warnings import ignored
+
+    class Noise(UserWarning):
+        pass
+
+    before = list(warnings.filters)
+    gates = [threading.Event() for _ in range(3)]
+    caught = []
+
+    def block(k):  # blocks that end in another order than they began (catch_warnings mixes them up)
+        with ignored(Noise):
+            gates[k].wait(30)
+            with warnings.catch_warnings(record=True) as seen:
+                warnings.warn("noise", Noise)
+            caught.append(len(seen))
+
+    threads = [threading.Thread(target=block, args=(k,)) for k in range(3)]
+    for t in threads:
+        t.start()
+    for k in (1, 0, 2):
+        gates[k].set()
+        threads[k].join()
+    assert caught == [0, 0, 0] and warnings.filters == before
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        warnings.warn("noise", Noise)
+    assert len(seen) == 1  # heard again once every block is over
+
+
+def test_uff_files_read_in_threads_equal_the_serial_reads(tmp_path):
+    from lumpdyn.ema.io.read import read_frf
+    from lumpdyn.ema.io.uff import write_uff58
+    from lumpdyn.ema.synthetic import car_like
+
+    paths = []
+    for seed in range(4):
+        data, _ = car_like("body", noise=0.005, seed=seed)
+        paths.append(tmp_path / f"set{seed}.uff")
+        write_uff58(paths[-1], data)
+    before = list(warnings.filters)
+    serial = [read_frf(p).frf for p in paths]
+    with ThreadPoolExecutor(4) as pool:
+        threaded = [f.frf for f in pool.map(read_frf, paths)]
+    for a, b in zip(serial, threaded):
+        np.testing.assert_array_equal(a, b)
+    assert warnings.filters == before

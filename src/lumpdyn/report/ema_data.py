@@ -4,12 +4,12 @@ geometry's wireframe, and the model's shapes at the test's sensors."""
 from __future__ import annotations
 
 import json
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from lumpdyn._warnings import ignored
 from lumpdyn.errors import DataFileError, InputError
 
 
@@ -91,8 +91,7 @@ def identify_files(paths, options=None) -> TestModes:
 
     opts = {k: v for k, v in (options or {}).items() if v is not None}
     sets = [read_frf(p) for p in paths]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", AcquisitionWarning)
+    with ignored(AcquisitionWarning):  # the notes are in the result; thread-safe, unlike catch_warnings
         res = identify(sets if len(sets) > 1 else sets[0], **opts)
     if len(res) == 0:
         raise InputError(f"EMA test: {res.message or 'no physical pole found'}")

@@ -11,6 +11,7 @@ from pathlib import Path
 import pyuff
 
 from lumpdyn._files import write_atomic
+from lumpdyn._warnings import ignored
 from lumpdyn.ema.io._units import ABSCISSA_UNITS, NO_LABEL, lookup_unit, unit_key
 from lumpdyn.ema.data import DataWarning
 from lumpdyn.ema.io.geometry import dof_label, parse_dof
@@ -111,8 +112,7 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
     if raw.strip() and raw.rstrip().rsplit(b"\n", 1)[-1].strip() != b"-1":
         raise DataFileError(f"{path}: truncated UFF file (the last dataset has no closing '-1' line)")
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
+        with ignored():  # pyuff's own warnings (not catch_warnings: thread-safe, lumpdyn._warnings)
             u = pyuff.UFF(str(path))
             types = [int(t) for t in u.get_set_types()]
     except Exception as exc:  # pyuff raises plain Exception
@@ -128,8 +128,7 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
         if wanted is not None and t not in wanted:
             continue
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
+            with ignored():
                 d = u.read_sets(i)
         except Exception as exc:
             raise DataFileError(f"{path}: dataset {i + 1} (type {t}) is corrupt or truncated ({exc})") from None
