@@ -13,6 +13,7 @@ import numpy as np
 import pyuff
 
 from lumpdyn._files import write_atomic
+from lumpdyn._warnings import ignored
 from lumpdyn.ema.io._units import ABSCISSA_UNITS, NO_LABEL, Units, UnitsError, parse_units, unit_key
 from lumpdyn.ema.data import DataWarning
 from lumpdyn.ema.io.geometry import dof_label, parse_dof
@@ -107,8 +108,7 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
     if raw.strip() and not _closed(raw):
         raise DataFileError(f"{path}: truncated UFF file (the last dataset has no closing '-1' line)")
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
+        with ignored():  # pyuff's own warnings (not catch_warnings: thread-safe, lumpdyn._warnings)
             u = pyuff.UFF(str(path))
             types = [int(t) for t in u.get_set_types()]
     except Exception as exc:  # pyuff raises plain Exception
@@ -126,8 +126,7 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
         if wanted is not None and t not in wanted:
             continue
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
+            with ignored():
                 d = _ascii_58(u, i, raw, blocks[i]) if t == 58 and blocks else None
                 d = u.read_sets(i) if d is None else d
         except Exception as exc:
