@@ -73,3 +73,62 @@ def read_toml(path, what: str = "data") -> dict:
         raise DataFileError(f"{what} file not found: {path}") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise DataFileError(f"{path}: not valid TOML ({exc})") from None
+
+
+def file_digest(path) -> tuple:
+    """``(absolute path, SHA-1 of the bytes)`` of a file: a cache key that sees every edit.
+
+    Keyed on the content, not the path or the mtime (an edit within the clock's resolution keeps
+    the mtime): a long-running process (a server) sees a file edited between two loads.  A missing
+    file is a one-line :class:`~lumpdyn.errors.DataFileError`.
+    """
+    import hashlib
+
+    from lumpdyn.errors import DataFileError
+
+    p = Path(path)
+    try:
+        blob = p.read_bytes()
+    except FileNotFoundError:
+        raise DataFileError(f"file not found: {p}") from None
+    except IsADirectoryError:
+        raise DataFileError(f"{p}: is a directory, not a file") from None
+    except OSError as exc:
+        raise DataFileError(f"{p}: cannot read ({exc.strerror or exc})") from None
+    return str(p.resolve()), hashlib.sha1(blob).hexdigest()
+
+
+class ContentCache:
+    """``compute(path)`` cached by the file's path and content (:func:`file_digest`), thread-safe.
+
+    ``cache(path)`` reads and hashes the file (tens of microseconds for a data file) and returns
+    the cached value while the bytes are the same; an edited file is computed again.  At most
+    ``maxsize`` values are kept (least recently used dropped).
+    """
+
+    def __init__(self, compute, maxsize: int = 16):
+        import threading
+        from collections import OrderedDict
+
+        self._compute = compute
+        self._maxsize = maxsize
+        self._values = OrderedDict()
+        self._lock = threading.Lock()
+
+    def __call__(self, path):
+        key = file_digest(path)
+        with self._lock:
+            if key in self._values:
+                self._values.move_to_end(key)
+                return self._values[key]
+        value = self._compute(key[0])
+        with self._lock:
+            self._values[key] = value
+            while len(self._values) > self._maxsize:
+                self._values.popitem(last=False)
+        return value
+
+    def clear(self) -> None:
+        """Forget every value."""
+        with self._lock:
+            self._values.clear()

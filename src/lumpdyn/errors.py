@@ -23,3 +23,11 @@ class SolverError(LumpdynError):
 
 class DataFileError(InputError):
     """A data file (CSV, UFF, JSON, TOML) that cannot be read or is malformed."""
+
+
+class LumpdynWarning(UserWarning):
+    """Base class of the warnings lumpdyn gives on purpose (the CLI prints each as one line on stderr)."""
+
+
+class PhysicalWarning(LumpdynWarning):
+    """A value no physical car has: a unit slip (mm read as m, g as kg) or inertias no rigid body has."""

@@ -71,7 +71,7 @@ def test_list_parameters_units_and_nominals():
     "change, message",
     [
         ({"spring_middle_n_per_m": 1.0}, "unknown parameter"),
-        ({"body_mass_kg": 1.0}, "does not exist in the chassis-none"),
+        ({"body_mass_kg": 1.0}, "does not exist in the chassis, no anti-roll bar configuration"),
         ({"chassis_mass_kg": 0.0}, "must be positive"),
         ({"tyre_n_per_m": -5.0}, "must not be negative"),
         ({"strut_rear_n_s_per_m": float("nan")}, "not a finite number"),

@@ -1,7 +1,7 @@
 """The vehicle configuration options every vehicle command shares, and their parsing.
 
-``--body``, ``--arb``, ``--front``, ``--rear``, ``--stiffness``, ``--tyre``, ``--dh``/``--ride-height``,
-``--strut`` (:func:`add_model_options`) and ``--damping NAME=VALUE`` (:func:`add_damping_option`), as
+``--vehicle``, ``--body``, ``--arb``, ``--front``, ``--rear``, ``--stiffness``, ``--tyre``,
+``--dh``/``--ride-height``, ``--strut`` (:func:`add_model_options`) and ``--damping NAME=VALUE`` (:func:`add_damping_option`), as
 ``modal``, ``frf``, ``study``, ``sweep``, ``plan``, ``update``, ``report`` and ``ema correlate`` take
 them, turned into a vehicle configuration and damping overrides.  Parsing only: the vehicle data is
 imported inside the functions, so importing this module costs nothing.
@@ -36,13 +36,19 @@ def add_model_options(p, data=None) -> None:
 
         data = load()
     tyres = _tyre_list(data)
+    p.add_argument("--vehicle", default=None, metavar="FILE",
+                   help="vehicle file (TOML, the schema of the shipped losi5ive.toml, naming its own spring catalogue, "
+                   "rig and test points relative to itself): a lab's modified car; colours and tyres below are then "
+                   "the file's (default the shipped Losi 5ive-T)")  # fmt: skip
     p.add_argument("--body", action="store_true", help="add the body (section 3.3)")
     p.add_argument("--arb", default="none", type=str.lower, metavar="{" + ",".join(ARB) + "}",
                    help="anti-roll bars (section 3.4); default none")  # fmt: skip
-    p.add_argument("--front", default="blue", type=str.lower, metavar="{" + ",".join(data.colours("front")) + "}",
-                   help="front springs (Table 3.1.7); default blue")  # fmt: skip
-    p.add_argument("--rear", default="blue", type=str.lower, metavar="{" + ",".join(data.colours("rear")) + "}",
-                   help="rear springs (Table 3.1.7; there is no rear gold); default blue")  # fmt: skip
+    p.add_argument("--front", default=None, type=str.lower, metavar="{" + ",".join(data.colours("front")) + "}",
+                   help=f"front springs (Table 3.1.7); default the vehicle file's nominal, "
+                   f"{data.nominal_springs.get('front')}")  # fmt: skip
+    p.add_argument("--rear", default=None, type=str.lower, metavar="{" + ",".join(data.colours("rear")) + "}",
+                   help=f"rear springs (Table 3.1.7; there is no rear gold); default the vehicle file's nominal, "
+                   f"{data.nominal_springs.get('rear')}")  # fmt: skip
     p.add_argument("--stiffness", default="nominal", type=str.lower, metavar="{" + ",".join(SOURCES) + "}",
                    help="spring stiffness: nominal = catalogue (Table 3.1.7, default); computed by lumpdyn.springs: "
                    "theoretic = eq. 2.2.1, fe = FE coil at 16 nodes per coil, measured = fit of the shipped "
@@ -99,4 +105,15 @@ def config_from_args(args):
         ride_height=args.ride_height or "measured",
         strut=args.strut,
         stiffness_source=getattr(args, "stiffness", "nominal"),
+        vehicle=_vehicle(args),
     )
+
+
+def _vehicle(args):
+    """``--vehicle FILE`` checked as an input file (None when not given)."""
+    path = getattr(args, "vehicle", None)
+    if path is None:
+        return None
+    from lumpdyn.cli.common import input_file
+
+    return str(input_file(path, "--vehicle", (".toml",)))

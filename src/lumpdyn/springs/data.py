@@ -9,11 +9,10 @@ printing beside computed values and for tests; nothing here turns them into resu
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
-from functools import lru_cache
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from lumpdyn._files import package_data, read_toml
+from lumpdyn._files import ContentCache, package_data, read_toml
 from lumpdyn.errors import DataFileError, InputError
 from lumpdyn.fe.materials import Material
 
@@ -48,11 +47,14 @@ class SpringSpec:
     measured_mass_kg : float or None
         Mass weighed in the laboratory [kg] (Table 2.6.2).
     tension_csv : str or None
-        Path of the tension-test readings, relative to ``lumpdyn/data``.
+        Path of the tension-test readings, relative to the spring data file's folder.
     helix_diameter_printed_m : float
         The helix diameter as the data file prints it [m].
     diameter_source : str
         ``"printed"`` or ``"reproducing"`` (see the data file's note on rear-red).
+    source_file : str or None
+        The spring data file it was read from (None: built by hand); ``tension_csv`` is relative
+        to its folder.
     """
 
     name: str
@@ -71,6 +73,7 @@ class SpringSpec:
     helix_diameter_printed_m: float = float("nan")
     helix_diameter_reproducing_m: float | None = None
     diameter_source: str = "printed"
+    source_file: str | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         for label in ("wire_diameter_m", "helix_diameter_m", "height_m", "active_coils"):
@@ -94,9 +97,12 @@ class SpringSpec:
         return self.helix_diameter_reproducing_m is not None
 
 
-@lru_cache(maxsize=4)
-def _load(path: str) -> dict:
+def _read(path: str) -> dict:
     return read_toml(path, "spring data")
+
+
+#: parsed spring data files by path and content: an edited file is read again (safe in a server)
+_load = ContentCache(_read, maxsize=8)
 
 
 def data_file() -> Path:
@@ -106,7 +112,7 @@ def data_file() -> Path:
 
 def raw_data(path: str | Path | None = None) -> dict:
     """The parsed data file (shipped one unless ``path`` is given)."""
-    return _load(str(path or data_file()))
+    return _load(Path(path) if path else data_file())
 
 
 def _num(table: dict, key: str, where: str) -> float:
@@ -186,6 +192,7 @@ def spring(name: str, diameter: str = "printed", path: str | Path | None = None)
         helix_diameter_printed_m=printed,
         helix_diameter_reproducing_m=alt,
         diameter_source="reproducing" if use_alt else "printed",
+        source_file=str(path or data_file()),
         **opt,
     )
 
@@ -196,9 +203,11 @@ def spring_names(path: str | Path | None = None) -> tuple[str, ...]:
 
 
 def tension_csv_path(spec: SpringSpec) -> Path:
-    """Absolute path of a spring's shipped tension-test CSV."""
+    """Path of a spring's tension-test CSV (relative to its spring data file's folder)."""
     if not spec.tension_csv:
         raise InputError(f"spring {spec.name} has no tension-test readings in the data file")
+    if spec.source_file:
+        return Path(spec.source_file).parent / spec.tension_csv
     return package_data(spec.tension_csv)
 
 

@@ -21,7 +21,8 @@ def _lower(value):
 
 @dataclass(frozen=True)
 class VehicleConfig:
-    """One configuration of the Losi 5ive-T model (defaults: the thesis's nominal case).
+    """One configuration of a vehicle model (defaults: the vehicle file's nominal case; for the shipped
+    Losi 5ive-T, the thesis's).
 
     Attributes
     ----------
@@ -29,8 +30,9 @@ class VehicleConfig:
         Add the body (section 3.3).
     arb : {"none", "front", "rear", "both"}
         Anti-roll bars (section 3.4).  This and the other choices below are case-insensitive.
-    front, rear : str
-        Spring colours (Table 3.1.7): front blue/gold/red/orange, rear blue/red/orange.
+    front, rear : str or None
+        Spring colours of the vehicle file (Table 3.1.7: front blue/gold/red/orange, rear
+        blue/red/orange); ``None`` is the vehicle file's nominal spring (``[springs]`` nominal).
     tyre : str or None
         A tyre of Table 3.1.6 by name (any case) or slug (``"los45023-insert"``, see
         :func:`lumpdyn.vehicles.tyres.tyre_slug`); ``None`` is the data file's nominal tyre.
@@ -44,17 +46,27 @@ class VehicleConfig:
     stiffness_source : {"nominal", "theoretic", "fe", "measured"}
         Which spring stiffness to use: the catalogue's (Table 3.1.7) or one computed by the
         spring work (:mod:`lumpdyn.vehicles.spring_rates`).
+    vehicle : str or None
+        Path of a vehicle file (the schema of the shipped ``lumpdyn/data/losi5ive.toml``, with its
+        own spring catalogue); ``None`` is the shipped Losi 5ive-T.
     """
 
     body: bool = False
     arb: str = "none"
-    front: str = "blue"
-    rear: str = "blue"
+    front: str | None = None
+    rear: str | None = None
     tyre: str | None = None
     dh_m: float = 0.0
     ride_height: str = "measured"
     strut: str = "decomposed"
     stiffness_source: str = "nominal"
+    vehicle: str | None = None
+
+    def data(self) -> VehicleData:
+        """The vehicle data of this configuration's vehicle file (:func:`lumpdyn.vehicles.data.load`)."""
+        from lumpdyn.vehicles.data import load
+
+        return load(self.vehicle)
 
     def validated(self, data: VehicleData) -> VehicleConfig:
         """This configuration checked against ``data``: choices lower-cased, tyre name resolved.
@@ -74,15 +86,17 @@ class VehicleConfig:
             raise InputError(f"unknown ride height {self.ride_height!r}; use one of {', '.join(RIDE_HEIGHT_CHOICES)}")
         if source not in SOURCES:
             raise InputError(f"unknown stiffness source {self.stiffness_source!r}; use one of {', '.join(SOURCES)}")
-        front, rear = str(self.front).lower(), str(self.rear).lower()
+        front, rear = (data.nominal_spring(axle) if colour is None else str(colour).lower()
+                       for axle, colour in (("front", self.front), ("rear", self.rear)))  # fmt: skip
         data.spring_rate("front", front, source)
         data.spring_rate("rear", rear, source)
         tyre = data.nominal_tyre if self.tyre is None else data.tyre_name(self.tyre)
         dh = float(self.dh_m)
         if not math.isfinite(dh):
             raise InputError(f"dh = {self.dh_m!r} is not a finite number of metres")
+        vehicle = None if self.vehicle is None else str(self.vehicle)
         return replace(self, arb=arb, strut=strut, ride_height=ride_height, stiffness_source=source, front=front,
-                       rear=rear, tyre=tyre, dh_m=dh, body=bool(self.body))  # fmt: skip
+                       rear=rear, tyre=tyre, dh_m=dh, body=bool(self.body), vehicle=vehicle)  # fmt: skip
 
     @property
     def key(self) -> str:
@@ -91,10 +105,12 @@ class VehicleConfig:
 
     @property
     def is_nominal(self) -> bool:
-        """True for the thesis's chapter-4 conditions (Blue springs, dh = 0, nominal parameters)."""
+        """True for the vehicle file's nominal conditions (for the Losi 5ive-T the thesis's chapter 4:
+        Blue springs, dh = 0, nominal parameters)."""
+        data = self.data()
         return (
-            self.front == "blue"
-            and self.rear == "blue"
+            self.front in (None, data.nominal_springs.get("front"))
+            and self.rear in (None, data.nominal_springs.get("rear"))
             and self.dh_m == 0.0
             and self.ride_height == "measured"
             and self.strut == "decomposed"
@@ -106,5 +122,8 @@ class VehicleConfig:
         return replace(self, **changes)
 
     def to_dict(self) -> dict:
-        """Plain dict for JSON (``dh_m`` keeps its unit in the key)."""
-        return asdict(self)
+        """Plain dict for JSON (``dh_m`` keeps its unit in the key; ``vehicle`` only where a file is named)."""
+        out = asdict(self)
+        if out["vehicle"] is None:
+            del out["vehicle"]
+        return out

@@ -11,16 +11,16 @@ values and for tests.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from functools import lru_cache
+import warnings
+from dataclasses import dataclass, field
 from pathlib import Path
 from lumpdyn._frozen import FrozenDict
 
 import numpy as np
 
-from lumpdyn._files import package_data, read_toml
+from lumpdyn._files import ContentCache, package_data, read_toml
 from lumpdyn._checks import finite_number
-from lumpdyn.errors import DataFileError, InputError
+from lumpdyn.errors import DataFileError, InputError, PhysicalWarning
 from lumpdyn.fe.materials import Material
 from lumpdyn.vehicles.dampers import damping_coefficients
 from lumpdyn.vehicles.spring_rates import SOURCES, computed_rate
@@ -34,7 +34,6 @@ def data_file() -> Path:
     return package_data("losi5ive.toml")
 
 
-@lru_cache(maxsize=4)
 def _load(path: str) -> dict:
     return read_toml(path, "vehicle data")
 
@@ -148,6 +147,11 @@ class VehicleData:
         computed from the ``[damping]`` inputs (:mod:`lumpdyn.vehicles.dampers`)
     body : Body; arb : AntiRollBar; gravity : float [m/s^2]
     raw : dict, the parsed file (``scale`` and ``reference`` sections are read from it)
+    path : Path or None, the vehicle file (None: built from a dict; its file names are then the
+        shipped files')
+    name, model_name : str, the car's and the model's names (``[vehicle]`` name, model)
+    nominal_springs : mapping axle -> colour of the nominal springs (``[springs]`` nominal)
+    sensor_sets : mapping name -> tuple of point ids of the test geometry (``[vehicle.sensor_sets]``)
     """
 
     chassis_mass: float
@@ -177,6 +181,11 @@ class VehicleData:
     arb: AntiRollBar
     gravity: float
     raw: FrozenDict
+    path: Path | None = None
+    name: str = "vehicle"
+    model_name: str = "vehicle"
+    nominal_springs: FrozenDict = field(default_factory=lambda: FrozenDict({a: None for a in AXLES}))
+    sensor_sets: FrozenDict = field(default_factory=FrozenDict)
 
     # ------------------------------------------------------------------ look-ups
     def colours(self, axle: str) -> tuple:
@@ -216,7 +225,39 @@ class VehicleData:
             raise InputError(f"unknown stiffness source {source!r}; use one of {', '.join(SOURCES)}")
         if src == "nominal":
             return self.springs[key]["nominal"]
-        return computed_rate(axle, key[1], src)
+        return computed_rate(axle, key[1], src, self.file("springs"))
+
+    def file(self, key: str) -> Path:
+        """A file the vehicle file names in ``[vehicle]`` (``springs``, ``rig``, ``points``), resolved
+        relative to the vehicle file's folder (the shipped data folder for the shipped file).
+
+        Raises
+        ------
+        DataFileError
+            The vehicle file names no such file.
+        """
+        name = self.raw.get("vehicle", {}).get(key)
+        if not isinstance(name, str) or not name:
+            raise DataFileError(f"vehicle data: {self.path or 'the vehicle file'} names no {key} file "
+                                f"([vehicle] {key} = \"FILE\")")  # fmt: skip
+        folder = self.path.parent if self.path is not None else data_file().parent
+        return folder / name
+
+    def sensor_set(self, name: str) -> tuple:
+        """Point ids of a named sensor set (case-insensitive), or ``None`` when there is no such set."""
+        wanted = str(name).lower()
+        for key, points in self.sensor_sets.items():
+            if key.lower() == wanted:
+                return points
+        return None
+
+    def nominal_spring(self, axle: str) -> str:
+        """Colour of the nominal spring on ``axle`` (the vehicle file's ``[springs]`` nominal)."""
+        colour = self.nominal_springs.get(axle)
+        if colour is None:
+            raise InputError(f"the vehicle file names no nominal {axle} spring ([springs] nominal); "
+                             f"name one of: {', '.join(self.colours(axle))}")  # fmt: skip
+        return colour
 
     def tyre_slugs(self) -> dict:
         """Short names of the tyres, ``{slug: name}`` (see :func:`tyre_slug`), file order."""
@@ -262,8 +303,40 @@ def _material(t: dict, where: str, prefix: str = "", allow_zero_density: bool = 
     return Material(_num(t, f"{prefix}young_modulus_pa", where, positive=True), nu, rho)
 
 
-def parse(raw: dict) -> VehicleData:
-    """Build :class:`VehicleData` from a parsed data file (raises ``DataFileError``)."""
+def _vocabulary(raw: dict, springs: dict) -> dict:
+    """The names the vehicle file gives (``[vehicle]``, ``[springs]`` nominal), checked."""
+    vt = raw.get("vehicle", {})
+    if not isinstance(vt, dict):
+        raise DataFileError("vehicle data: [vehicle] must be a table")
+    for key in ("name", "model", "springs", "rig", "points"):
+        if key in vt and not isinstance(vt[key], str):
+            raise DataFileError(f"vehicle data: vehicle.{key} = {vt[key]!r} must be a string")
+    sets = {}
+    for name, points in vt.get("sensor_sets", {}).items():
+        if not isinstance(points, list) or not points or any(isinstance(p, (bool, float)) for p in points):
+            raise DataFileError(f"vehicle data: vehicle.sensor_sets.{name} must be a list of point ids")
+        sets[str(name)] = tuple(str(p) for p in points)
+    nominal = raw.get("springs", {}).get("nominal", {})
+    if not isinstance(nominal, dict):
+        raise DataFileError("vehicle data: springs.nominal must be a table { front = COLOUR, rear = COLOUR }")
+    chosen = {}
+    for axle in AXLES:
+        colour = nominal.get(axle)
+        if colour is not None and (axle, str(colour).lower()) not in springs:
+            have = ", ".join(c for a, c in springs if a == axle)
+            raise DataFileError(f"vehicle data: springs.nominal.{axle} = {colour!r} is not a {axle} spring of the "
+                                f"file ({have})")  # fmt: skip
+        chosen[axle] = None if colour is None else str(colour).lower()
+    return {"name": vt.get("name", "vehicle"), "model_name": vt.get("model", vt.get("name", "vehicle")),
+            "nominal_springs": FrozenDict(chosen), "sensor_sets": FrozenDict(sets)}  # fmt: skip
+
+
+def parse(raw: dict, path: str | Path | None = None) -> VehicleData:
+    """Build :class:`VehicleData` from a parsed vehicle file (raises ``DataFileError``).
+
+    ``path`` is the file it came from: the files it names (``[vehicle]`` springs, rig, points)
+    are found relative to it.
+    """
     ch = _section(raw, "chassis")
     ge = _section(raw, "geometry")
     corners = {}
@@ -290,7 +363,7 @@ def parse(raw: dict) -> VehicleData:
     for axle in AXLES:
         for colour, t in _section(raw, f"springs.{axle}").items():
             w = f"springs.{axle}.{colour}"
-            springs[(axle, colour)] = FrozenDict({"nominal": _num(t, "nominal_n_per_m", w, positive=True)})
+            springs[(axle, colour.lower())] = FrozenDict({"nominal": _num(t, "nominal_n_per_m", w, positive=True)})
     damping = damping_coefficients(_section(raw, "damping"), tyres[nominal_tyre],
                                    _num(ch, "wheel_mass_front_kg", "chassis", positive=True))
     bt = _section(raw, "body")
@@ -360,17 +433,32 @@ def parse(raw: dict) -> VehicleData:
         arb=arb,
         gravity=_num(_section(raw, "constants"), "gravity_m_per_s2", "constants", positive=True),
         raw=FrozenDict(raw),
+        path=None if path is None else Path(path),
+        **_vocabulary(raw, springs),
     )
 
 
-@lru_cache(maxsize=4)
-def _cached(path: str) -> VehicleData:
-    return parse(_load(path))
+def _parse_file(path: str) -> VehicleData:
+    from lumpdyn.vehicles.parameters import data_notes
+
+    data = parse(_load(path), path)
+    for text in data_notes(data):
+        warnings.warn(f"{path}: {text}", PhysicalWarning, stacklevel=3)
+    return data
+
+
+#: parsed vehicle files by path and content: an edited file is parsed again (safe in a server)
+_CACHE = ContentCache(_parse_file, maxsize=8)
 
 
 def load(path: str | Path | None = None) -> VehicleData:
-    """The vehicle data (the shipped file unless ``path`` is given), parsed once and cached."""
-    return _cached(str(path or data_file()))
+    """The vehicle data of a vehicle file (the shipped Losi 5ive-T unless ``path`` is given).
+
+    Parsed once per content (:class:`lumpdyn._files.ContentCache`): a file edited between two
+    calls is read again.  Physical checks (:func:`lumpdyn.vehicles.parameters.data_notes`) warn with
+    :class:`~lumpdyn.errors.PhysicalWarning`.
+    """
+    return _CACHE(Path(path) if path else data_file())
 
 
 def tyre_names(path: str | Path | None = None) -> tuple:

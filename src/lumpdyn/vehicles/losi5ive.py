@@ -179,11 +179,11 @@ def _groups(data: VehicleData, cfg: VehicleConfig, t: RowBuilder) -> dict:
 
 def build_at(cfg: VehicleConfig, data: VehicleData | None = None) -> BuiltVehicle:
     """Build ``cfg`` at its ``dh_m`` (no ride-height search); ``cfg`` must be validated."""
-    data = data or load()
+    data = data or load(cfg.vehicle)
     t, angles, nuts = structure(data, cfg)
     values = parameter_values(data, cfg)
     # the massless "rigid" rods and links (E = data.rigid) are exact rigid links: docs/vehicle.md
-    model, cells = t.to_model(values, name=f"Losi_5ive_7dofs {cfg.key}", rigid_modulus=data.rigid.young_modulus_pa)
+    model, cells = t.to_model(values, name=f"{data.model_name} {cfg.key}", rigid_modulus=data.rigid.young_modulus_pa)
     extra = mass_and_geometry_cells(model, cfg.body)
     cells.update(extra)
     values.update(cell_values(model, extra))
@@ -225,7 +225,7 @@ def static_sag(built: BuiltVehicle) -> float:
 
 
 def nominal_dh(cfg: VehicleConfig, data: VehicleData | None = None, tol_m: float = 1e-7) -> float:
-    """The dh that brings the barycentre back to its Blue-spring height (section 3.1) [m].
+    """The dh that brings the barycentre back to its nominal-spring height (section 3.1: Blue) [m].
 
     Heights under gravity come from linear static analyses of the model: the Blue-spring car at
     dh = 0 sets the target ``z_G + sag``.  The first guess is the sag difference at dh = 0,
@@ -242,9 +242,9 @@ def nominal_dh(cfg: VehicleConfig, data: VehicleData | None = None, tol_m: float
     """
     from lumpdyn.errors import SolverError
 
-    data = data or load()
+    data = data or load(cfg.vehicle)
     base = cfg.with_(dh_m=0.0, ride_height="measured")
-    blue = build_at(base.with_(front="blue", rear="blue"), data)
+    blue = build_at(base.with_(front=data.nominal_spring("front"), rear=data.nominal_spring("rear")), data)
     target = blue.model.coords(BARYCENTRE)[2] + static_sag(blue)
     dh = 0.0
     for _ in range(30):
@@ -264,7 +264,8 @@ def build(cfg: VehicleConfig | None = None, data: VehicleData | None = None, **o
     cfg : VehicleConfig, optional
         The configuration (default: the thesis's nominal Chassis case).
     data : VehicleData, optional
-        Vehicle data (default: the shipped data file).
+        Vehicle data (default: the configuration's vehicle file, ``cfg.vehicle``; the shipped
+        Losi 5ive-T when it names none).
     **options
         Fields of :class:`VehicleConfig` to change, e.g. ``build(arb="both", body=True)``.
 
@@ -277,8 +278,8 @@ def build(cfg: VehicleConfig | None = None, data: VehicleData | None = None, **o
     InputError
         A bad option value (unknown colour or tyre, a dh the arm cannot reach, ...).
     """
-    data = data or load()
     cfg = (cfg or VehicleConfig()).with_(**options) if options else (cfg or VehicleConfig())
+    data = data or load(cfg.vehicle)
     cfg = cfg.validated(data)
     if cfg.ride_height == "nominal":
         cfg = cfg.with_(dh_m=float(nominal_dh(cfg, data)))

@@ -20,13 +20,14 @@ from __future__ import annotations
 
 import copy
 import math
+import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from lumpdyn._frozen import FrozenDict
 from lumpdyn._checks import finite_number
-from lumpdyn.errors import InputError
+from lumpdyn.errors import InputError, PhysicalWarning
 from lumpdyn.vehicles.geometry import BARYCENTRE, BODY, CORNERS, corner_nodes
 from lumpdyn.vehicles.rows import Cell
 
@@ -172,7 +173,9 @@ def _check(name: str, value, kind: str) -> float:
 
 def _unknown(built, name: str) -> InputError:
     if name in NAMED:
-        return InputError(f"parameter {name} does not exist in the {built.config.key} configuration")
+        from lumpdyn.vehicles.dynamics.labels import configuration_name
+
+        return InputError(f"parameter {name} does not exist in the {configuration_name(built.config)} configuration")
     return InputError(f"unknown parameter {name!r}; list_parameters(built) lists them")
 
 
@@ -188,10 +191,10 @@ def _with_data(built, changes: dict):
         for key in parents:
             node = node[key]
         node[leaf] = value
-    return build_at(built.config, parse(raw))
+    return build_at(built.config, parse(raw, built.data.path))
 
 
-def with_parameters(built, values=None, **kw):
+def with_parameters(built, values=None, check: bool = True, **kw):
     """A new :class:`~lumpdyn.vehicles.losi5ive.BuiltVehicle` with parameter values changed by name.
 
     Parameters
@@ -199,6 +202,10 @@ def with_parameters(built, values=None, **kw):
     built : BuiltVehicle
     values : mapping name -> value, optional
         Named parameters (:data:`NAMED`) or dotted paths of the data file [SI units].
+    check : bool
+        Warn (:class:`~lumpdyn.errors.PhysicalWarning`) where a value set makes the car unphysical
+        (:func:`value_notes`: a unit slip, inertias no rigid body has).  Iterations that try many
+        values (a fit, a sweep's points) pass False and check their ranges once.
     **kw
         More named parameters.
 
@@ -214,6 +221,14 @@ def with_parameters(built, values=None, **kw):
     """
     changes = dict(values or {})
     changes.update(kw)
+    out = _with_parameters(built, changes)
+    if check:
+        for text in new_notes(built, changes, out):
+            warnings.warn(text, PhysicalWarning, stacklevel=2)
+    return out
+
+
+def _with_parameters(built, changes: dict):
     paths = data_paths(built)
     named, dotted = {}, {}
     for name, value in changes.items():
@@ -258,4 +273,158 @@ def _axial_struts(built, rod: np.ndarray, values: dict) -> None:
                 rod[cell.row, 11] = c / k if k > 0 else 0.0
 
 
-__all__ = ["NAMED", "RATES", "ParameterInfo", "cell_values", "data_paths", "list_parameters", "with_parameters"]
+# ------------------------------------------------------------------ physical checks
+#: mean density [kg/m^3] of the car's masses over its bounding box (length x width x height) above
+#: which the car would be denser than steel (7850 kg/m^3); a car is mostly air (the Losi 5ive-T:
+#: about 90 kg/m^3, a full-size car about 120): grams read as kilograms?
+MAX_BULK_DENSITY = 8000.0
+
+#: the owners of named inertias (Mss rows of a rigid body about its barycentre)
+_OWNERS = ("chassis", "body")
+
+
+def _span_limit() -> float:
+    from lumpdyn.fe.schema import MAX_SPAN_M  # the FE kernel's own limit (``lumpdyn solve`` warns there)
+
+    return MAX_SPAN_M
+
+
+def physical_notes(masses: dict, box, lengths: dict | None = None) -> list:
+    """Notes (one string each) on values no physical car has; no error.
+
+    Parameters
+    ----------
+    masses : mapping name -> value [SI] of the named masses and inertias present
+        (``chassis_mass_kg``, ``chassis_ixx_kg_m2``, ..., ``wheel_mass_front_kg``, ``body_*``).
+    box : (length, width, height) of the car [m]
+    lengths : mapping name -> value [m] of lengths to check for millimetres read as metres
+
+    Checks
+    ------
+    * a length longer than :data:`lumpdyn.fe.schema.MAX_SPAN_M` (the limit ``lumpdyn solve`` uses
+      for node spans): millimetres read as metres;
+    * the car's mean density over its box above :data:`MAX_BULK_DENSITY`: grams read as kilograms;
+    * the inertia triangle ``I_a <= I_b + I_c`` of each rigid body (chassis, body), which every
+      distribution of mass obeys;
+    * a radius of gyration ``sqrt(I / m)`` larger than the car itself: ``kg mm^2`` read as ``kg m^2``.
+    """
+    out = []
+    limit = _span_limit()
+    for name, v in (lengths or {}).items():
+        if abs(v) > limit:
+            out.append(f"{name} = {v:g} m is longer than {limit:g} m, more than any vehicle: millimetres read as "
+                       "metres? values are SI (m)")  # fmt: skip
+    length, width, height = (float(v) for v in box)
+    total = sum(masses.get(f"{o}_mass_kg", 0.0) for o in _OWNERS)
+    total += 2 * sum(masses.get(f"wheel_mass_{a}_kg", 0.0) for a in ("front", "rear"))
+    volume = length * width * height
+    if volume > 0 and total / volume > MAX_BULK_DENSITY:
+        heavy = max((n for n in masses if n.endswith("_mass_kg") or n.startswith("wheel_mass_")),
+                    key=lambda n: masses[n])  # fmt: skip
+        out.append(f"{heavy} = {masses[heavy]:g} kg makes the car ({length:g} x {width:g} x {height:g} m) "
+                   f"{total / volume:.3g} kg/m^3 on average, denser than steel: grams read as kilograms? values are "
+                   "SI (kg)")  # fmt: skip
+    size = max(length, width, height)
+    for owner in _OWNERS:
+        keys = [f"{owner}_i{a}{a}_kg_m2" for a in "xyz"]
+        if not all(k in masses for k in keys):
+            continue
+        i = np.array([float(masses[k]) for k in keys])
+        for a in range(3):
+            rest = i.sum() - i[a]
+            if i[a] > rest * (1 + 1e-12):
+                out.append(f"{keys[a]} = {i[a]:.4g} kg m^2 exceeds the sum of the other two ({rest:.4g}): no rigid "
+                           f"body has these inertias; {keys[a]} must be <= {rest:.4g}")  # fmt: skip
+        m = masses.get(f"{owner}_mass_kg", 0.0)
+        if m > 0 and size > 0:
+            for k, inertia in zip(keys, i):
+                r = math.sqrt(max(inertia, 0.0) / m)
+                if r > size:
+                    out.append(f"{k} = {inertia:g} kg m^2 gives the {owner} a radius of gyration of {r:.3g} m, more "
+                               f"than the car's size ({size:g} m): kg mm^2 read as kg m^2? values are SI (kg m^2)")
+    return out
+
+
+def _masses(values) -> dict:
+    return {n: float(v) for n, v in values.items()
+            if n in NAMED and NAMED[n][1] == "mass" and not n.startswith("rig_")}  # fmt: skip
+
+
+def _box(data) -> tuple:
+    return data.length, data.width, data.height
+
+
+def data_notes(data) -> list:
+    """:func:`physical_notes` of a vehicle file (its masses, inertias, size and every length)."""
+    masses = {"chassis_mass_kg": data.chassis_mass, **{f"wheel_mass_{a}_kg": m for a, m in data.wheel_mass.items()},
+              **{f"chassis_i{a}{a}_kg_m2": v for a, v in zip("xyz", data.chassis_inertia)}}  # fmt: skip
+    body = {"body_mass_kg": data.body.mass, **{f"body_i{a}{a}_kg_m2": v for a, v in zip("xyz", data.body.inertia)}}
+    lengths = {p: v for p, v in _data_scalars(dict(data.raw))
+               if _unit_of(p) == "m" and not p.startswith(("reference.", "scale."))}  # fmt: skip
+    notes = physical_notes(masses, _box(data), lengths)
+    return notes + [n for n in physical_notes(body, _box(data)) if n not in notes]
+
+
+def value_notes(built, changes: dict, out=None) -> list:
+    """:func:`physical_notes` of ``built`` with parameter values ``changes`` [SI] (``out``: the result
+    of :func:`with_parameters`, rebuilt when not given).  Lengths checked are those changed."""
+    if out is None:
+        out = _with_parameters(built, dict(changes))
+    from lumpdyn.fe.schema import unit_warnings
+
+    lengths = {n: float(v) for n, v in changes.items() if _unit_of(n) == "m" or NAMED.get(n, ("",))[0] == "m"}
+    notes = physical_notes(_masses(out.values), _box(out.data), lengths)
+    return notes + [f"the model: {t}" for t in unit_warnings(out.model) if not t.startswith("Geo: the nodes span")]
+
+
+def new_notes(built, changes: dict, out=None) -> list:
+    """The :func:`value_notes` that ``changes`` bring, not those ``built`` already had."""
+    before = set(value_notes(built, {}, built))
+    return [t for t in value_notes(built, changes, out) if t not in before]
+
+
+def warn_unphysical(built, columns: dict) -> None:
+    """Warn once per parameter where the smallest or largest of its values is unphysical (sweeps).
+
+    ``columns`` maps parameter name -> array of the values a sweep will set.
+    """
+    for name, column in columns.items():
+        v = np.asarray(column, float)
+        if not v.size:
+            continue
+        for value in dict.fromkeys((float(v.min()), float(v.max()))):
+            notes = new_notes(built, {name: value})
+            for text in notes:
+                warnings.warn(text, PhysicalWarning, stacklevel=2)
+            if notes:
+                break
+
+
+#: data-file values tied to others by the corner's geometry: changed alone, they break the low arm
+#: (the wheel at track/2 = strut bottom y - c + d, Tables 3.1.3, 3.1.4 and 5.3.1.3)
+TIED = {
+    "geometry.track_m": "the track is tied to the low arms (the wheel sits at track/2 = pivot y + arm length d)",
+    **{f"suspension.{a}.arm_pivot_to_wheel_m": f"the {a} arm length d is tied to the track (track/2 = pivot y + d)"
+       for a in ("front", "rear")},
+    **{f"suspension.{a}.arm_pivot_to_spring_m": f"the {a} arm's pivot (strut bottom y - c) is tied to the track "
+       "(track/2 = pivot y + d)" for a in ("front", "rear")},
+}
+
+
+def require_free(name: str) -> None:
+    """Refuse, in words, a parameter that cannot be varied on its own (:data:`TIED`), before any work.
+
+    Raises
+    ------
+    InputError
+        For the track and the low-arm lengths: a change of one alone leaves the wheel off the arm.
+    """
+    if name in TIED:
+        raise InputError(f"{name} cannot be updated or varied on its own: {TIED[name]}; a change of it alone "
+                         "leaves the wheel off the arm. Set the track and both arm lengths together (as fixed "
+                         "values), or update other parameters")  # fmt: skip
+
+
+__all__ = ["MAX_BULK_DENSITY", "NAMED", "RATES", "TIED", "ParameterInfo", "cell_values", "data_notes", "data_paths",
+           "list_parameters", "new_notes", "physical_notes", "require_free", "value_notes", "warn_unphysical",
+           "with_parameters"]

@@ -12,14 +12,16 @@ the thesis's Table 2.5.1, which stays in that file's ``reference`` section:
   (:func:`lumpdyn.springs.tension.fit`), g from the spring data file.
 
 The springs use the geometry as printed (``diameter="printed"``); for rear-red that is the
-printed 0.03535 m helix diameter, see ``docs/springs.md``.  Each value is computed once per
-process (:func:`functools.lru_cache`), so only the first non-nominal ``lumpdyn modal`` run pays
+printed 0.03535 m helix diameter, see ``docs/springs.md``.  A vehicle file names its own spring
+data file (``[vehicle] springs``), so a lab's car can bring springs the shipped file lacks.  Each
+value is computed once per content of the files it comes from (the spring's entry and material,
+its tension CSV): an edited file is seen, and only the first non-nominal ``lumpdyn modal`` run pays
 for the FE coil (about 0.1 s per spring).
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
+import threading
 
 from lumpdyn.errors import InputError
 
@@ -36,9 +38,12 @@ def spring_name(axle: str, colour: str) -> str:
     return f"{axle}-{str(colour).lower()}"
 
 
-@lru_cache(maxsize=64)
-def computed_rate(axle: str, colour: str, source: str) -> float:
-    """Stiffness of one spring from the spring work [N/m], cached.
+_RATES: dict = {}
+_LOCK = threading.Lock()
+
+
+def computed_rate(axle: str, colour: str, source: str, catalogue=None) -> float:
+    """Stiffness of one spring from the spring work [N/m], cached by the content it comes from.
 
     Parameters
     ----------
@@ -47,6 +52,9 @@ def computed_rate(axle: str, colour: str, source: str) -> float:
         Spring colour (``blue``, ``gold``, ``red``, ``orange``), case-insensitive.
     source : {"theoretic", "fe", "measured"}
         See the module docstring.
+    catalogue : path, optional
+        The spring data file (default the shipped ``springs.toml``); springs are named
+        ``"<axle>-<colour>"`` there.
 
     Returns
     -------
@@ -58,14 +66,26 @@ def computed_rate(axle: str, colour: str, source: str) -> float:
     InputError
         Unknown source, or a spring the spring data file does not have.
     """
+    from lumpdyn._files import file_digest
     from lumpdyn.springs import coil, data, tension, theory
 
     if source not in COMPUTED:
         raise InputError(f"stiffness source {source!r} is not computed; computed sources are {', '.join(COMPUTED)}")
-    spec = data.spring(spring_name(axle, colour))
+    spec = data.spring(spring_name(axle, colour), path=catalogue)
+    g = data.gravity(catalogue) if source == "measured" else None
+    csv = file_digest(data.tension_csv_path(spec)) if source == "measured" else None
+    # the spec (geometry, material), g and the readings' content are everything the value depends on
+    key = (spec, source, g, csv)
+    with _LOCK:
+        if key in _RATES:
+            return _RATES[key]
     if source == "theoretic":
-        return float(theory.spring_stiffness(spec))
-    if source == "fe":
-        return float(coil.fe_stiffness(spec, FE_NODES_PER_COIL))
-    readings = tension.read_readings(data.tension_csv_path(spec), "tension", 1, data.gravity())
-    return float(tension.fit(readings).stiffness_n_per_m)
+        value = float(theory.spring_stiffness(spec))
+    elif source == "fe":
+        value = float(coil.fe_stiffness(spec, FE_NODES_PER_COIL))
+    else:
+        readings = tension.read_readings(data.tension_csv_path(spec), "tension", 1, g)
+        value = float(tension.fit(readings).stiffness_n_per_m)
+    with _LOCK:
+        _RATES[key] = value
+    return value

@@ -9,7 +9,7 @@ import numpy as np
 from lumpdyn.errors import InputError
 from lumpdyn.fe import System, build_system, solve_modal
 from lumpdyn.fe.solution.results import ModalResult
-from lumpdyn.vehicles.dynamics.labels import energy_shares, label_modes
+from lumpdyn.vehicles.dynamics.labels import configuration_name, energy_shares, label_modes
 from lumpdyn.vehicles.losi5ive import BuiltVehicle, build, thesis_reference
 
 
@@ -78,7 +78,7 @@ def analyse(built: BuiltVehicle, n_modes: int | None = None) -> VehicleModes:
     system = build_system(built.model)
     modes = solve_modal(system, n_modes=n)
     if modes.n_modes < n:
-        raise InputError(f"{n} modes asked for: the {built.config.key} model has {modes.n_modes} modes; "
+        raise InputError(f"{n} modes asked for: the {configuration_name(built.config)} model has {modes.n_modes} modes; "
                          f"ask for at most {modes.n_modes}")  # fmt: skip
     return VehicleModes(
         built=built,

@@ -221,7 +221,7 @@ def quarter_cars(built: BuiltVehicle) -> dict:
     data = built.data
     out = {}
     for axle in ("front", "rear"):
-        per_spring = wheel_rate(axle, built.config.strut, data) / data.spring_rate(axle, "blue")
+        per_spring = wheel_rate(axle, built.config.strut, data) / data.spring_rate(axle, data.nominal_spring(axle))
         other = data.rear_semi_wheelbase if axle == "front" else data.front_semi_wheelbase
         out[axle] = QuarterCar(
             axle=axle,

@@ -243,3 +243,96 @@ def label_modes(system, built, modes: ModalResult) -> list[str]:
         else:
             out.append(OTHER)
     return out
+
+
+# ------------------------------------------------------------------ names in words (one registry)
+# Configurations and parameters are named in words wherever a person reads them (headers, titles,
+# tables, errors); the internal keys ("chassis-none", "spring_front_n_per_m") stay in JSON and files.
+
+#: the anti-roll bar choices (:attr:`VehicleConfig.arb`) in words
+ARB_WORDS = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
+             "both": "both anti-roll bars"}  # fmt: skip
+
+#: the named parameters (:data:`lumpdyn.vehicles.parameters.NAMED`) in words, without the unit
+PARAMETER_WORDS = {
+    "spring_front_n_per_m": "front spring rate",
+    "spring_rear_n_per_m": "rear spring rate",
+    "tyre_n_per_m": "tyre rate",
+    "strut_front_n_s_per_m": "front damper rate",
+    "strut_rear_n_s_per_m": "rear damper rate",
+    "tyre_n_s_per_m": "tyre damping",
+    "chassis_mass_kg": "chassis mass",
+    "chassis_ixx_kg_m2": "chassis roll inertia",
+    "chassis_iyy_kg_m2": "chassis pitch inertia",
+    "chassis_izz_kg_m2": "chassis yaw inertia",
+    "wheel_mass_front_kg": "front wheel mass",
+    "wheel_mass_rear_kg": "rear wheel mass",
+    "body_mass_kg": "body mass",
+    "body_ixx_kg_m2": "body roll inertia",
+    "body_iyy_kg_m2": "body pitch inertia",
+    "body_izz_kg_m2": "body yaw inertia",
+    "barycentre_x_m": "barycentre x",
+    "barycentre_z_m": "barycentre z",
+    "rig_stiffness_n_per_m": "rig stinger stiffness",
+    "rig_mass_kg": "rig moving mass",
+    "rig_ground_n_per_m": "rig suspension stiffness",
+}
+
+#: unit suffixes of names, longest first, and the unit they mean
+_SUFFIXES = (("_n_s_per_m", "N s/m"), ("_n_per_m", "N/m"), ("_kg_per_m3", "kg/m^3"), ("_m_per_s2", "m/s^2"),
+             ("_m2_per_s", "m^2/s"), ("_kg_m2", "kg m^2"), ("_deg", "deg"), ("_kg", "kg"), ("_pa", "Pa"),
+             ("_hz", "Hz"), ("_m", "m"))  # fmt: skip
+
+
+def configuration_name(cfg) -> str:
+    """A configuration in words: ``"chassis, no anti-roll bar"``, ``"body, both anti-roll bars"``.
+
+    ``cfg`` is a :class:`~lumpdyn.vehicles.config.VehicleConfig` or its key (``"chassis-none"``).
+    """
+    if isinstance(cfg, str):
+        case, _, arb = cfg.partition("-")
+    else:
+        case, arb = ("body" if cfg.body else "chassis"), cfg.arb
+    return f"{case}, {ARB_WORDS.get(arb, f'anti-roll bars {arb}')}"
+
+
+def parameter_name(name: str, unit: bool = True) -> str:
+    """A parameter in words, with its unit: ``"front spring rate [N/m]"``, ``"wheelbase [m]"``.
+
+    Named parameters come from :data:`PARAMETER_WORDS`; a dotted data-file path is read from its
+    last keys (``"suspension.front.arm_pivot_to_wheel_m"`` -> ``"front arm pivot to wheel [m]"``).
+    A name of neither kind is returned as it is.
+    """
+    text, found = PARAMETER_WORDS.get(name), ""
+    leaf = name.rsplit(".", 1)[-1]
+    for suffix, u in _SUFFIXES:
+        if leaf.endswith(suffix):
+            found = u
+            leaf = leaf[: -len(suffix)]
+            break
+    if text is None:
+        if "." not in name:
+            return name
+        parts = name.split(".")[1:-1]
+        words = [p for p in parts if p in ("front", "rear")] + [leaf.replace("_", " ")]
+        text = " ".join(words)
+    return f"{text} [{found}]" if unit and found else text
+
+
+def configuration_header(built, rig_point=None, damped: bool = False) -> str:
+    """The one-line header of a model run: car, case, bars, springs, tyre, strut (and the rig).
+
+    ``"Losi 5ive-T, Chassis case, no anti-roll bar; springs front blue, rear blue; tyre LOS 45023
+    with insert; strut decomposed"`` (what ``lumpdyn modal`` prints), then ``"; shaker rig at point
+    9"`` with a rig; ``damped`` adds the ring-nut height (``"; dh = 0.00 mm"``), as the damped
+    header shows it.  The car's name comes from the vehicle file.
+    """
+    cfg = built.config
+    source = "" if cfg.stiffness_source == "nominal" or damped else f" ({cfg.stiffness_source} stiffness)"
+    text = (f"{built.data.name}, {'Body' if cfg.body else 'Chassis'} case, {ARB_WORDS[cfg.arb]}; springs front "
+            f"{cfg.front}, rear {cfg.rear}{source}; tyre {cfg.tyre}; strut {cfg.strut}")  # fmt: skip
+    if damped:
+        text += f"; dh = {cfg.dh_m * 1e3:.2f} mm"
+    if rig_point is not None:
+        text += f"; shaker rig at point {rig_point}"
+    return text
