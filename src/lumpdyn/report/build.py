@@ -123,10 +123,12 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
                 pngs[mode_file_name(vm, k)] = _png_bytes(mode_figure(vm, k))
             bar.update()
         cfg = built.config
-        sub = (f"{'Body' if cfg.body else 'Chassis'} case, anti-roll bars: {cfg.arb}; springs front {cfg.front}, "
+        from lumpdyn.vehicles.dynamics.labels import ARB_WORDS, configuration_name
+
+        sub = (f"{'Body' if cfg.body else 'Chassis'} case, {ARB_WORDS[cfg.arb]}; springs front {cfg.front}, "
                f"rear {cfg.rear}; tyre {cfg.tyre}" + (f"; test: {', '.join(map(str, ema))}" if ema else "")
                + (f"; sweep: {sweep}" if sweep else "") + (f"; study: {study}" if study else ""))  # fmt: skip
-        text = assemble(f"lumpdyn report: Losi 5ive-T {cfg.key}", sections, sub)
+        text = assemble(f"lumpdyn report: {built.data.name}, {configuration_name(cfg)}", sections, sub)
         bar.update()
     return Report(text, pngs, tuple(s.title for s in sections))
 

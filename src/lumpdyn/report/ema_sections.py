@@ -10,6 +10,7 @@ import numpy as np
 from lumpdyn.report.ema_data import load, model_at_sensors, point_shapes, sensor_layout, wireframe
 from lumpdyn.report.html import Section
 from lumpdyn.report.modeview import viewer
+from lumpdyn.vehicles.dynamics.labels import configuration_name
 
 __all__ = ["load", "sections"]
 
@@ -247,7 +248,7 @@ def _correlation(test, vm, pngs, geometry=None) -> Section:
         rows.append(row)
     s.table(head, rows, f"Experimental against numerical (as thesis Table 5.3.4.2; {how})")
     if ref.get("model"):
-        s.note(f"The thesis's numerical column is for: {ref['model']}; this report's model: {vm.built.config.key}.")
+        s.note(f"The thesis's numerical column is for: {ref['model']}; this report's model: {configuration_name(vm.built.config)}.")
     unpaired = sorted(set(range(len(test.frequency_hz))) - {i for i, _, _ in pairs})
     if unpaired:
         s.note("Test modes with no model partner" + (" of MAC >= 0.3" if c is not None else " of the same label")

@@ -7,6 +7,7 @@ import numpy as np
 from lumpdyn.report.html import Section, esc
 from lumpdyn.report.modeview import viewer
 from lumpdyn.vehicles.dynamics.analysis import analyse
+from lumpdyn.vehicles.dynamics.labels import configuration_name
 from lumpdyn.vehicles.geometry import BARYCENTRE, BODY
 from lumpdyn.vehicles.dynamics.plot import AMPLITUDE_SHARE, drawn_shape, edge_groups
 
@@ -195,7 +196,7 @@ def modal_section(vm, damped=None) -> Section:
             f0 = ref["frequency_hz"][k]
             row += [f0, f"{100 * (f - f0) / f0:+.2f}", ref["description"][k]]
         rows.append(row)
-    s.table(head, rows, f"{vm.built.config.key}: computed modes" + (f" beside {ref['table']}" if ref else ""))
+    s.table(head, rows, f"{configuration_name(vm.built.config)}: computed modes" + (f" beside {ref['table']}" if ref else ""))
     if not ref:
         s.note("The thesis has no modal table for this configuration (its tables are for Blue springs, "
                "dh = 0, the nominal tyre and nominal parameters).")  # fmt: skip

@@ -16,15 +16,10 @@ from lumpdyn._files import ContentCache, package_data, read_toml
 from lumpdyn.errors import DataFileError, InputError
 from lumpdyn.fe.materials import Material
 
-SPRING_NAMES = (
-    "front-blue",
-    "front-gold",
-    "front-red",
-    "front-orange",
-    "rear-blue",
-    "rear-red",
-    "rear-orange",
-)
+def __getattr__(name):
+    if name == "SPRING_NAMES":  # the shipped file's springs, file order (a catalogue's own: spring_names(path))
+        return spring_names()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 DIAMETER_SOURCES = ("printed", "reproducing")
 
@@ -151,7 +146,7 @@ def spring(name: str, diameter: str = "printed", path: str | Path | None = None)
     Parameters
     ----------
     name : str
-        One of :data:`SPRING_NAMES`.
+        A spring of the data file (:func:`spring_names`; the shipped file's are :data:`SPRING_NAMES`).
     diameter : {"printed", "reproducing"}
         ``"printed"``: helix diameter as the thesis table prints it.  ``"reproducing"``: where
         the data file records a diameter that reproduces the thesis's results instead

@@ -353,7 +353,7 @@ def cases(data=None) -> list[tuple[str, str, str]]:
     """
     data = data or load()
     rears = data.colours("rear")
-    nominal_rear = VehicleConfig().rear
+    nominal_rear = data.nominal_spring("rear")
     fronts = sorted(data.colours("front"), key=lambda c: data.spring_rate("front", c))  # softest first
     return [(c, c, c if c in rears else nominal_rear) for c in fronts]
 

@@ -189,7 +189,7 @@ def _naive(built, names, P, m, dofs, weights, damped=False):
     Z = np.empty((P.shape[0], m)) if damped else None
     S = np.empty((P.shape[0], dofs.size, m), dtype=complex if damped else float)
     for b, p in enumerate(P):
-        model = with_parameters(built, dict(zip(names, p.tolist()))).model
+        model = with_parameters(built, dict(zip(names, p.tolist())), check=False).model
         res = (solve_complex if damped else solve_modal)(build_system(model), n_modes=m)
         if res.frequencies_hz.size < m:
             raise InputError(f"configuration {b}: the model has only {res.frequencies_hz.size} modes")

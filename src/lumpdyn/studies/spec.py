@@ -93,8 +93,8 @@ class SweepSpec:
         from lumpdyn.vehicles.config import VehicleConfig
 
         b = self.base
-        return VehicleConfig(body=b.get("body", False), arb=b.get("arb", "none"), front=b.get("front", "blue"),
-                             rear=b.get("rear", "blue"), tyre=b.get("tyre"), dh_m=b.get("dh", 0.0),
+        return VehicleConfig(body=b.get("body", False), arb=b.get("arb", "none"), front=b.get("front"),
+                             rear=b.get("rear"), tyre=b.get("tyre"), dh_m=b.get("dh", 0.0),
                              ride_height=b.get("ride_height", "measured"), strut=b.get("strut", "decomposed"),
                              stiffness_source=b.get("stiffness", "nominal"))  # fmt: skip
 

@@ -61,7 +61,7 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
         A bad base option, an unknown parameter, a value of the wrong sign.
     """
     from lumpdyn.vehicles import build
-    from lumpdyn.vehicles.parameters import list_parameters
+    from lumpdyn.vehicles.parameters import list_parameters, warn_unphysical
 
     built = build(spec.config())
     if spec.base.get("damping"):
@@ -76,6 +76,7 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
     nominal = {n: known[n].nominal for n in spec.names}
     P = points(spec, nominal)
     check_values(spec, P, {n: known[n].kind for n in spec.names})
+    warn_unphysical(built, {n: P[:, j] for j, n in enumerate(spec.names)})  # unit slips, inertia triangle
     modes = spec.base.get("modes")
     if modes is not None and modes < 1:
         raise InputError(f"[base] modes must be at least 1, got {modes}")

@@ -29,10 +29,12 @@ import numpy as np
 
 from lumpdyn.errors import DataFileError, InputError
 
-SENSOR_SETS = {
-    "test1": tuple(str(i) for i in range(1, 9)),
-    "test3": tuple(str(i) for i in (*range(1, 9), *range(11, 15))),
-}
+def __getattr__(name):
+    if name == "SENSOR_SETS":  # the shipped vehicle file's sets; a built vehicle's are built.data.sensor_sets
+        from lumpdyn.vehicles.data import load
+
+        return dict(load().sensor_sets)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclass(frozen=True)
@@ -60,16 +62,15 @@ class SensorLayout:
         return rigid_interpolate(model.geo[:, 1:4], shapes, self.xyz, self.directions, sensor_nodes=rows)
 
 
-def _geometry(sensors):
-    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
+def _geometry(sensors, data):
+    from lumpdyn.ema.io.geometry import read_points_csv
 
-    key = str(sensors).lower()
-    if key in SENSOR_SETS:
-        geo = thesis_points()
-        return geo, list(SENSOR_SETS[key])
+    named = data.sensor_set(sensors)  # the vehicle file's sets ([vehicle.sensor_sets])
+    if named is not None:
+        return read_points_csv(data.file("points")), list(named)
     path = Path(str(sensors))
     if not path.is_file():
-        raise InputError(f"sensor set {sensors}: neither {' nor '.join(SENSOR_SETS)} nor a points CSV file")
+        raise InputError(f"sensor set {sensors}: neither {' nor '.join(data.sensor_sets)} nor a points CSV file")
     geo = read_points_csv(path)
     groups = geo.meta.get("group", ("",) * geo.n_points)
     points = [p for p, g in zip(geo.point_ids, groups) if g.lower() != "load cell"]
@@ -93,20 +94,20 @@ def layout(built, sensors="test3", frame=None) -> SensorLayout:
     -------
     SensorLayout
     """
-    geo, points = _geometry(sensors)
+    geo, points = _geometry(sensors, built.data)
     return place(built, geo, points, frame)
 
 
 def place(built, geo, points, frame=None) -> SensorLayout:
     """A :class:`SensorLayout` of ``points`` of geometry ``geo`` (test frame) on ``built``."""
-    from lumpdyn.ema.io.geometry import thesis_points
+    from lumpdyn.ema.io.geometry import read_points_csv
     from lumpdyn.vehicles.sensors import carrier_nodes, shift_to_model
 
     ref = frame if frame is not None else geo
     groups = list(ref.meta.get("group", ("",) * ref.n_points))
     wheels = [p for p, g in zip(ref.point_ids, groups) if g == "wheel"]
     if len(wheels) != 4 and frame is None:
-        ref, wheels = thesis_points(), []
+        ref, wheels = read_points_csv(built.data.file("points")), []
     if len(wheels) == 4:
         shift = shift_to_model(built, np.array([ref.position(p) for p in wheels]))
     else:

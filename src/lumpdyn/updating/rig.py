@@ -34,15 +34,16 @@ from lumpdyn.errors import InputError
 RIG_PARAMETERS = ("rig_stiffness_n_per_m", "rig_mass_kg", "rig_ground_n_per_m")
 
 
-def defaults() -> dict:
-    """Default rig parameter values [SI] and the shaker points, from ``data/rig.toml``.
+def defaults(data=None) -> dict:
+    """Default rig parameter values [SI] and the shaker points, from the rig file the vehicle file
+    names (``data``: VehicleData; default the shipped ``data/rig.toml``).
 
     Returns
     -------
     dict
         ``{"values": {name: value}, "points": tuple of str, "notes": {name: str}}``
     """
-    raw = read_toml(package_data("rig.toml"), "rig data")
+    raw = read_toml(data.file("rig") if data is not None else package_data("rig.toml"), "rig data")
     values = {name: float(raw["rig"][name]) for name in RIG_PARAMETERS}
     notes = {name: str(raw["rig"].get(f"{name}_source", "")) for name in RIG_PARAMETERS}
     return {"values": values, "points": tuple(str(p) for p in raw["rig"]["shaker_points"]), "notes": notes}
@@ -50,11 +51,11 @@ def defaults() -> dict:
 
 def shaker_position(built, point) -> np.ndarray:
     """Model coordinates [m] of a thesis shaker point (``"9"`` or ``"10"``, Table 5.2.2)."""
-    from lumpdyn.ema.io.geometry import thesis_points
+    from lumpdyn.ema.io.geometry import read_points_csv
     from lumpdyn.vehicles.sensors import shift_to_model
 
-    geo = thesis_points()
-    allowed = defaults()["points"]
+    geo = read_points_csv(built.data.file("points"))
+    allowed = defaults(built.data)["points"]
     if str(point) not in allowed:
         raise InputError(f"shaker point {point}: the rig can sit at shaker point {' or '.join(allowed)}")
     wheels = [p for p, g in zip(geo.point_ids, geo.meta["group"]) if g == "wheel"]
@@ -87,7 +88,7 @@ def attach(built, point="10", values=None):
     """
     if "rig" in built.groups:
         raise InputError("the vehicle already has a test rig attached")
-    v = dict(defaults()["values"])
+    v = dict(defaults(built.data)["values"])
     for name, val in dict(values or {}).items():
         if name not in RIG_PARAMETERS:
             raise InputError(f"unknown rig parameter {name!r}; rig parameters are {', '.join(RIG_PARAMETERS)}")

@@ -31,11 +31,12 @@ LINEAR_TABLES = ("els", "mss", "dmp", "rod")  #: tables whose cells enter K, M (
 FD_STEP = 1e-4  #: relative central-difference step for geometry and data parameters
 
 
-def with_values(built, values: dict):
-    """``built`` with parameter values by name (:func:`lumpdyn.vehicles.parameters.with_parameters`)."""
+def with_values(built, values: dict, check: bool = True):
+    """``built`` with parameter values by name (:func:`lumpdyn.vehicles.parameters.with_parameters`;
+    ``check``: warn on unphysical values, off for a fit's trial values)."""
     from lumpdyn.vehicles.parameters import with_parameters
 
-    return with_parameters(built, values) if values else built
+    return with_parameters(built, values, check=check) if values else built
 
 
 @dataclass(frozen=True)
@@ -69,7 +70,7 @@ class Evaluator:
         self.n_modes = int(n_modes)
         self.rig_point = None if rig_point is None else str(rig_point)
         self._rig_names = RIG_PARAMETERS
-        self.rig_values = {**defaults()["values"], **dict(rig_values or {})} if self.rig_point else {}
+        self.rig_values = {**defaults(base.data)["values"], **dict(rig_values or {})} if self.rig_point else {}
         self._derivatives: dict = {}
         self.on_solve = None  #: optional callable, called after every solve (a progress bar's tick)
 
@@ -81,9 +82,10 @@ class Evaluator:
             raise InputError(f"parameter {name} needs the test rig attached at shaker point 9 or 10 (rig_point)")
         if name in self.base.values:
             return float(self.base.values[name])
-        from lumpdyn.vehicles.parameters import data_paths
+        from lumpdyn.vehicles.parameters import data_paths, require_free
 
         paths = data_paths(self.base)
+        require_free(name)  # the track and arm lengths, refused in words before any work
         if name in paths:
             return float(paths[name])
         return float(self._built({name: 0.0}).values[name])  # raises the unknown-name InputError
@@ -92,7 +94,7 @@ class Evaluator:
         rig = {k: v for k, v in values.items() if k in self._rig_names}
         if rig and not self.rig_point:
             raise InputError(f"parameter {next(iter(rig))} needs the test rig attached at shaker point 9 or 10 (rig_point)")
-        built = with_values(self.base, {k: v for k, v in values.items() if k not in self._rig_names})
+        built = with_values(self.base, {k: v for k, v in values.items() if k not in self._rig_names}, check=False)
         if self.rig_point:
             from lumpdyn.updating.rig import attach
 

@@ -197,10 +197,13 @@ def check_arm(data: VehicleData, axle: str, tol: float = 1e-9) -> None:
     c = data.corners[axle]
     y_a = pivot(data, axle)[1]
     if abs((data.track / 2 - y_a) - c.pivot_to_wheel) > tol + 1e-6:
+        gap = (data.track / 2 - y_a) - c.pivot_to_wheel
         raise InputError(
-            f"{axle} low arm: pivot at y = {y_a:.4f} m (strut y - c) leaves {data.track / 2 - y_a:.4f} m to the "
-            f"wheel at track/2, but d = {c.pivot_to_wheel} m; the data must agree: change geometry.track_m "
-            f"together with suspension.{axle}.arm_pivot_to_wheel_m (or arm_pivot_to_spring_m)"
+            f"the track and the {axle} low arm disagree: the wheel at track/2 = {data.track / 2:.6g} m is "
+            f"{data.track / 2 - y_a:.6g} m from the arm's pivot (y = {y_a:.6g} m, strut bottom y - c), but the arm "
+            f"is d = {c.pivot_to_wheel:.6g} m long ({gap * 1e3:+.3g} mm). The track cannot change on its own: it is "
+            f"tied to the arms; change geometry.track_m together with suspension.{axle}.arm_pivot_to_wheel_m "
+            "(or arm_pivot_to_spring_m)"
         )
 
 

@@ -333,8 +333,10 @@ def physical_notes(masses: dict, box, lengths: dict | None = None) -> list:
         for a in range(3):
             rest = i.sum() - i[a]
             if i[a] > rest * (1 + 1e-12):
-                out.append(f"{keys[a]} = {i[a]:.4g} kg m^2 exceeds the sum of the other two ({rest:.4g}): no rigid "
-                           f"body has these inertias; {keys[a]} must be <= {rest:.4g}")  # fmt: skip
+                b, c = (j for j in range(3) if j != a)
+                out.append(f"{keys[a]} = {i[a]:.4g} kg m^2 exceeds the sum of the other two, {keys[b]} + {keys[c]} "
+                           f"= {i[b]:.4g} + {i[c]:.4g} = {rest:.4g}: no rigid body has these inertias; {keys[a]} "
+                           f"must be <= {rest:.4g}")  # fmt: skip
         m = masses.get(f"{owner}_mass_kg", 0.0)
         if m > 0 and size > 0:
             for k, inertia in zip(keys, i):
