@@ -95,16 +95,24 @@ def file_digest(path) -> tuple:
         raise DataFileError(f"{p}: is a directory, not a file") from None
     except OSError as exc:
         raise DataFileError(f"{p}: cannot read ({exc.strerror or exc})") from None
-    return str(p.resolve()), hashlib.sha1(blob).hexdigest()
+    return os.path.abspath(p), hashlib.sha1(blob).hexdigest()
 
 
 class ContentCache:
     """``compute(path)`` cached by the file's path and content (:func:`file_digest`), thread-safe.
 
-    ``cache(path)`` reads and hashes the file (tens of microseconds for a data file) and returns
-    the cached value while the bytes are the same; an edited file is computed again.  At most
-    ``maxsize`` values are kept (least recently used dropped).
+    ``cache(path)`` returns the cached value while the file's bytes are the same; an edited file is
+    computed again.  The content is hashed unless the file's status (inode, size, mtime, ctime) is
+    the one seen before *and* was already :data:`SETTLED_NS` old then: a later write changes the
+    ctime, which no program can set back, so the status stands for the content (and a data file
+    costs one ``stat``, a few microseconds, instead of a read and a hash).  A file written within
+    the clock's resolution of the last read is always hashed.  At most ``maxsize`` values are kept
+    (least recently used dropped).
     """
+
+    #: a file status older than this [ns] when read stands for its content (coarse file systems
+    #: keep times to 2 s)
+    SETTLED_NS = 3_000_000_000
 
     def __init__(self, compute, maxsize: int = 16):
         import threading
@@ -113,10 +121,28 @@ class ContentCache:
         self._compute = compute
         self._maxsize = maxsize
         self._values = OrderedDict()
+        self._status: dict = {}
         self._lock = threading.Lock()
 
     def __call__(self, path):
-        key = file_digest(path)
+        import time
+
+        name = os.path.abspath(path)
+        try:
+            st = os.stat(name)
+            status = (st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+        except OSError:
+            status = None  # file_digest below says what is wrong
+        with self._lock:
+            seen = self._status.get(name)
+            if status is not None and seen is not None and seen[0] == status and seen[2] and seen[1] in self._values:
+                self._values.move_to_end(seen[1])
+                return self._values[seen[1]]
+        key = file_digest(name)
+        if status is not None:
+            settled = time.time_ns() - max(status[2], status[3]) > self.SETTLED_NS
+            with self._lock:
+                self._status[name] = (status, key, settled)
         with self._lock:
             if key in self._values:
                 self._values.move_to_end(key)
@@ -132,3 +158,4 @@ class ContentCache:
         """Forget every value."""
         with self._lock:
             self._values.clear()
+            self._status.clear()

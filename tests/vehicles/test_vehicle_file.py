@@ -43,7 +43,9 @@ CHANGES = [
     ("chassis", "iyy_kg_m2", "chassis_iyy_kg_m2", 0.61),
     ("springs.front.blue", "nominal_n_per_m", "spring_front_n_per_m", 2300.0),
     ("geometry", "wheelbase_m", "geometry.wheelbase_m", 0.64),
-    ("suspension.rear", "arm_pivot_to_spring_m", "suspension.rear.arm_pivot_to_spring_m", 0.10),
+    ("geometry", "plate_clearance_m", "geometry.plate_clearance_m", 0.05),
+    ("tyres", '"LOS 45023 with insert"', "tyre_n_per_m", 19500.0),
+    ("chassis", "wheel_mass_rear_kg", "wheel_mass_rear_kg", 0.70),
 ]
 
 
@@ -52,8 +54,6 @@ def test_modal_vehicle_file_equals_modal_set(cli, tmp_path, section, key, name, 
     """The target: `modal --vehicle FILE` (shipped file, one value changed) = `modal --set` of it, to 1e-9."""
     car = _copy_data(tmp_path)
     _edit(car, section, key, value)
-    if name.startswith("suspension.rear.arm_pivot_to_spring"):  # the arm moves the pivot: keep the track
-        pytest.skip("tied to the track (see test_tied_parameters_are_refused_in_words)")
     by_file = _frequencies(cli, "--vehicle", car)
     by_set = _frequencies(cli, "--set", f"{name}={value}")
     nominal = _frequencies(cli)

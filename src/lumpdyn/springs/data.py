@@ -193,8 +193,15 @@ def spring(name: str, diameter: str = "printed", path: str | Path | None = None)
 
 
 def spring_names(path: str | Path | None = None) -> tuple[str, ...]:
-    """Names of the springs in the data file, in file order."""
-    return tuple(raw_data(path).get("springs", {}))
+    """Names of the springs in the data file, in file order (the same tuple while the file is unchanged)."""
+    global _NAMES
+    raw = raw_data(path)
+    if _NAMES[0] is not raw:
+        _NAMES = (raw, tuple(raw.get("springs", {})))
+    return _NAMES[1]
+
+
+_NAMES = (None, ())
 
 
 def tension_csv_path(spec: SpringSpec) -> Path:

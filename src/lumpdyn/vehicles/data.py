@@ -30,8 +30,14 @@ AXLES = ("front", "rear")
 
 
 def data_file() -> Path:
-    """Path of the shipped vehicle data file."""
-    return package_data("losi5ive.toml")
+    """Path of the shipped vehicle data file (the Losi 5ive-T)."""
+    global _SHIPPED
+    if _SHIPPED is None:
+        _SHIPPED = package_data("losi5ive.toml")
+    return _SHIPPED
+
+
+_SHIPPED = None
 
 
 def _load(path: str) -> dict:
