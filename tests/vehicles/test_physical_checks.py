@@ -6,10 +6,9 @@ import warnings
 
 import pytest
 
-from lumpdyn.errors import InputError, PhysicalWarning
+from lumpdyn.errors import InputError
 from lumpdyn.vehicles import build, with_parameters
 from lumpdyn.vehicles.data import load
-from lumpdyn.vehicles.parameters import data_notes, physical_notes, require_free
 
 
 @pytest.fixture(scope="module")
@@ -18,6 +17,8 @@ def base():
 
 
 def _caught(fn, *args, **kw):
+    from lumpdyn.errors import PhysicalWarning
+
     with warnings.catch_warnings(record=True) as seen:
         warnings.simplefilter("always")
         fn(*args, **kw)
@@ -42,10 +43,14 @@ def test_plausible_values_do_not_warn(base, values):
 
 
 def test_the_shipped_file_passes_every_check():
+    from lumpdyn.vehicles.parameters import data_notes
+
     assert data_notes(load()) == []
 
 
 def test_the_inertia_triangle_names_the_axis_that_breaks_it():
+    from lumpdyn.vehicles.parameters import physical_notes
+
     (text,) = physical_notes({"chassis_mass_kg": 12.0, "chassis_ixx_kg_m2": 0.1, "chassis_iyy_kg_m2": 0.5,
                               "chassis_izz_kg_m2": 0.75}, (0.965, 0.527, 0.311))  # fmt: skip
     assert text.startswith("chassis_izz_kg_m2 = 0.75 kg m^2 exceeds the sum of the other two, chassis_ixx_kg_m2 + "
@@ -85,6 +90,8 @@ def test_a_sweep_spec_in_millimetres_warns_once_before_the_work():
 
 def test_tied_parameters_are_refused_in_words():
     """Defect 16: the track cannot be updated on its own; said plainly, not as two equal-looking numbers."""
+    from lumpdyn.vehicles.parameters import require_free
+
     with pytest.raises(InputError, match=r"geometry.track_m cannot be updated or varied on its own: the track is "
                                           r"tied to the low arms"):
         require_free("geometry.track_m")

@@ -173,7 +173,7 @@ def test_an_edited_spring_catalogue_and_tension_csv_are_seen(tmp_path):
 
 def test_vehicle_option_refuses_a_missing_file(cli, tmp_path):
     code, out, err = cli("modal", "--vehicle", tmp_path / "none.toml")
-    assert code == 2 and "--vehicle" in err and out == ""
+    assert code == 2 and f"--vehicle {tmp_path / 'none.toml'}" in err and "unrecognized" not in err and out == ""
 
 
 def test_vehicle_key_in_json_only_when_a_file_is_named(cli):
