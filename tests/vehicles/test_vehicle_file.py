@@ -179,3 +179,20 @@ def test_vehicle_option_refuses_a_missing_file(cli, tmp_path):
 def test_vehicle_key_in_json_only_when_a_file_is_named(cli):
     assert "vehicle" not in cli.json("modal")["config"]
     assert json.loads(json.dumps(VehicleConfig(vehicle="x.toml").to_dict()))["vehicle"] == "x.toml"
+
+
+def test_a_sweep_spec_names_its_vehicle_file_relative_to_itself(tmp_path):
+    from lumpdyn.studies.spec import read_spec
+    from lumpdyn.studies.sweep import prepare
+
+    car = _copy_data(tmp_path)
+    _edit(car, "chassis", "mass_kg", 12.7)
+    spec_file = tmp_path / "sweep.toml"
+    spec_file.write_text('[base]\nvehicle = "car/losi5ive.toml"\n[sweep]\nmode = "product"\n'
+                         '[[sweep.parameter]]\nname = "spring_front_n_per_m"\nvalues = [2000.0]\n')
+    spec = read_spec(spec_file)
+    built = prepare(spec).evaluator.built
+    assert built.data.chassis_mass == 12.7 and built.config.vehicle == str(car)
+    before = spec.digest
+    _edit(car, "chassis", "mass_kg", 12.8)
+    assert spec.digest != before  # a resumed sweep must have the same car

@@ -41,7 +41,8 @@ MODES = ("product", "zip", "random", "sobol")
 DISTRIBUTIONS = ("uniform", "normal", "lognormal")
 #: [base] keys and their types (the ``lumpdyn modal`` options)
 BASE_KEYS = {"body": bool, "arb": str, "front": str, "rear": str, "stiffness": str, "tyre": str, "dh": float,
-             "ride_height": str, "strut": str, "modes": int, "damped": bool, "damping": dict}  # fmt: skip
+             "ride_height": str, "strut": str, "modes": int, "damped": bool, "damping": dict,
+             "vehicle": str}  # fmt: skip
 SWEEP_KEYS = ("mode", "samples", "seed", "chunk_size", "parameter")
 PARAMETER_KEYS = ("name", "values", "range", "bounds", "steps", "distribution", "mean", "std", "relative_std")
 #: parameter kinds that must stay positive (damping may be zero, geometry may be negative)
@@ -86,6 +87,10 @@ class SweepSpec:
         """SHA-256 of the spec's content (what a resumed run must match)."""
         body = {"base": self.base, "mode": self.mode, "samples": self.samples, "seed": self.seed,
                 "chunk_size": self.chunk_size, "parameters": [vars(p) for p in self.parameters]}  # fmt: skip
+        if self._vehicle() is not None:  # a resumed run must also have the same car
+            from lumpdyn._files import file_digest
+
+            body["vehicle_sha1"] = file_digest(self._vehicle())[1]
         return hashlib.sha256(json.dumps(body, sort_keys=True, default=list).encode()).hexdigest()
 
     def config(self):
@@ -96,7 +101,16 @@ class SweepSpec:
         return VehicleConfig(body=b.get("body", False), arb=b.get("arb", "none"), front=b.get("front"),
                              rear=b.get("rear"), tyre=b.get("tyre"), dh_m=b.get("dh", 0.0),
                              ride_height=b.get("ride_height", "measured"), strut=b.get("strut", "decomposed"),
-                             stiffness_source=b.get("stiffness", "nominal"))  # fmt: skip
+                             stiffness_source=b.get("stiffness", "nominal"), vehicle=self._vehicle())  # fmt: skip
+
+    def _vehicle(self):
+        """``[base] vehicle = FILE``, relative to the spec file's folder (None: the shipped car)."""
+        from pathlib import Path
+
+        name = self.base.get("vehicle")
+        if name is None or Path(name).is_absolute() or not Path(self.source).is_file():
+            return name
+        return str(Path(self.source).parent / name)
 
 
 def _fail(where: str, what: str):
