@@ -28,3 +28,11 @@ class DataFileError(InputError):
 class Cancelled(LumpdynError):
     """A long call stopped at a safe point because its caller cancelled it
     (:meth:`lumpdyn.progress.Progress.cancel`); nothing half-written is left behind."""
+
+
+class LumpdynWarning(UserWarning):
+    """Base class of the warnings lumpdyn gives on purpose (the CLI prints each as one line on stderr)."""
+
+
+class PhysicalWarning(LumpdynWarning):
+    """A value no physical car has: a unit slip (mm read as m, g as kg) or inertias no rigid body has."""
