@@ -184,7 +184,7 @@ def _read(paths, kind, df=None, f0=None, points=None, reference=None):
 
 
 def run_identify(args) -> int:
-    from lumpdyn.ema.identification.identify import AcquisitionWarning, identify
+    from lumpdyn.ema.identification.identify import AcquisitionWarning, OrderWarning, identify
     from lumpdyn.ema.identification.stabilization import plot_stabilization
 
     if args.order < 2:
@@ -211,6 +211,18 @@ def run_identify(args) -> int:
     with (warnings.catch_warnings(), option_words(*band_words),
           progress(STAGES, "identify", quiet=args.json, unit="stage") as bar):
         warnings.simplefilter("ignore", AcquisitionWarning)  # printed below, as one line each
+        shown = []  # warned before the work (an order capped): printed at once, not again below
+        warnings.filterwarnings("always", category=OrderWarning)
+        _show = warnings.showwarning
+
+        def early(message, category, *rest, **kw):
+            if issubclass(category, OrderWarning):
+                shown.append(str(message))
+                print(f"lumpdyn: warning: {reword(str(message), WORDS)}", file=sys.stderr, flush=True)
+            else:
+                _show(message, category, *rest, **kw)
+
+        warnings.showwarning = early
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
                           damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
                           rig_tolerance=args.rig_tolerance / 100.0, method=args.method, fit_kind=args.fit_kind,
@@ -225,8 +237,9 @@ def run_identify(args) -> int:
     outs.commit()
     flags = [tuple(result.flags[k]) + (("low-MPC",) if result.mpc[k] < args.min_mpc else ()) for k in range(len(result))]
     notes = [reword(w, WORDS) for w in result.warnings]
-    for w in notes:
-        print(f"lumpdyn: warning: {w}", file=sys.stderr)
+    for w, raw in zip(notes, result.warnings):
+        if raw not in shown:
+            print(f"lumpdyn: warning: {w}", file=sys.stderr)
     if result.message:
         print(f"lumpdyn: note: {result.message}", file=sys.stderr)
     if args.json:

@@ -29,13 +29,15 @@ from lumpdyn.ema.identification.lsfd import (
     real_shapes,
     synthesis_quality,
 )
-from lumpdyn.ema.identification.plscf import plscf
+from lumpdyn.ema.identification.plscf import band_slice, highest_order, plscf
 from lumpdyn.ema.identification.confirm import select_confirmed
 from lumpdyn.ema.identification.identify_notes import (  # noqa: F401 (re-exported: their home before)
     BEYOND_SCATTER,
     BEYOND_SHARE,
     AcquisitionWarning,
+    OrderWarning,
     _beyond_damping,
+    order_note,
     _cross_check,
 )
 from lumpdyn.ema.identification.select import Selection, flag_rig, select_auto, select_near
@@ -298,6 +300,7 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
     stacked = None if len(sets) == 1 else stack(sets)
     data = sets[0] if stacked is None else stacked.data
     tol = dict(DEFAULT_TOLERANCES, **(tolerances or {}))
+    max_order, orders, early = _capped(data, band_hz, max_order, orders)
     diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
     step(1)
     sel, reported = _select(data, diagram, select, min_support, rig_frequencies_hz, rig_tolerance,
@@ -314,11 +317,7 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
         note = f"stable poles at {dropped} Hz dropped: their modes do not stand out from the fit misfit"
         sel = _subset(sel, keep, note)
     step(1)
-    notes = _beyond_damping(diagram.poles)
-    capped = diagram.poles.info.get("order_capped")
-    if capped:
-        notes.append(f"model order {capped[0]} is more than the {diagram.poles.info['n_lines']} lines of the "
-                     f"band determine: order {capped[1]} used")
+    notes = early + _beyond_damping(diagram.poles)
     shapes, outputs = (None if fit is None else fit.shapes), data.outputs
     if stacked is not None and len(sel):
         if stacked.shared and data.n_references == 1:
@@ -326,7 +325,7 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
             shapes, outputs = _rank_one(merged[:, None, :])[0], stacked.points
             notes += more
         notes += _cross_check(sets, sel, band, residuals)
-    for n in notes:
+    for n in notes[len(early):]:  # the early ones were warned before the work
         warnings.warn(n, AcquisitionWarning, stacklevel=2)
     if reported is not None and len(sel):
         # the modes asked for, out of shapes fitted with every mode found: a mode left out of the
@@ -348,6 +347,24 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
                            outputs, data.references, band, int(diagram.poles.orders[-1]),
                            diagram, sel, fit, corr, err, tuple(notes), sel.message,
                            stacked.shared if stacked is not None else ())
+
+
+def _capped(data: FRFData, band_hz, max_order, orders):
+    """``max_order`` and ``orders`` within :func:`lumpdyn.ema.identification.plscf.highest_order` of
+    the band, and the note saying so (a list of one line, or empty).  The note is warned at once
+    (:class:`OrderWarning`), before the diagram: an order of 100000 on 1000 lines is capped to the
+    order the lines determine (some 1400), whose diagram still takes a while."""
+    idx = band_slice(data, band_hz)
+    asked = int(max_order) if orders is None else int(np.max(np.asarray(list(orders), dtype=int)))
+    cap = highest_order(idx.size, data.n_outputs, data.n_references, data.frequency_hz[idx[0]] == 0)
+    if asked <= cap:
+        return max_order, orders, []
+    note = order_note(asked, cap, idx.size)
+    warnings.warn(note, OrderWarning, stacklevel=4)
+    if orders is not None:
+        kept = [int(p) for p in orders if int(p) <= cap]
+        orders = kept if kept and kept[-1] == cap else kept + [cap]
+    return cap, orders, [note]
 
 
 def _subset(sel: Selection, keep, note: str) -> Selection:

@@ -23,6 +23,16 @@ class AcquisitionWarning(UserWarning):
     """Acquisitions identified together disagree about a mode."""
 
 
+class OrderWarning(UserWarning):
+    """The model order asked for is more than the lines determine: warned before the work."""
+
+
+def order_note(asked: int, used: int, n_lines: int) -> str:
+    """The one line saying that the model order was capped."""
+    return (f"model order {asked} is more than the {n_lines} lines of the band determine: "
+            f"order {used} used")
+
+
 #: poles more damped than the damping range are reported as a likely mode when a group of them
 #: (neighbours within 10 % in frequency) recurs over this share of the model orders ...
 BEYOND_SHARE = 0.5
