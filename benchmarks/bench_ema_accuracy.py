@@ -59,10 +59,11 @@ def errors(f, z, f0, z0):
     return abs(f - f0) / f0, abs(z - z0) / z0, abs(z - z0)
 
 
-def within(fe, zr, za, z0, lim):
-    """The issue's targets for one mode; ``lim`` = the limit's (fe, zr, za)."""
+def within(fe, zr, za, z0, lim, bias=0.0):
+    """The issue's targets for one mode; ``lim`` = the limit's (fe, zr, za); ``bias``: the damping
+    bias the estimator of the FRFs states (relative, e.g. a Hann window's), added to the tolerance."""
     f_ok = fe <= 3e-3 or fe <= 2 * lim[0]
-    z_ok = (za <= 2e-3 if z0 < 0.02 else zr <= 0.1) or (zr <= 2 * lim[1])
+    z_ok = (za <= 2e-3 if z0 < 0.02 else zr <= 0.1 + bias) or (zr <= 2 * lim[1])
     return f_ok and z_ok
 
 
@@ -71,37 +72,56 @@ def _merge_rows(res, outputs, points):
     return np.array([np.mean([res[k] for k, o in enumerate(outputs) if o == p], axis=0) for p in points])
 
 
-def run_class(name, seeds, noise):
-    rows = {"fe": [], "zr": [], "za": [], "lfe": [], "lzr": [], "lza": [], "mac": [], "lmac": [], "missed": 0,
-            "extra": 0, "ok": True, "time": []}
+def run_class(name, seeds, noise, orders, damping_max=None):
+    """Per order, the worst figures over ``seeds`` (see the module docstring)."""
+    keys = ("fe", "zr", "za", "lfe", "lzr", "lza", "mac", "lmac")
+    out = {o: {**{k: [] for k in keys}, "missed": 0, "extra": 0, "ok": True, "time": [], "counts": []}
+           for o in orders}
+    case = None
     for seed in seeds:
         case = hard_case(name, seed=seed, noise=noise)
         acq = case.acquisitions
         data = acq[0] if len(acq) == 1 else combine_frf(acq, duplicates="keep")
         lim = refine(data, case.truth.poles, case.band_hz, noise=np.concatenate(case.noise_std),
                      line_weight=case.line_weight)
-        lim_res = lsfd(data, lim.poles, case.band_hz).residues[:, 0, :]
-        lim_shapes = _merge_rows(lim_res, data.outputs, case.points)
-        t = time.perf_counter()
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            res = identify(acq[0] if len(acq) == 1 else list(acq), case.band_hz, case.order)
-        rows["time"].append(time.perf_counter() - t)
-        pairs, missed, extra = match(res.frequency_hz, res.damping_ratio, case.truth)
-        rows["missed"] += missed
-        rows["extra"] += extra
-        rows["ok"] &= missed == 0 and extra == 0
-        order = [res.outputs.index(p) for p in case.points]
-        for i, j in pairs:
-            f0, z0 = case.truth.frequency_hz[i], case.truth.damping_ratio[i]
-            e = errors(res.frequency_hz[j], res.damping_ratio[j], f0, z0)
-            le = errors(lim.frequency_hz[i], lim.damping_ratio[i], f0, z0)
-            m = float(mac(res.shapes[order, j : j + 1], case.truth.shapes[:, i : i + 1])[0, 0])
-            lm = float(mac(lim_shapes[:, i : i + 1], case.truth.shapes[:, i : i + 1])[0, 0])
-            for key, v in zip(("fe", "zr", "za", "lfe", "lzr", "lza", "mac", "lmac"), (*e, *le, m, lm)):
-                rows[key].append(v)
-            rows["ok"] &= within(*e, z0, le) and (m >= 0.98 or 1 - m <= 2 * (1 - lm))
-    return case, rows
+        lim_res = lsfd(data, lim.poles, case.band_hz).residues
+        lim_shapes = _merge_rows(shape_rows(lim_res, data), _shape_labels(data), case.points)
+        for order in orders:
+            rows = out[order]
+            t = time.perf_counter()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                opts = {} if damping_max is None else {"damping_range": (0.0, damping_max)}
+                res = identify(acq[0] if len(acq) == 1 else list(acq), case.band_hz, order, **opts)
+            rows["time"].append(time.perf_counter() - t)
+            pairs, missed, extra = match(res.frequency_hz, res.damping_ratio, case.truth)
+            rows["missed"] += missed
+            rows["extra"] += extra
+            rows["counts"].append(len(res))
+            rows["ok"] &= missed == 0 and extra == 0
+            where = [res.outputs.index(p) for p in case.points]
+            for i, j in pairs:
+                f0, z0 = case.truth.frequency_hz[i], case.truth.damping_ratio[i]
+                e = errors(res.frequency_hz[j], res.damping_ratio[j], f0, z0)
+                le = errors(lim.frequency_hz[i], lim.damping_ratio[i], f0, z0)
+                m = float(mac(res.shapes[where, j : j + 1], case.truth.shapes[:, i : i + 1])[0, 0])
+                lm = float(mac(lim_shapes[:, i : i + 1], case.truth.shapes[:, i : i + 1])[0, 0])
+                for key, v in zip(keys, (*e, *le, m, lm)):
+                    rows[key].append(v)
+                rows["ok"] &= within(*e, z0, le, case.damping_bias) and (m >= 0.98 or 1 - m <= 2 * (1 - lm))
+    return case, out
+
+
+def shape_rows(residues, data):
+    """Residues (n_out, n_ref, n_modes) as one shape row per measured point: the outputs' rows for
+    one reference; with more references than outputs (roving hammer, reciprocity) the references'."""
+    if data.n_references > data.n_outputs:
+        return residues[0, :, :]
+    return residues[:, 0, :]
+
+
+def _shape_labels(data):
+    return data.references if data.n_references > data.n_outputs else data.outputs
 
 
 def main():
@@ -110,6 +130,8 @@ def main():
     ap.add_argument("--noise", type=float, default=0.01,
                     help="noise relative to each channel's peak (to |H| in sharp)")
     ap.add_argument("--classes", nargs="*", default=list(CLASSES))
+    ap.add_argument("--orders", nargs="*", type=int, default=[30, 100, 300], help="model orders")
+    ap.add_argument("--damping-max", type=float, default=None, help="upper damping bound [-] (default identify's)")
     args = ap.parse_args()
     print(f"seeds 0..{args.seeds - 1}, noise {100 * args.noise:g} % of each channel's peak (of |H| on every "
           "line in sharp); one BLAS thread; "
@@ -121,21 +143,23 @@ def main():
     print("-" * len(head))
     with threadpool_limits(1):
         for name in args.classes:
-            case, r = run_class(name, range(args.seeds), args.noise)
-            mx = {k: (100 * max(r[k]) if r[k] else float("nan")) for k in ("fe", "lfe", "zr", "lzr", "za", "lza")}
-            lines = case.acquisitions[0].frequency_hz
-            n_lines = int(np.sum((lines >= case.band_hz[0] - 1e-9) & (lines <= case.band_hz[1] + 1e-9)))
-            print(f"{name:<11} {case.order:>5} {n_lines:>6} {case.truth.frequency_hz.size:>5} | "
-                  f"{mx['fe']:>7.3f} {mx['lfe']:>7.3f} | {mx['zr']:>13.2f} {mx['lzr']:>7.2f} | "
-                  f"{mx['za']:>6.3f} {mx['lza']:>6.3f} | {r['missed']:>6} {r['extra']:>5} | "
-                  f"{min(r['mac']) if r['mac'] else float('nan'):>7.4f} {min(r['lmac']) if r['lmac'] else float('nan'):>7.4f} | "
-                  f"{np.median(r['time']):>5.2f} | "
-                  f"{'met' if r['ok'] else 'NOT MET'}")
+            case, per_order = run_class(name, range(args.seeds), args.noise, args.orders, args.damping_max)
+            for order, r in per_order.items():
+                mx = {k: (100 * max(r[k]) if r[k] else float("nan")) for k in ("fe", "lfe", "zr", "lzr", "za", "lza")}
+                lines = case.acquisitions[0].frequency_hz
+                n_lines = int(np.sum((lines >= case.band_hz[0] - 1e-9) & (lines <= case.band_hz[1] + 1e-9)))
+                print(f"{name:<11} {order:>5} {n_lines:>6} {case.truth.frequency_hz.size:>5} | "
+                      f"{mx['fe']:>7.3f} {mx['lfe']:>7.3f} | {mx['zr']:>13.2f} {mx['lzr']:>7.2f} | "
+                      f"{mx['za']:>6.3f} {mx['lza']:>6.3f} | {r['missed']:>6} {r['extra']:>5} | "
+                      f"{min(r['mac']) if r['mac'] else float('nan'):>7.4f} "
+                      f"{min(r['lmac']) if r['lmac'] else float('nan'):>7.4f} | "
+                      f"{np.median(r['time']):>5.2f} | "
+                      f"{'met' if r['ok'] else 'NOT MET'}", flush=True)
         beam_files = sorted(glob.glob(os.path.join(HERE, "..", "tests", "data", "external", "meas_point_*.txt")))
         if beam_files:
             beam = read_frf_text(beam_files, kind="accelerance")
             print("\nreal beam FRFs (3 x 991 lines, 10-1000 Hz):")
-            for order in (60, 100, 150, 200, 250, 300):
+            for order in (30, 60, 100, 150, 200, 250, 300):
                 res = identify(beam, (10.0, 1000.0), order)
                 print(f"  order {order:>3}: {len(res)} modes at "
                       + ", ".join(f"{f:.2f}" for f in res.frequency_hz) + " Hz")

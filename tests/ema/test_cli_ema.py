@@ -94,8 +94,9 @@ def test_bad_input_exits_2_and_writes_nothing(body, tmp_path, capsys):
 
 
 def test_damping_max_keeps_a_very_damped_mode(tmp_path, capsys):
-    # body modes with a 40 % pitch mode (the thesis's Test 4 pitch is 43.8 %): dropped by the
-    # default 25 % limit, identified with --damping-max 60
+    # body modes with a 40 % pitch mode (the thesis's Test 4 pitch is 43.8 %): identified by the
+    # default range (issue 17: 25 % widened to 99 % where poles beyond it recur, as here; it was a
+    # fixed 25 %), dropped with --damping-max 25, which then says so
     from lumpdyn.ema.synthetic import synthetic_frf
 
     data, body = car_like("body", noise=0.0)
@@ -105,22 +106,24 @@ def test_damping_max_keeps_a_very_damped_mode(tmp_path, capsys):
     path = tmp_path / "damped.npz"
     write_frf_npz(path, d)
     found, errs = {}, {}
-    for extra in ((), ("--damping-max", 60)):
+    low = ("--damping-max", 25)
+    for extra in ((), low):
         code, out, err = run(capsys, path, "--order", 60, "--json", *extra)
         assert code == 0, err
         found[extra], errs[extra] = json.loads(out)["modes"], err
     pitch = truth.frequency_hz[1]
-    near = [m for m in found[("--damping-max", 60)] if abs(m["frequency_hz"] - pitch) < 0.02 * pitch]
+    near = [m for m in found[()] if abs(m["frequency_hz"] - pitch) < 0.02 * pitch]
     assert len(near) == 1 and abs(near[0]["damping_ratio"] - 0.40) < 0.04
-    assert len(found[("--damping-max", 60)]) == 3
-    assert not [m for m in found[()] if abs(m["frequency_hz"] - pitch) < 0.1 * pitch]
-    assert len(found[()]) == 2
-    # the default run says where the mode it left out recurs, and which option admits it
-    said = [w for w in errs[()].splitlines() if "more damped" in w]
-    assert len(said) == 1 and "--damping-max" in said[0], errs[()]
+    assert len(found[()]) == 3
+    assert not [m for m in found[low] if abs(m["frequency_hz"] - pitch) < 0.1 * pitch]
+    assert len(found[low]) == 2
+    # the run with the low bound says where the mode it left out recurs, and which option admits it
+    said = [w for w in errs[low].splitlines() if "more damped" in w]
+    assert len(said) == 1 and "--damping-max" in said[0], errs[low]
     near = [float(v) for v in re.findall(r"([\d.]+) Hz \(", said[0])]
     assert len(near) == 1 and abs(near[0] - pitch) < 0.03 * pitch
-    assert "more damped" not in errs[("--damping-max", 60)]
+    said = [w for w in errs[()].splitlines() if "more damped" in w]  # the default run says it widened
+    assert len(said) == 1 and "widened to 99 %" in said[0] and "2.52 Hz (40 %)" in said[0], errs[()]
 
 
 def test_disagreeing_files_warn_on_stderr(tmp_path, capsys):

@@ -87,20 +87,24 @@ def test_no_noise_poles_beside_a_sharp_bounce_under_proportional_noise():
 
 
 def test_fit_kind_keeps_the_high_frequency_modes_of_wide_band_receptance():
-    """Receptance over 0.5-70 Hz spans 2.6 decades: identified as it is, hop modes and the 59.8 Hz
-    mode are lost; converted to accelerance first (``fit_kind``), all eight are found, as when the
-    accelerance FRFs are given, with accelerance residues."""
+    """Receptance over 0.5-70 Hz spans 2.6 decades: identified as it is (``fit_kind=None``), hop
+    modes and the 59.8 Hz mode are lost; converted to accelerance first (``fit_kind``), all eight
+    are found, as when the accelerance FRFs are given, with accelerance residues.  By default
+    (``fit_kind="auto"``, issue 17) the set is identified as accelerance, with a note."""
     from lumpdyn.ema.data import convert_frf
     from lumpdyn.ema.synthetic import car_like
 
     rec, truth = car_like("full", noise=0.01, seed=0, kind="receptance")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        plain = identify(rec, None, 300)
+        plain = identify(rec, None, 300, fit_kind=None)
         res = identify(rec, None, 300, fit_kind="accelerance")
+        auto = identify(rec, None, 300)
         acc = identify(convert_frf(rec, "accelerance"), None, 300)
     assert len(plain) < truth.frequency_hz.size  # the limit the option is for
     assert np.allclose(res.frequency_hz, truth.frequency_hz, rtol=1e-3), res.frequency_hz
     np.testing.assert_allclose(res.poles, acc.poles, rtol=1e-12)
     assert res.lsfd.kind == "accelerance"
+    np.testing.assert_allclose(auto.poles, res.poles, rtol=1e-12)
+    assert [w for w in auto.warnings if "identified as accelerance" in w] and auto.lsfd.kind == "accelerance"
     assert np.all(np.diag(mac(res.shapes, truth.shapes)) > 0.999)

@@ -144,18 +144,30 @@ def test_frf_uff_every_damped_mode_back_with_the_default_selection(run, tmp_path
 
 
 def test_modes_beyond_the_damping_range_are_pointed_out(run, tmp_path):
-    """The default damping range (25 %) leaves out the model's 32-97 % damped body modes: the
-    command says where they recur and which option admits them; with it, no such warning."""
+    """A range that leaves out the model's 32-97 % damped body modes (``--damping-max 25``, the
+    default before issue 17): the command says where they recur and which option admits them.  By
+    default the range is widened to 99 % for them, with one line naming them: every mode of
+    ``modal --damped`` comes back."""
     path = tmp_path / "m.uff"
     assert run("frf", "--input", "10", "--out", path)[0] == 0
-    rc, out, err = run("ema", "identify", path)
+    rc, out, err = run("ema", "identify", path, "--damping-max", "25")
     lines = [w for w in err.splitlines() if "more damped" in w]
     assert rc == 0 and len(lines) == 1 and "--damping-max" in lines[0] and "damping_range" not in lines[0]
     near = [float(v) for v in re.findall(r"([\d.]+) Hz \(", lines[0])]
-    body = [r["frequency_hz"] for r in analyse_damped(build()).rows()[:3]]  # 32, 58 and 97 % damped
+    rows = analyse_damped(build()).rows()
+    body = [r["frequency_hz"] for r in rows[:3]]  # 32, 58 and 97 % damped
     assert len(near) == 3 and np.allclose(near, body, rtol=0.01), (near, body)
     rc, out, err = run("ema", "identify", path, "--damping-max", "99")
     assert rc == 0 and "more damped" not in err
+    rc, out, err = run("ema", "identify", path, "--json")
+    lines = [w for w in err.splitlines() if "more damped" in w]
+    assert rc == 0 and len(lines) == 1 and "widened to 99 %" in lines[0] and "--damping-max" in lines[0]
+    assert np.allclose([float(v) for v in re.findall(r"([\d.]+) Hz \(", lines[0])], body, rtol=0.01)
+    ident = json.loads(out)["modes"]
+    assert len(ident) == len(rows) == 7
+    for m, row in zip(ident, rows):
+        assert m["frequency_hz"] == pytest.approx(row["frequency_hz"], rel=1e-3), (m, row)
+        assert m["damping_ratio"] == pytest.approx(row["damping_ratio"], rel=1e-2), (m, row)
 
 
 def test_road_frf_csv_reads_as_the_uff_does(run, tmp_path):

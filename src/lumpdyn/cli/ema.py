@@ -31,9 +31,10 @@ def register(sub) -> None:
                    help="highest model order, poles for one reference as in Test.Lab (default 150)")
     i.add_argument("--select", default="auto", metavar="auto|F1,F2,...",
                    help="automatic selection, or approximate frequencies [Hz] (default auto)")
-    i.add_argument("--damping-max", type=float, default=25.0, metavar="PCT",
-                   help="highest damping ratio of a physical pole [%%] (default 25); raise it for very "
-                        "damped modes such as a 40 %% pitch mode")
+    i.add_argument("--damping-max", type=float, default=None, metavar="PCT",
+                   help="highest damping ratio of a physical pole [%%] (default: 25, widened to 99 with a "
+                        "warning where poles beyond 25 %% recur over most orders, as the vehicle model's "
+                        "97 %% roll and a 44 %% pitch mode do)")
     i.add_argument("--method", choices=("confirmed", "clusters"), default="confirmed",
                    help="selection: candidate clusters confirmed against the FRFs' noise and refined by "
                         "nonlinear least squares (default), or the diagram's stable clusters alone (for "
@@ -42,7 +43,8 @@ def register(sub) -> None:
                    help="identify the FRFs converted to this kind: the poles do not depend on it, the "
                         "weight each line gets does (accelerance keeps the weak high-frequency modes of "
                         "receptance over a wide band); shapes and --synthesis are then of this kind "
-                        "(default: the file's kind)")
+                        "(default: the file's kind, but receptance spanning decades more than its mobility or accelerance "
+                        "form is identified in the flattest form, with a warning)")
     i.add_argument("--rig", default="", metavar="F1,F2,...",
                    help="known test-rig frequencies [Hz]: modes within --rig-tolerance of them are flagged "
                    "'rig' (default none)")
@@ -107,7 +109,7 @@ def _frequencies(text: str, option: str) -> list[float]:
 
 
 #: the identification's words for what the command line calls an option (cli.common.reword)
-WORDS = (("the upper bound of damping_range", "--damping-max"),)
+WORDS = (("the upper bound of damping_range", "--damping-max"), ("fit_kind='receptance'", "--fit-kind receptance"))
 #: the readers' words for the FRF kind they were not told (files that do not say it)
 READ_WORDS = (("give the FRF kind", "give --kind"), ("estimate the FRFs from it first", "estimate the FRFs from it "
               "first (lumpdyn ema frf)"))
@@ -194,7 +196,7 @@ def run_identify(args) -> int:
         select = _frequencies(args.select, "--select")
         if not select:
             raise InputError("--select: the selection is empty; give 'auto' or frequencies such as 1.6,2.5")
-    if not 0 < args.damping_max < 100:
+    if args.damping_max is not None and not 0 < args.damping_max < 100:
         raise InputError(f"--damping-max: {args.damping_max:g} % is not a damping ratio between 0 and 100 %")
     rig = _frequencies(args.rig, "--rig")
     requires(args, "--complex", "--uff")
@@ -224,8 +226,8 @@ def run_identify(args) -> int:
 
         warnings.showwarning = early
         result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
-                          damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
-                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method, fit_kind=args.fit_kind,
+                          damping_range="auto" if args.damping_max is None else (0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
+                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method, fit_kind=args.fit_kind or "auto",
                           on_progress=bar.update)
     if len(result) == 0:
         raise InputError(result.message or "no physical pole found")

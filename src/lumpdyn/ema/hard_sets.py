@@ -72,6 +72,9 @@ class HardCase:
         Where the noise is proportional to the response (``sharp``, whose band is the data's), the
         inverse of its standard deviation profile along the lines relative to ``noise_std`` (RMS
         over the channels); None where it is additive (uniform) [-].
+    damping_bias : float
+        Relative damping bias the FRF estimator states for this set (a Hann window's, for FRFs
+        estimated from time data), 0 where the FRFs are exact plus noise [-].
     """
 
     name: str
@@ -82,6 +85,7 @@ class HardCase:
     order: int
     noise_std: tuple
     line_weight: np.ndarray
+    damping_bias: float = 0.0
 
 
 def _shape_library(points) -> dict:

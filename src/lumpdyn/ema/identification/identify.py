@@ -38,6 +38,7 @@ from lumpdyn.ema.identification.identify_notes import (  # noqa: F401 (re-export
     OrderWarning,
     _beyond_damping,
     order_note,
+    widened_note,
     _cross_check,
 )
 from lumpdyn.ema.identification.select import Selection, flag_rig, select_auto, select_near
@@ -212,10 +213,10 @@ def _nearest(sel: Selection, frequencies_hz, tolerance) -> tuple[np.ndarray, str
 
 
 def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=None,
-             weighting="output", damping_range=(0.0, 0.25), tolerances=None, min_support: float = 0.3,
+             weighting="output", damping_range="auto", tolerances=None, min_support: float = 0.3,
              select_tolerance: float = 0.05, rig_frequencies_hz=(), rig_tolerance: float = 0.03,
              residuals: bool = True, min_significance: float = 1.0,
-             method: str = "confirmed", fit_kind: str | None = None, blas_threads: int | None = 1,
+             method: str = "confirmed", fit_kind: str | None = "auto", blas_threads: int | None = 1,
              on_progress=None) -> IdentifiedModes:
     """Identify modes from FRFs in one call.
 
@@ -236,8 +237,14 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         Orders of the diagram (see :func:`lumpdyn.ema.identification.plscf.plscf`).
     weighting : str or ndarray
         pLSCF weighting (see :func:`lumpdyn.ema.identification.plscf.plscf`).
-    damping_range : (float, float)
-        Physical damping range [-]; poles outside are dropped.
+    damping_range : (float, float) or "auto"
+        Physical damping range [-]; poles outside are dropped.  ``auto`` (default):
+        :data:`AUTO_DAMPING` first; where poles beyond it recur over most orders and stay put
+        (:func:`lumpdyn.ema.identification.identify_notes._beyond_damping`: the vehicle model's 32-97 %
+        body modes, a 40 % pitch mode) the diagram is made again with :data:`AUTO_DAMPING_WIDE`,
+        with a note.  A fixed wide range would admit the heavily damped terms of real data that are
+        no modes (the real beam's 35 % pole at 33 Hz, an instrument's high-pass filter or the
+        suspension's tail, consistent over every order).
     tolerances : dict, optional
         Stabilization tolerances ``frequency``, ``damping``, ``vector`` (relative) [-].
     min_support : float
@@ -262,8 +269,10 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         nonlinear least squares, missing modes recalled (:func:`lumpdyn.ema.identification.confirm.select_confirmed`);
         ``clusters``: the diagram's clusters of stable poles alone (:func:`lumpdyn.ema.identification.select.select_auto`,
         :func:`lumpdyn.ema.identification.select.select_near`), as the first version did.
-    fit_kind : str, optional
-        FRF kind (``receptance``, ``mobility``, ``accelerance``) the FRFs are converted to before
+    fit_kind : str or None
+        ``auto`` (default): receptance that spans decades more than its mobility or accelerance
+        form is identified in the flattest form, with a note (:func:`_flattest_kind`); None keeps
+        the data's kind.  Otherwise the FRF kind (``receptance``, ``mobility``, ``accelerance``) the FRFs are converted to before
         the identification (:func:`lumpdyn.ema.data.convert_frf`): the poles do not depend on it,
         but the weight each line gets does.  Receptance over a wide band spans decades (a
         0.5-70 Hz car-like set: 2.6 decades of line RMS, 0.4 as accelerance), and its weak
@@ -295,13 +304,25 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
     sets = [frf] if isinstance(frf, FRFData) else list(frf)
     if not sets or not all(isinstance(s, FRFData) for s in sets):
         raise InputError("identify needs an FRFData or a non-empty list of them")
+    kind_notes = []
+    if fit_kind == "auto":
+        fit_kind, kind_notes = _flattest_kind(sets, band_hz)
     if fit_kind is not None:
         sets = [s if s.kind == fit_kind else convert_frf(s, fit_kind) for s in sets]
     stacked = None if len(sets) == 1 else stack(sets)
     data = sets[0] if stacked is None else stacked.data
     tol = dict(DEFAULT_TOLERANCES, **(tolerances or {}))
     max_order, orders, early = _capped(data, band_hz, max_order, orders)
+    auto = isinstance(damping_range, str)
+    if auto and damping_range != "auto":
+        raise InputError(f"damping_range must be 'auto' or (low, high), got {damping_range!r}")
+    if auto:
+        damping_range = AUTO_DAMPING
     diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
+    if auto and _beyond_damping(diagram.poles):
+        kind_notes = kind_notes + widened_note(diagram.poles, AUTO_DAMPING_WIDE[1])
+        damping_range = AUTO_DAMPING_WIDE
+        diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
     step(1)
     sel, reported = _select(data, diagram, select, min_support, rig_frequencies_hz, rig_tolerance,
                             select_tolerance, method, residuals, damping_range)
@@ -317,7 +338,7 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
         note = f"stable poles at {dropped} Hz dropped: their modes do not stand out from the fit misfit"
         sel = _subset(sel, keep, note)
     step(1)
-    notes = early + _beyond_damping(diagram.poles)
+    notes = early + kind_notes + _beyond_damping(diagram.poles)
     shapes, outputs = (None if fit is None else fit.shapes), data.outputs
     if stacked is not None and len(sel):
         if stacked.shared and data.n_references == 1:
@@ -347,6 +368,43 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
                            outputs, data.references, band, int(diagram.poles.orders[-1]),
                            diagram, sel, fit, corr, err, tuple(notes), sel.message,
                            stacked.shared if stacked is not None else ())
+
+
+#: first damping range of ``damping_range="auto"`` [-] ...
+AUTO_DAMPING = (0.0, 0.25)
+#: ... and the range it is widened to where poles beyond the first recur and stay put [-]
+AUTO_DAMPING_WIDE = (0.0, 0.99)
+
+#: receptance FRFs whose line RMS spans more than this many decades more than their mobility or
+#: accelerance form are identified in the flatter form (``fit_kind="auto"``) [decades]
+KIND_SPAN_MARGIN = 1.0
+
+
+def _span_decades(frf: FRFData, band_hz) -> float:
+    """Decades spanned by the RMS over the FRFs of each line in the band (0 Hz left out)."""
+    idx = band_slice(frf, band_hz)
+    idx = idx[frf.frequency_hz[idx] > 0]
+    rms = np.sqrt(np.mean(np.abs(frf.frf[:, :, idx]) ** 2, axis=(0, 1)))
+    rms = rms[rms > 0]
+    return float(np.log10(rms.max() / rms.min())) if rms.size > 1 else 0.0
+
+
+def _flattest_kind(sets, band_hz):
+    """``fit_kind="auto"``: receptance FRFs that span more than :data:`KIND_SPAN_MARGIN` decades
+    more than their mobility or accelerance form over the band are identified in the flattest of
+    those forms, with a note; every other set (mobility, accelerance, transmissibility read as
+    accelerance) keeps its kind.  Receptance over a wide band loses its weak high-frequency modes
+    (a car-like 0.5-70 Hz set: 4.3 decades against 1.9 as accelerance; the vehicle model's FRFs at
+    load-cell point 9: 2.7 against 1.2 as mobility, three hop modes lost)."""
+    if not all(s.kind == "receptance" for s in sets):
+        return None, []
+    own = max(_span_decades(s, band_hz) for s in sets)
+    other = {k: max(_span_decades(convert_frf(s, k), band_hz) for s in sets) for k in ("mobility", "accelerance")}
+    best = min(other, key=other.get)
+    if own - other[best] <= KIND_SPAN_MARGIN:
+        return None, []
+    return best, [f"the receptance FRFs span {own:.1f} decades over the band, their {best} form "
+                  f"{other[best]:.1f}: identified as {best} (fit_kind='receptance' keeps them as they are)"]
 
 
 def _capped(data: FRFData, band_hz, max_order, orders):

@@ -47,6 +47,27 @@ def _beyond_damping(poles) -> list[str]:
     """A note where in-band poles more damped than the damping range recur over many orders and
     stay put (:data:`BEYOND_SHARE`, :data:`BEYOND_SCATTER`): likely modes the range leaves out (and
     without which the fit of the others drifts).  Empty otherwise."""
+    found = _beyond_groups(poles)
+    if not found:
+        return []
+    hi = 100 * poles.info["damping_range"][1]
+    return [f"poles more damped than the damping range's upper bound ({hi:g} %) recur over most model "
+            f"orders near {', '.join(found)}: if they are modes, raise the upper bound of damping_range"]
+
+
+def widened_note(poles, wide: float) -> list[str]:
+    """The note of a default damping range widened to ``wide`` [-] because poles beyond its first
+    upper bound recur and stay put (:func:`_beyond_groups` of the first diagram ``poles``)."""
+    found = _beyond_groups(poles)
+    hi = 100 * poles.info["damping_range"][1]
+    return [f"poles more damped than {hi:g} % recur over most model orders near {', '.join(found)}: the "
+            f"damping range was widened to {100 * wide:g} % (give the upper bound of damping_range to "
+            f"set it)"]
+
+
+def _beyond_groups(poles) -> list[str]:
+    """``"F Hz (Z %)"`` of each group of poles beyond the damping range that recurs over
+    :data:`BEYOND_SHARE` of the orders and stays within :data:`BEYOND_SCATTER`."""
     b = poles.info.get("beyond_damping")
     if not b or b["frequency_hz"].size == 0:
         return []
@@ -61,11 +82,7 @@ def _beyond_damping(poles) -> list[str]:
         if (_median(np.abs(f - fm)) <= BEYOND_SCATTER * zm * fm
                 and _median(np.abs(z - zm)) <= BEYOND_SCATTER * zm):
             found.append(f"{fm:.3g} Hz ({100 * zm:.0f} %)")
-    if not found:
-        return []
-    hi = 100 * poles.info["damping_range"][1]
-    return [f"poles more damped than the damping range's upper bound ({hi:g} %) recur over most model "
-            f"orders near {', '.join(found)}: if they are modes, raise the upper bound of damping_range"]
+    return found
 
 
 def _cross_check(sets, sel, band, residuals):
