@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from lumpdyn.ema.data import FRFData, convert_frf
+from lumpdyn.ema.data import READ_AS_ACCELERANCE, FRFData, convert_frf
 from lumpdyn.ema.identification.lsfd import (
     LSFDResult,
     _rank_one,
@@ -88,6 +88,19 @@ class IdentifiedModes:
     shared_points : tuple of str
         Outputs measured in several acquisitions: each is used from all of them in the fit and its
         shape value is the inverse-variance weighted mean of its copies (:mod:`lumpdyn.ema.identification.shared`).
+    reciprocal : bool
+        The FRFs had more references than outputs (a roving hammer) and were identified with
+        references and outputs swapped (``H_ij = H_ji``): ``outputs`` are the hammer points.
+    driving_point : str
+        The DOF measured both as an output and as a reference (same label: point and direction),
+        empty where there is none; with it ``modal_mass_kg`` and ``mass_normalised_shapes``.
+    modal_mass_kg : ndarray (n_modes,) or None
+        Modal mass of each mode for ``shapes`` as scaled (largest component 1) [kg], from the
+        driving-point residue (real part; ``psi_d^2 / (2 j w_d R_dd)``); NaN for a mode whose
+        shape at the driving point is under :data:`DRIVING_NODE` (a node: 0/0).
+    mass_normalised_shapes : complex ndarray (n_out, n_modes) or None
+        Shapes scaled to unit modal mass (``phi_o = 2 j w_d R_od / phi_d``, ``phi_d^2 = 2 j w_d R_dd``)
+        [1/sqrt(kg)].
     """
 
     frequency_hz: np.ndarray
@@ -110,6 +123,10 @@ class IdentifiedModes:
     warnings: tuple = ()
     message: str = ""
     shared_points: tuple = ()
+    reciprocal: bool = False
+    driving_point: str = ""
+    modal_mass_kg: np.ndarray | None = None
+    mass_normalised_shapes: np.ndarray | None = None
 
     def __len__(self) -> int:
         return self.frequency_hz.size
@@ -131,11 +148,20 @@ class IdentifiedModes:
                 "flags": list(self.flags[k]),
                 "shape": {o: [float(v.real), float(v.imag)] for o, v in zip(self.outputs, self.shapes[:, k])},
             })
+            if self.modal_mass_kg is not None:  # null at a node of the mode (the driving point cannot scale it)
+                ok = bool(np.isfinite(self.modal_mass_kg[k]))
+                modes[-1]["modal_mass_kg"] = float(self.modal_mass_kg[k]) if ok else None
+                modes[-1]["shape_mass_normalised_per_sqrt_kg"] = {
+                    o: [float(v.real), float(v.imag)] for o, v in zip(self.outputs, self.mass_normalised_shapes[:, k])
+                } if ok else None
         return {"modes": modes, "band_hz": [float(b) for b in self.band_hz], "max_order": int(self.max_order),
                 "references": list(self.references), "warnings": list(self.warnings),
                 **({"shared_points": list(self.shared_points),
                     "shared_points_combined_as": "inverse-variance weighted mean of the acquisitions' residues"}
-                   if self.shared_points else {})}
+                   if self.shared_points else {}),
+                **({"reciprocal": True, "reciprocal_note": "references and outputs swapped (H_ij = H_ji): "
+                    "shapes at the references"} if self.reciprocal else {}),
+                **({"driving_point": self.driving_point} if self.driving_point else {})}
 
 
 def _diagram(frf, band_hz, max_order, orders, weighting, damping_range, tolerances):
@@ -304,9 +330,11 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
     sets = [frf] if isinstance(frf, FRFData) else list(frf)
     if not sets or not all(isinstance(s, FRFData) for s in sets):
         raise InputError("identify needs an FRFData or a non-empty list of them")
-    kind_notes = []
+    sets, kind_notes = _reciprocal(sets)
+    reciprocal = bool(kind_notes)
     if fit_kind == "auto":
-        fit_kind, kind_notes = _flattest_kind(sets, band_hz)
+        fit_kind, more = _flattest_kind(sets, band_hz)
+        kind_notes = kind_notes + more
     if fit_kind is not None:
         sets = [s if s.kind == fit_kind else convert_frf(s, fit_kind) for s in sets]
     stacked = None if len(sets) == 1 else stack(sets)
@@ -361,13 +389,68 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
         return IdentifiedModes(empty, empty, empty.astype(complex), np.zeros((n_out, 0), complex),
                                np.zeros((n_out, 0)), empty, empty, (), outputs, data.references,
                                band, int(diagram.poles.orders[-1]), diagram, sel, None,
-                               warnings=tuple(notes), message=sel.message)
+                               warnings=tuple(notes), message=sel.message, reciprocal=reciprocal)
     corr, err = synthesis_quality(data, fit, band)
+    driving, mass, phi = _driving_point(data, fit, shapes, outputs)
     return IdentifiedModes(sel.frequency_hz, sel.damping_ratio, sel.pole, shapes,
                            real_shapes(shapes), mpc(shapes), mpd(shapes), sel.flags,
                            outputs, data.references, band, int(diagram.poles.orders[-1]),
                            diagram, sel, fit, corr, err, tuple(notes), sel.message,
-                           stacked.shared if stacked is not None else ())
+                           stacked.shared if stacked is not None else (), reciprocal, driving, mass, phi)
+
+
+def _reciprocal(sets):
+    """Sets with more references than outputs (a roving hammer: one response, the hammer at
+    several points) with references and outputs swapped, by reciprocity ``H_ij = H_ji``: the
+    identification then fits one shape value per hammer point (a few references of one output
+    give one-point shapes and split modes).  Returns the sets and a note (a list of one line, or
+    empty).  Transmissibilities (no force) are left as they are."""
+    swap = [s.n_references > s.n_outputs and not s.meta.get(READ_AS_ACCELERANCE) for s in sets]
+    if not any(swap):
+        return sets, []
+    out = []
+    for s, sw in zip(sets, swap):
+        if not sw:
+            out.append(s)
+            continue
+        coh = None if s.coherence is None else np.transpose(s.coherence, (1, 0, 2))
+        out.append(FRFData(s.frequency_hz, np.transpose(s.frf, (1, 0, 2)), s.references, s.outputs, s.kind,
+                           coh, dict(s.meta)))
+    first = next(s for s, sw in zip(sets, swap) if sw)
+    return out, [f"{first.n_references} references and {first.n_outputs} output"
+                 f"{'s' if first.n_outputs > 1 else ''} (roving hammer): identified through reciprocity "
+                 f"(H_ij = H_ji), references and outputs swapped; the shapes are at the references "
+                 f"({', '.join(first.references)})"]
+
+
+#: a mode whose unit-max shape is below this at the driving point gets no modal mass [-]
+DRIVING_NODE = 0.05
+
+
+def _driving_point(data: FRFData, fit, shapes, outputs):
+    """Driving point (a DOF both output and reference), modal masses [kg] of ``shapes`` and the
+    mass-normalised shapes [1/sqrt(kg)] from the receptance-form residues ``R_od`` of ``fit``
+    (``R_od = phi_o phi_d / (2 j w_d)``).  ``("", None, None)`` where no DOF is both, or where the
+    shapes are not the fit's rows (shared points merged) or the FRFs are transmissibilities."""
+    if fit is None or data.meta.get(READ_AS_ACCELERANCE) or tuple(outputs) != tuple(data.outputs):
+        return "", None, None
+    both = [r for r in data.references if r in data.outputs and data.outputs.count(r) == 1]
+    if not both:
+        return "", None, None
+    d = both[0]
+    o_d, r_d = data.outputs.index(d), data.references.index(d)
+    two_j_wd = 2j * fit.poles.imag
+    res = fit.residues[:, r_d, :]  # (n_out, n_modes)
+    phi_d = np.sqrt(two_j_wd * res[o_d])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        phi = two_j_wd * res / phi_d
+        mass = (shapes[o_d] / phi_d) ** 2
+    phi = phi * np.where(np.real(phi[o_d] * np.conj(shapes[o_d])) < 0, -1, 1)  # the shapes' sign
+    # at a node of a mode the driving point does not scale it (0/0): no mass, no scaled shape
+    near_node = np.abs(shapes[o_d]) < DRIVING_NODE
+    mass = np.where(near_node, np.nan, np.real(mass))
+    phi[:, near_node] = np.nan
+    return d, mass, phi
 
 
 #: first damping range of ``damping_range="auto"`` [-] ...
