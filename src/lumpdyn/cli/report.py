@@ -37,6 +37,11 @@ def register(subparsers) -> None:
                    help="with FRF files: highest model order (default 150)")  # fmt: skip
     p.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"),
                    help="with FRF files: band [Hz] (default: all lines)")  # fmt: skip
+    p.add_argument("--damping-max", type=float, default=None, metavar="PCT",
+                   help="with FRF files: highest damping ratio of a physical pole [%%] (default: as "
+                        "`lumpdyn ema identify`, 25 widened to 99 where poles beyond it recur)")  # fmt: skip
+    p.add_argument("--method", choices=("confirmed", "clusters"), default=None,
+                   help="with FRF files: selection method, as `lumpdyn ema identify --method` (default confirmed)")  # fmt: skip
     p.add_argument("--points", default=None, metavar="CSV",
                    help="with --ema: sensor points (default: thesis Tables 5.2.2 and 5.3.3.1)")  # fmt: skip
     p.add_argument("--sweep", default=None, metavar="DIR",
@@ -73,6 +78,12 @@ def run(args) -> int:
     png = outs.directory(args.png, "--png") if args.png else None
     if args.order < 2:
         raise InputError(f"--order: {args.order} is too low (at least 2)")
+    if args.damping_max is not None and not 0 < args.damping_max < 100:
+        raise InputError(f"--damping-max: {args.damping_max:g} % is not a damping ratio between 0 and 100 %")
+    ema_json = any(str(p).lower().endswith(".json") for p in args.ema)
+    for given, name in ((args.band, "--band"), (args.damping_max, "--damping-max"), (args.method, "--method")):
+        if given is not None and (not args.ema or ema_json):
+            raise InputError(f"{name} applies to FRF files given with --ema (not to a RESULT.json)")
     damping = damping_from_args(args)
     built = build(config_from_args(args))
     if damping:
@@ -81,7 +92,8 @@ def run(args) -> int:
         built = with_damping(built, damping)
     with option_words(*words):
         report = build_report(built, args.modes, ema=args.ema, ema_options={"max_order": args.order,
-                              "band_hz": args.band}, ema_points=args.points, sweep=args.sweep, study=args.study,
+                              "band_hz": args.band, "method": args.method,
+                              "damping_range": None if args.damping_max is None else (0.0, args.damping_max / 100)}, ema_points=args.points, sweep=args.sweep, study=args.study,
                               png=png is not None, quiet=progress_quiet(args))  # fmt: skip
     for name, data in report.pngs.items():
         outs.add(Path(png) / name, data, "--png")

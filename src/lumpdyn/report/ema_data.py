@@ -83,17 +83,34 @@ def read_result_json(path) -> TestModes:
                      reference=ref, notes=notes)  # fmt: skip
 
 
+class IdentificationNote(UserWarning):
+    """A note of the identification of a report's FRF files (also kept in the HTML)."""
+
+
+#: the identification's words for what ``lumpdyn report`` calls an option
+_WORDS = (("the upper bound of damping_range", "--damping-max"),)
+
+
+def _reworded(note: str) -> str:
+    for old, new in _WORDS:
+        note = note.replace(old, new)
+    return note
+
+
 def identify_files(paths, options=None) -> TestModes:
     """Identify modes from FRF files (summed as one test), keeping the diagram and the FRFs."""
     from lumpdyn.ema.data import combine_frf
-    from lumpdyn.ema.identification.identify import AcquisitionWarning, identify
+    from lumpdyn.ema.identification.identify import AcquisitionWarning, OrderWarning, identify
     from lumpdyn.ema.io.read import read_frf
 
     opts = {k: v for k, v in (options or {}).items() if v is not None}
     sets = [read_frf(p) for p in paths]
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", AcquisitionWarning)
+        warnings.simplefilter("ignore", AcquisitionWarning)  # all in res.warnings, warned below
+        warnings.simplefilter("ignore", OrderWarning)
         res = identify(sets if len(sets) > 1 else sets[0], **opts)
+    for note in res.warnings:  # on stderr too (the command's one-line warnings), not only in the HTML
+        warnings.warn(f"EMA test: {_reworded(note)}", IdentificationNote, stacklevel=2)
     if len(res) == 0:
         raise InputError(f"EMA test: {res.message or 'no physical pole found'}")
     frf = sets[0] if len(sets) == 1 else combine_frf(sets)
