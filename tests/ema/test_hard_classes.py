@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from lumpdyn.ema.data import combine_frf
-from lumpdyn.ema.hard_sets import CLASSES, hard_case
+from lumpdyn.ema.hard_sets import ISSUE10_CLASSES, hard_case
 from lumpdyn.ema.identification.identify import identify
 from lumpdyn.ema.identification.lsfd import lsfd
 from lumpdyn.ema.identification.nls import refine
@@ -23,7 +23,7 @@ def _limit(case, data):
     return lim, np.diag(mac(shapes, case.truth.shapes))
 
 
-@pytest.mark.parametrize("name", CLASSES)
+@pytest.mark.parametrize("name", ISSUE10_CLASSES)  # issue 17's: tests/ema/test_first_file_classes.py
 def test_every_mode_within_target_or_twice_the_noise_limit(name):
     case = hard_case(name, seed=7)
     acq = case.acquisitions

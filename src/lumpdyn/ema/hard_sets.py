@@ -27,6 +27,28 @@ Classes (:data:`CLASSES`):
     half-power bandwidth, 0.019 Hz, under the line spacing: a peak of one or two lines, which a
     pole's residues follow closely), pitch and roll, noise proportional to the response.
 
+Classes of issue 17 (what a lab tries first):
+
+``leakage``
+    A 3-DOF system, modes 4.643 Hz (2 %), 9.41 Hz (3 %) and 14.186 Hz (2 %), driven by white
+    random force at DOF 1, accelerations at DOFs 1-3 (noise 0.5 % of each channel's RMS), sampled
+    at 48 Hz for 48 s; FRFs estimated by :func:`lumpdyn.ema.estimate.estimate_frf` with its
+    defaults (H1, Hann, 256-sample segments, 16 averages: 0.1875 Hz lines, 1-3 lines per
+    half-power bandwidth).  The Hann window biases the damping up (``damping_bias``, computed by
+    :func:`lumpdyn.ema.identification.window_bias.hann_damping_bias`).
+``roving_hammer``
+    The ``weak`` modes, one response at point 1 and the hammer at points 1-8 (1 output x 8
+    references, shapes at the references: identified through reciprocity).
+``heavy``
+    Heavily damped body modes 1.6 Hz (13 %), 2.5 Hz (44 %, the thesis's Test 4 pitch), 4.0 Hz
+    (60 %) over 0.5-10 Hz (noise 0.2 % of each channel's peak), order as the other classes.
+``receptance``, ``mobility``
+    The ``close`` set (0.5-70 Hz, 7 modes) measured as accelerance (noise 1 % of each channel's
+    peak: the accelerometer's) and exported as receptance or mobility (divided by ``j w`` once
+    or twice, noise with it: its standard deviation falls as ``1 / w^q`` along the lines).
+``many_lines``
+    The ``close`` set at 0.005 Hz (13,901 lines).
+
 The numbers not quoted from the issue are illustrative test values of this module.
 """
 
@@ -41,7 +63,11 @@ from lumpdyn.ema.io.geometry import thesis_points
 from lumpdyn.ema.synthetic import ModalTruth, modal_frf, pole_from_modal
 from lumpdyn.errors import InputError
 
-CLASSES = ("weak", "close", "narrow", "roving", "high_order", "sharp")
+#: the classes of issue 10 ...
+ISSUE10_CLASSES = ("weak", "close", "narrow", "roving", "high_order", "sharp")
+#: ... and of issue 17 (a lab's first file)
+ISSUE17_CLASSES = ("leakage", "roving_hammer", "heavy", "receptance", "mobility", "many_lines")
+CLASSES = ISSUE10_CLASSES + ISSUE17_CLASSES
 REFERENCE_POINT = "10"
 POINTS_A = ("1", "2", "3", "4", "5", "6", "7", "8")
 POINTS_B = ("1", "2", "3", "4", "11", "12", "13", "14")
@@ -118,6 +144,7 @@ _MODES = {
               "front_hop_anti": (30.8, 0.011, 0.3), "rear_hop_anti": (33.5, 0.012, 0.2)},
     "high_order": {"bounce": (1.62, 0.02, 1.0), "pitch": (2.52, 0.05, 0.4), "roll": (3.81, 0.034, 0.6)},
     "sharp": {"bounce": (1.6, 0.006, 1.0), "pitch": (2.5, 0.07, 0.05), "roll": (3.8, 0.035, 0.08)},
+    "heavy": {"bounce": (1.6, 0.13, 1.0), "pitch": (2.5, 0.44, 0.5), "roll": (4.0, 0.60, 0.4)},
 }
 _SETTINGS = {  # modes, data band [Hz], band to identify [Hz], order
     "weak": ("weak", (0.5, 30.0), (0.5, 30.0), 300),
@@ -126,11 +153,19 @@ _SETTINGS = {  # modes, data band [Hz], band to identify [Hz], order
     "roving": ("weak", (0.5, 30.0), (0.5, 30.0), 300),
     "high_order": ("high_order", (1.0, 10.0), (1.0, 10.0), 300),
     "sharp": ("sharp", (0.5, 10.0), (0.5, 10.0), 300),
+    "roving_hammer": ("weak", (0.5, 30.0), (0.5, 30.0), 300),
+    "heavy": ("heavy", (0.5, 10.0), (0.5, 10.0), 300),
+    "receptance": ("close", (0.5, 70.0), (0.5, 70.0), 300),
+    "mobility": ("close", (0.5, 70.0), (0.5, 70.0), 300),
+    "many_lines": ("close", (0.5, 70.0), (0.5, 70.0), 300),
 }
+_KIND = {"receptance": "receptance", "mobility": "mobility"}
+_DF = {"many_lines": 0.005}
+_NOISE = {"heavy": 0.2}  # relative to the noise asked for
 
 
-def _acquire(f, poles, shapes, part, points, noise, rng, source, proportional=False):
-    h = modal_frf(f, poles, shapes, part[None, :], kind="accelerance")
+def _acquire(f, poles, shapes, part, points, noise, rng, source, proportional=False, kind="accelerance"):
+    h = modal_frf(f, poles, shapes, part[None, :], kind=kind)
     e = (rng.standard_normal(h.shape) + 1j * rng.standard_normal(h.shape)) / np.sqrt(2)
     if proportional:  # standard deviation noise |H| on every line; sigma: its RMS per channel
         sigma = noise * np.sqrt(np.mean(np.abs(h[:, 0, :]) ** 2, axis=1))
@@ -141,7 +176,7 @@ def _acquire(f, poles, shapes, part, points, noise, rng, source, proportional=Fa
         profile = None
         h = h + sigma[:, None, None] * e
     out = tuple(f"{p}+Z" for p in points)
-    return FRFData(f, h, out, (f"{REFERENCE_POINT}+Z",), kind="accelerance",
+    return FRFData(f, h, out, (f"{REFERENCE_POINT}+Z",), kind=kind,
                    meta={"synthetic": True, "source": source}), sigma, None if profile is None else 1.0 / profile
 
 
@@ -165,7 +200,11 @@ def hard_case(name: str, *, seed: int = 0, noise: float = 0.01, df_hz: float = 0
     """
     if name not in CLASSES:
         raise InputError(f"unknown class {name!r}; expected one of {', '.join(CLASSES)}")
+    if name == "leakage":
+        return _leakage(seed, noise)
     modes_key, (lo, hi), band, order = _SETTINGS[name]
+    df_hz = _DF.get(name, df_hz)
+    noise = noise * _NOISE.get(name, 1.0)
     spec = _MODES[modes_key]
     points = POINTS_A + POINTS_B[4:] if name == "roving" else POINTS_A
     lib = _shape_library(points)
@@ -179,6 +218,8 @@ def hard_case(name: str, *, seed: int = 0, noise: float = 0.01, df_hz: float = 0
     f = lo + df_hz * np.arange(round((hi - lo) / df_hz) + 1)
     lam = pole_from_modal(fn, zeta)
     rng = np.random.default_rng(seed)
+    if name == "roving_hammer":
+        return _roving_hammer(f, lam, fn, zeta, psi, part, points, band, order, noise, rng)
     if name == "roving":
         ia = [points.index(p) for p in POINTS_A]
         ib = [points.index(p) for p in POINTS_B]
@@ -186,8 +227,82 @@ def hard_case(name: str, *, seed: int = 0, noise: float = 0.01, df_hz: float = 0
                for i, s in ((ia, "acquisition A"), (ib, "acquisition B"))]
     else:
         acq = [_acquire(f, lam, psi, part, points, noise, rng, name, proportional=name == "sharp")]
+        if name in _KIND:  # an accelerance measurement exported as another kind, its noise with it
+            acq = [_exported(acq[0], _KIND[name])]
     inside = (fn >= band[0]) & (fn <= band[1])
     truth = ModalTruth(fn[inside], zeta[inside], psi[:, inside].astype(complex),
                        part[None, inside].astype(complex))
     return HardCase(name, tuple(a[0] for a in acq), truth, tuple(f"{p}+Z" for p in points),
                     band, order, tuple(a[1] for a in acq), acq[0][2])
+
+
+def _exported(acquired, kind):
+    """``(FRFData, noise RMS per channel, line weight)`` of an accelerance acquisition converted to
+    ``kind``: the noise's standard deviation is then ``sigma / w^q`` on each line."""
+    from lumpdyn.ema.data import convert_frf
+
+    data, sigma, _ = acquired
+    q = 2 - ("receptance", "mobility", "accelerance").index(kind)
+    scale = 1.0 / (2 * np.pi * data.frequency_hz) ** q  # |1 / (j w)^q|
+    rms = np.sqrt(np.mean(scale**2))
+    return convert_frf(data, kind), sigma * rms, rms / scale
+
+
+def _roving_hammer(f, lam, fn, zeta, psi, part, points, band, order, noise, rng) -> HardCase:
+    """One response (point 1), the hammer at every point: ``H_1r = sum psi_1 psi_r l / ...``, 1 x 8."""
+    scale = part / np.max(np.abs(psi), axis=0)  # the same relative peaks as the one-reference classes
+    h = modal_frf(f, lam, psi[:1] * scale, psi, kind="accelerance")  # (1, n_ref, n_f)
+    sigma = noise * np.max(np.abs(h[0]), axis=1)  # per FRF (hammer point)
+    e = (rng.standard_normal(h.shape) + 1j * rng.standard_normal(h.shape)) / np.sqrt(2)
+    h = h + sigma[None, :, None] * e
+    refs = tuple(f"{p}+Z" for p in points)
+    data = FRFData(f, h, (refs[0],), refs, kind="accelerance", meta={"synthetic": True, "source": "roving_hammer"})
+    inside = (fn >= band[0]) & (fn <= band[1])
+    truth = ModalTruth(fn[inside], zeta[inside], psi[:, inside].astype(complex),
+                       (psi[:1] * scale)[:, inside].astype(complex))
+    return HardCase("roving_hammer", (data,), truth, refs, band, order, (sigma,), None)
+
+
+#: the ``leakage`` class: natural frequencies [Hz] and damping ratios [-] of the 3-DOF system
+LEAKAGE_MODES = ((4.643, 0.02), (9.41, 0.03), (14.186, 0.02))
+LEAKAGE_RATE_HZ = 48.0
+LEAKAGE_SECONDS = 47.5
+
+
+def _leakage(seed: int, noise: float) -> HardCase:
+    """Random-excitation time data of a 3-DOF system and its FRFs by ``estimate_frf`` defaults."""
+    from lumpdyn.ema.data import TimeData
+    from lumpdyn.ema.estimate import estimate_frf
+    from lumpdyn.ema.identification.window_bias import hann_damping_bias
+
+    rng = np.random.default_rng(seed)
+    fn = np.array([m[0] for m in LEAKAGE_MODES])
+    zeta = np.array([m[1] for m in LEAKAGE_MODES])
+    # mass-normalised shapes of a fixed-free 3-mass chain (orthonormal columns: unit masses)
+    k = np.array([[2.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]])
+    psi = np.linalg.eigh(k)[1]
+    psi = psi * np.sign(psi[0])
+    lam = pole_from_modal(fn, zeta)
+    fs = LEAKAGE_RATE_HZ
+    n = int(LEAKAGE_SECONDS * fs)
+    pad = int(60 * fs)  # the slowest decay, 1 / (zeta w) = 1.7 s, is gone after 60 s
+    force = rng.standard_normal(n + 2 * pad)
+    force[n + pad:] = 0.0  # zero padding: the circular convolution below is the linear one
+    fk = np.fft.rfftfreq(force.size, 1.0 / fs)
+    h = modal_frf(fk, lam, psi, psi[:1], kind="accelerance")[:, 0, :]  # (3, n_f)
+    acc = np.fft.irfft(h * np.fft.rfft(force)[None, :], n=force.size, axis=1)
+    force, acc = force[pad : pad + n], acc[:, pad : pad + n]  # stationary part (started 60 s before)
+    acc = acc + noise * 0.5 * np.std(acc, axis=1, keepdims=True) * rng.standard_normal(acc.shape)
+    labels = ("1+Z", "2+Z", "3+Z")
+    time = TimeData(np.vstack([force[None, :], acc]), fs, ("1+Z:F",) + labels,
+                    ("force",) + ("acceleration",) * 3, meta={"source": "leakage"})
+    data = estimate_frf(time, ["1+Z:F"])
+    data = FRFData(data.frequency_hz, data.frf, labels, ("1+Z",), data.kind, data.coherence,
+                   {**data.meta, "synthetic": True})
+    exact = modal_frf(data.frequency_hz, lam, psi, psi[:1], kind="accelerance")
+    sigma = np.sqrt(np.mean(np.abs(data.frf - exact)[:, 0, :] ** 2, axis=1))  # estimation error per channel
+    segment_s = data.meta["nperseg"] / fs
+    bias = float(np.max(hann_damping_bias(fn, zeta, segment_s)))
+    band = (float(data.frequency_hz[0]), float(data.frequency_hz[-1]))
+    truth = ModalTruth(fn, zeta, psi.astype(complex), psi[:1].astype(complex))
+    return HardCase("leakage", (data,), truth, labels, band, 300, (sigma,), None, bias)

@@ -18,6 +18,7 @@ from threadpoolctl import threadpool_limits
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.identification.lsfd import _real_basis
 from lumpdyn.ema.identification.nls import _inverse_gram, _lines, _project, _refined, refine
+from lumpdyn.ema.identification.plscf import band_slice
 from lumpdyn.ema.identification.noise import LEVERAGE_FLOOR, PRECISION, Noise, noise_model  # noqa: F401 (their home before)
 from lumpdyn.ema.identification.select import Selection, candidates, select_auto
 from lumpdyn.ema.identification.stabilization import StabilizationDiagram
@@ -304,7 +305,10 @@ def _scatter(mask, values):
 def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
     """Poles (mask) that repeat a higher-peaked neighbour: within half a half-power half-bandwidth
     with residue vectors of MAC >= ``threshold``, or a skirt (a half-bandwidth at least four times
-    the sharp pole's, within three of the sharp pole's half-bandwidths of it)."""
+    the sharp pole's, within three of the sharp pole's half-bandwidths of it).  For FRFs estimated
+    through a window (:func:`window_resolution_hz`) also within the window's resolution with alike
+    residue vectors: the estimate cannot tell two such peaks apart, and a leakage-biased peak
+    (not one pole's shape) is fitted by two."""
     live = np.flatnonzero(keep)
     out = np.zeros(lam.size, dtype=bool)
     if live.size < 2:
@@ -317,7 +321,7 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
     strength = np.sqrt(np.sum(np.abs(vec) ** 2, axis=0)) / np.maximum(sig, 1e-300)  # peak height
     wide = np.maximum(sig[:, None], sig[None, :])
     gap = np.abs(lam[live][:, None] - lam[live][None, :])
-    near = gap <= 0.5 * wide
+    near = (gap <= 0.5 * wide) | (np.abs(gap) <= 2 * np.pi * window_resolution_hz(frf))
     fgap = np.abs(lam[live].imag[:, None] - lam[live].imag[None, :])
     sharp = np.minimum(sig[:, None], sig[None, :])
     skirt = (fgap <= 3 * sharp) & (wide >= 4 * sharp)
@@ -328,6 +332,23 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
         if np.any(others & (strength >= strength[i])):
             out[live[i]] = True
     return out
+
+
+#: the resolution of a windowed estimate, in lines: the Hann window's main lobe is four lines
+#: wide, and two peaks within its half-width (two lines) are one peak to the estimate
+WINDOW_RESOLUTION_LINES = {"hann": 2.0, "hanning": 2.0}
+
+
+def window_resolution_hz(frf: FRFData) -> float:
+    """Frequency resolution [Hz] of FRFs estimated through a window by
+    :func:`lumpdyn.ema.estimate.estimate_frf` (``meta`` ``window`` and ``n_averages``): the
+    window's main-lobe half-width (:data:`WINDOW_RESOLUTION_LINES`) times the line spacing; 0 for
+    FRFs that do not say they were estimated so."""
+    meta = frf.meta if isinstance(frf.meta, dict) else {}
+    lines = WINDOW_RESOLUTION_LINES.get(str(meta.get("window", "")).lower())
+    if not lines or not meta.get("n_averages") or frf.frequency_hz.size < 2:
+        return 0.0
+    return lines * float(np.median(np.diff(frf.frequency_hz)))
 
 
 def _fits_better(frf, lam, before, band, residuals, noise) -> bool:
@@ -354,4 +375,27 @@ def _noise_of(frf, lam, band, residuals, noise=None):
     with threadpool_limits(1):
         _, misfit, hat = _gains(f, rhs, lam, frf.kind, residuals, wt, leverage=True)
     misfit = misfit / wt
-    return noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals, leverage=hat)
+    return with_coherence(noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals, leverage=hat),
+                          frf, band)
+
+
+def with_coherence(noise: Noise, frf: FRFData, band) -> Noise:
+    """``noise`` with the random error an H1 estimate states as a floor on every line, where the
+    FRFs carry their coherence ``g`` and number of averages ``n`` (:func:`lumpdyn.ema.estimate.estimate_frf`):
+    ``E|dH|^2 = (1 - g) / (n g) |H|^2`` (Bendat & Piersol's normalised random error of the gain,
+    ``(1 - g) / (2 n g)``, for each of the two parts).  Near a peak a few lines wide, the segments'
+    leakage lowers the coherence: the misfit of the modal model there is what the estimate itself
+    says it does not know, and a second pole to fit it is not needed."""
+    n_avg = frf.meta.get("n_averages") if isinstance(frf.meta, dict) else None
+    if frf.coherence is None or not n_avg or noise.noise_free:
+        return noise
+    f, rhs = _lines(frf, band)
+    idx = band_slice(frf, band)
+    idx = idx[frf.frequency_hz[idx] > 0]
+    g = np.clip(frf.coherence[:, :, idx].reshape(-1, idx.size).T, 1e-6, 1.0)  # (n_f, n_frf)
+    n_f = f.size
+    h2 = rhs[:n_f] ** 2 + rhs[n_f:] ** 2
+    var = np.maximum(noise.variance, (1 - g) / (float(n_avg) * g) * h2)
+    level = np.sqrt(np.mean(var, axis=0))
+    rel = np.mean(var / level**2, axis=1)
+    return Noise(var, level, 1.0 / np.sqrt(rel / np.mean(rel)), noise.noise_free)

@@ -38,6 +38,7 @@ from lumpdyn.ema.identification.identify_notes import (  # noqa: F401 (re-export
     OrderWarning,
     _beyond_damping,
     order_note,
+    recurring_beyond,
     widened_note,
     _cross_check,
 )
@@ -88,6 +89,11 @@ class IdentifiedModes:
     shared_points : tuple of str
         Outputs measured in several acquisitions: each is used from all of them in the fit and its
         shape value is the inverse-variance weighted mean of its copies (:mod:`lumpdyn.ema.identification.shared`).
+    damping_window_corrected : ndarray (n_modes,) or None
+        For FRFs estimated through a Hann window (``meta`` ``window``, ``n_averages``, from
+        :func:`lumpdyn.ema.estimate.estimate_frf`): the damping ratios with the window's bias taken
+        out (:func:`lumpdyn.ema.identification.window_bias.corrected_damping`, segments of one over
+        the line spacing) [-]; None otherwise.
     reciprocal : bool
         The FRFs had more references than outputs (a roving hammer) and were identified with
         references and outputs swapped (``H_ij = H_ji``): ``outputs`` are the hammer points.
@@ -123,6 +129,7 @@ class IdentifiedModes:
     warnings: tuple = ()
     message: str = ""
     shared_points: tuple = ()
+    damping_window_corrected: np.ndarray | None = None
     reciprocal: bool = False
     driving_point: str = ""
     modal_mass_kg: np.ndarray | None = None
@@ -148,6 +155,8 @@ class IdentifiedModes:
                 "flags": list(self.flags[k]),
                 "shape": {o: [float(v.real), float(v.imag)] for o, v in zip(self.outputs, self.shapes[:, k])},
             })
+            if self.damping_window_corrected is not None:
+                modes[-1]["damping_ratio_window_corrected"] = float(self.damping_window_corrected[k])
             if self.modal_mass_kg is not None:  # null at a node of the mode (the driving point cannot scale it)
                 ok = bool(np.isfinite(self.modal_mass_kg[k]))
                 modes[-1]["modal_mass_kg"] = float(self.modal_mass_kg[k]) if ok else None
@@ -347,8 +356,9 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
     if auto:
         damping_range = AUTO_DAMPING
     diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
-    if auto and _beyond_damping(diagram.poles):
-        kind_notes = kind_notes + widened_note(diagram.poles, AUTO_DAMPING_WIDE[1])
+    widened = None
+    if auto and recurring_beyond(diagram.poles):
+        widened = diagram.poles
         damping_range = AUTO_DAMPING_WIDE
         diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
     step(1)
@@ -367,6 +377,8 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
         sel = _subset(sel, keep, note)
     step(1)
     notes = early + kind_notes + _beyond_damping(diagram.poles)
+    if widened is not None and np.any(sel.damping_ratio > AUTO_DAMPING[1]):  # said where it gave modes
+        notes += widened_note(widened, AUTO_DAMPING_WIDE[1])
     shapes, outputs = (None if fit is None else fit.shapes), data.outputs
     if stacked is not None and len(sel):
         if stacked.shared and data.n_references == 1:
@@ -392,11 +404,16 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
                                warnings=tuple(notes), message=sel.message, reciprocal=reciprocal)
     corr, err = synthesis_quality(data, fit, band)
     driving, mass, phi = _driving_point(data, fit, shapes, outputs)
+    corrected, more = _window_bias(data, sel)
+    for n in more:
+        warnings.warn(n, AcquisitionWarning, stacklevel=2)
+    notes += more
     return IdentifiedModes(sel.frequency_hz, sel.damping_ratio, sel.pole, shapes,
                            real_shapes(shapes), mpc(shapes), mpd(shapes), sel.flags,
                            outputs, data.references, band, int(diagram.poles.orders[-1]),
                            diagram, sel, fit, corr, err, tuple(notes), sel.message,
-                           stacked.shared if stacked is not None else (), reciprocal, driving, mass, phi)
+                           stacked.shared if stacked is not None else (), corrected, reciprocal, driving, mass,
+                           phi)
 
 
 def _reciprocal(sets):
@@ -421,6 +438,32 @@ def _reciprocal(sets):
                  f"{'s' if first.n_outputs > 1 else ''} (roving hammer): identified through reciprocity "
                  f"(H_ij = H_ji), references and outputs swapped; the shapes are at the references "
                  f"({', '.join(first.references)})"]
+
+
+#: window bias (relative) below which no note is made [-]
+WINDOW_BIAS_NOTE = 0.01
+
+
+def _window_bias(data: FRFData, sel):
+    """Damping ratios corrected for a Hann window's bias and the note saying how large it is,
+    for FRFs estimated through one (``meta``: ``window`` hann, ``n_averages``); ``(None, [])``
+    otherwise.  The segment length is one over the line spacing."""
+    meta = data.meta if isinstance(data.meta, dict) else {}
+    if str(meta.get("window", "")).lower() not in ("hann", "hanning") or not meta.get("n_averages") or not len(sel):
+        return None, []
+    from lumpdyn.ema.identification.window_bias import corrected_damping
+
+    segment_s = 1.0 / float(np.median(np.diff(data.frequency_hz)))
+    z = corrected_damping(sel.frequency_hz, sel.damping_ratio, segment_s, data.kind)
+    bias = sel.damping_ratio / z - 1
+    big = np.flatnonzero(bias > WINDOW_BIAS_NOTE)
+    if big.size == 0:
+        return z, []
+    said = ", ".join(f"{sel.frequency_hz[k]:.4g} Hz {100 * sel.damping_ratio[k]:.3g} % -> {100 * z[k]:.3g} %"
+                     for k in big)
+    return z, [f"the FRFs were estimated through a Hann window ({segment_s:.3g} s segments, "
+               f"{data.frequency_hz[1] - data.frequency_hz[0]:.3g} Hz lines): it raises the damping of modes a few "
+               f"lines wide; corrected for the window's bias: {said} (damping_ratio_window_corrected)"]
 
 
 #: a mode whose unit-max shape is below this at the driving point gets no modal mass [-]

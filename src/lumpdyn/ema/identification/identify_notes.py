@@ -55,19 +55,29 @@ def _beyond_damping(poles) -> list[str]:
             f"orders near {', '.join(found)}: if they are modes, raise the upper bound of damping_range"]
 
 
+def recurring_beyond(poles) -> bool:
+    """Whether poles beyond the damping range recur over :data:`BEYOND_SHARE` of the orders
+    (stay put or not: two heavily damped modes whose bands overlap, with noise poles between,
+    group as one scattered group): the default range is then widened, and the confirmation
+    decides which are modes.  The real beam's heavily damped poles recur over 24-38 % of the
+    orders; the heavy class's 44 and 60 % modes over 73-99 %."""
+    return bool(_beyond_groups(poles, scatter=None))
+
+
 def widened_note(poles, wide: float) -> list[str]:
     """The note of a default damping range widened to ``wide`` [-] because poles beyond its first
-    upper bound recur and stay put (:func:`_beyond_groups` of the first diagram ``poles``)."""
-    found = _beyond_groups(poles)
+    upper bound recur (:func:`recurring_beyond` of the first diagram ``poles``)."""
+    found = _beyond_groups(poles, scatter=None)
     hi = 100 * poles.info["damping_range"][1]
     return [f"poles more damped than {hi:g} % recur over most model orders near {', '.join(found)}: the "
             f"damping range was widened to {100 * wide:g} % (give the upper bound of damping_range to "
             f"set it)"]
 
 
-def _beyond_groups(poles) -> list[str]:
+def _beyond_groups(poles, scatter=BEYOND_SCATTER) -> list[str]:
     """``"F Hz (Z %)"`` of each group of poles beyond the damping range that recurs over
-    :data:`BEYOND_SHARE` of the orders and stays within :data:`BEYOND_SCATTER`."""
+    :data:`BEYOND_SHARE` of the orders and stays within ``scatter`` (:data:`BEYOND_SCATTER`;
+    None: any scatter)."""
     b = poles.info.get("beyond_damping")
     if not b or b["frequency_hz"].size == 0:
         return []
@@ -79,8 +89,8 @@ def _beyond_groups(poles) -> list[str]:
             continue
         f, z = b["frequency_hz"][g], b["damping_ratio"][g]
         fm, zm = _median(f), _median(z)
-        if (_median(np.abs(f - fm)) <= BEYOND_SCATTER * zm * fm
-                and _median(np.abs(z - zm)) <= BEYOND_SCATTER * zm):
+        if scatter is None or (_median(np.abs(f - fm)) <= scatter * zm * fm
+                               and _median(np.abs(z - zm)) <= scatter * zm):
             found.append(f"{fm:.3g} Hz ({100 * zm:.0f} %)")
     return found
 
