@@ -28,7 +28,7 @@ import warnings
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from lumpdyn.ema.data import combine_frf
+from lumpdyn.ema.data import combine_frf, convert_frf
 from lumpdyn.ema.hard_sets import CLASSES, hard_case
 from lumpdyn.ema.identification.identify import identify
 from lumpdyn.ema.identification.lsfd import lsfd
@@ -84,7 +84,9 @@ def run_class(name, seeds, noise, orders, damping_max=None):
         data = acq[0] if len(acq) == 1 else combine_frf(acq, duplicates="keep")
         lim = refine(data, case.truth.poles, case.band_hz, noise=np.concatenate(case.noise_std),
                      line_weight=case.line_weight)
-        lim_res = lsfd(data, lim.poles, case.band_hz).residues
+        # the limit's shapes from the accelerance form (where an accelerometer's noise is white)
+        lim_res = lsfd(data if data.kind == "accelerance" else convert_frf(data, "accelerance"), lim.poles,
+                       case.band_hz).residues
         lim_shapes = _merge_rows(shape_rows(lim_res, data), _shape_labels(data), case.points)
         for order in orders:
             rows = out[order]

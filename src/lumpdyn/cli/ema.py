@@ -43,8 +43,8 @@ def register(sub) -> None:
                    help="identify the FRFs converted to this kind: the poles do not depend on it, the "
                         "weight each line gets does (accelerance keeps the weak high-frequency modes of "
                         "receptance over a wide band); shapes and --synthesis are then of this kind "
-                        "(default: the file's kind, but receptance spanning decades more than its mobility or accelerance "
-                        "form is identified in the flattest form, with a warning)")
+                        "(default: the file's kind, but receptance or mobility spanning half a decade more than a higher "
+                        "kind's form is identified in the flattest form, with a warning)")
     i.add_argument("--rig", default="", metavar="F1,F2,...",
                    help="known test-rig frequencies [Hz]: modes within --rig-tolerance of them are flagged "
                    "'rig' (default none)")
@@ -109,7 +109,8 @@ def _frequencies(text: str, option: str) -> list[float]:
 
 
 #: the identification's words for what the command line calls an option (cli.common.reword)
-WORDS = (("the upper bound of damping_range", "--damping-max"), ("fit_kind='receptance'", "--fit-kind receptance"))
+WORDS = (("the upper bound of damping_range", "--damping-max"), ("fit_kind='receptance'", "--fit-kind receptance"),
+         ("fit_kind='mobility'", "--fit-kind mobility"))
 #: the readers' words for the FRF kind they were not told (files that do not say it)
 READ_WORDS = (("give the FRF kind", "give --kind"), ("estimate the FRFs from it first", "estimate the FRFs from it "
               "first (lumpdyn ema frf)"))

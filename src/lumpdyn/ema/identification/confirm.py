@@ -140,14 +140,16 @@ def bic_penalty(n_lines: int, n_frf: int) -> float:
 
 
 def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool = True,
-           widths=(3, 9, 27), penalty: float | None = None):
+           widths=(3, 9, 27), penalty: float | None = None, exclude=()):
     """Where the fitted poles leave more than noise in the FRFs: a starting pole there, or None.
 
     The noise-weighted misfit of every line, summed over the FRFs, is compared with its
     expectation in sliding windows of ``widths`` lines; the window with the largest excess over
     the expectation, if the excess exceeds ``penalty`` (:func:`bic_penalty` by default) plus four
     standard deviations of the sum over a window of noise alone (many windows are looked at), gives a
-    pole at the window's line of largest misfit with a damping ratio of its half-width.
+    pole at the window's line of largest misfit with a damping ratio of its half-width.  Windows
+    holding a line within two lines of a frequency of ``exclude`` [Hz] (where a recalled pole
+    was tried and not kept) are passed over.
 
     Returns
     -------
@@ -167,11 +169,14 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
     pen = bic_penalty(n_f, n_frf) if penalty is None else float(penalty)
     best, where = pen, None
     c = np.r_[0.0, np.cumsum(excess)]
+    tried = [int(np.searchsorted(f, x)) for x in np.atleast_1d(np.asarray(exclude, dtype=float))]
     for w in widths:
         if w >= n_f:
             continue
         s = c[w:] - c[:-w]  # window sums, window starting at line k
         s = s - 4 * np.sqrt(4 * n_frf * w)  # less 4 standard deviations of a window of noise alone
+        for i in tried:  # windows starting at k hold lines k .. k + w - 1
+            s[max(0, i - 2 - w + 1) : max(0, i + 3)] = -np.inf
         k = int(np.argmax(s))
         if s[k] > best:
             best = s[k]
@@ -181,6 +186,11 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
         return None
     wn = 2 * np.pi * where[0]
     return complex(-where[1] * wn, wn * np.sqrt(1 - where[1] ** 2))
+
+
+#: recalled poles not kept in a row before the recall stops: a window whose excess a pole cannot
+#: explain (a peak that is not quite one pole's) does not hide a missed mode elsewhere
+RECALL_MISSES = 3
 
 
 def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: bool = True,
@@ -263,14 +273,18 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
     if lam.size:  # the noise again, from the settled model (the candidates' fit overfits the peaks)
         noise = _noise_of(frf, lam, band, residuals, noise)
         lam, origin = settle(lam, origin)
-    for k in range(max_rounds):  # recall, one pole at a time, while each recalled pole stays
-        new = recall(frf, lam, noise, band, residuals=residuals)
+    tried = []  # recalled poles not kept: their windows are passed over (RECALL_MISSES in a row)
+    for k in range(max_rounds):  # recall, one pole at a time
+        new = recall(frf, lam, noise, band, residuals=residuals, exclude=tried)
         if new is None:
             break
         trial = settle(np.r_[lam, new], np.r_[origin, -2 - k], watch=-2 - k)
         if -2 - k not in trial[1] or not _fits_better(frf, trial[0], lam, band, residuals, noise):
-            break
-        lam, origin = trial
+            tried.append(abs(new) / (2 * np.pi))
+            if len(tried) >= RECALL_MISSES:
+                break
+            continue
+        lam, origin, tried = trial[0], trial[1], []
     mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
     lam, origin = lam[mode], origin[mode]
     if lam.size == 0:

@@ -501,9 +501,10 @@ AUTO_DAMPING = (0.0, 0.25)
 #: ... and the range it is widened to where poles beyond the first recur and stay put [-]
 AUTO_DAMPING_WIDE = (0.0, 0.99)
 
-#: receptance FRFs whose line RMS spans more than this many decades more than their mobility or
-#: accelerance form are identified in the flatter form (``fit_kind="auto"``) [decades]
-KIND_SPAN_MARGIN = 1.0
+#: receptance or mobility FRFs whose line RMS spans more than this many decades more than a
+#: higher kind's (mobility, accelerance) are identified in the flattest of them (``fit_kind="auto"``)
+#: [decades]
+KIND_SPAN_MARGIN = 0.5
 
 
 def _span_decades(frf: FRFData, band_hz) -> float:
@@ -516,21 +517,26 @@ def _span_decades(frf: FRFData, band_hz) -> float:
 
 
 def _flattest_kind(sets, band_hz):
-    """``fit_kind="auto"``: receptance FRFs that span more than :data:`KIND_SPAN_MARGIN` decades
-    more than their mobility or accelerance form over the band are identified in the flattest of
-    those forms, with a note; every other set (mobility, accelerance, transmissibility read as
-    accelerance) keeps its kind.  Receptance over a wide band loses its weak high-frequency modes
-    (a car-like 0.5-70 Hz set: 4.3 decades against 1.9 as accelerance; the vehicle model's FRFs at
-    load-cell point 9: 2.7 against 1.2 as mobility, three hop modes lost)."""
-    if not all(s.kind == "receptance" for s in sets):
+    """``fit_kind="auto"``: receptance or mobility FRFs that span more than
+    :data:`KIND_SPAN_MARGIN` decades more than a higher kind's form over the band are identified in
+    the flattest higher kind, with a note; accelerance (and transmissibility read as accelerance)
+    keeps its kind.  An accelerometer's noise is white in accelerance and falls as ``1 / w`` or
+    ``1 / w^2`` in mobility or receptance, where the noise model (a floor plus a part proportional
+    to the response) cannot follow it, and the weak high-frequency modes are lost (a car-like
+    0.5-70 Hz set: receptance 4.3 decades, mobility 2.7, accelerance 1.9; the vehicle model's FRFs
+    at load-cell point 9: receptance 2.7, mobility 1.2, three hop modes lost as receptance)."""
+    kind = sets[0].kind
+    if kind not in ("receptance", "mobility") or any(s.kind != kind or s.meta.get(READ_AS_ACCELERANCE)
+                                                     for s in sets):
         return None, []
     own = max(_span_decades(s, band_hz) for s in sets)
-    other = {k: max(_span_decades(convert_frf(s, k), band_hz) for s in sets) for k in ("mobility", "accelerance")}
+    higher = ("mobility", "accelerance") if kind == "receptance" else ("accelerance",)
+    other = {k: max(_span_decades(convert_frf(s, k), band_hz) for s in sets) for k in higher}
     best = min(other, key=other.get)
     if own - other[best] <= KIND_SPAN_MARGIN:
         return None, []
-    return best, [f"the receptance FRFs span {own:.1f} decades over the band, their {best} form "
-                  f"{other[best]:.1f}: identified as {best} (fit_kind='receptance' keeps them as they are)"]
+    return best, [f"the {kind} FRFs span {own:.1f} decades over the band, their {best} form "
+                  f"{other[best]:.1f}: identified as {best} (fit_kind='{kind}' keeps them as they are)"]
 
 
 def _capped(data: FRFData, band_hz, max_order, orders):

@@ -268,6 +268,12 @@ def _consistent(diagram: StabilizationDiagram, reach: float) -> np.ndarray:
     return has & (np.abs(lam - lam[p]) <= reach * width)
 
 
+#: fewest orders a candidate cluster spans (with 10 % of the orders): at order 30 (15 orders) a
+#: weak mode of a close pair is stable over 3-4 (issue 17: one answer at orders 30, 100, 300);
+#: the confirmation, not this count, decides which candidates are modes
+MIN_CANDIDATE_ORDERS = 3
+
+
 def candidates(diagram: StabilizationDiagram, *, reach: float = 0.5, min_orders=None) -> Selection:
     """Candidate physical poles: clusters of poles that stay put across orders, measured in each
     pole's own half-power bandwidth instead of fixed relative tolerances.
@@ -279,7 +285,7 @@ def candidates(diagram: StabilizationDiagram, *, reach: float = 0.5, min_orders=
     consistent poles are split into clusters where neighbours in frequency are more than a quarter
     of a half-bandwidth apart or their dampings differ by more than 40 %, and clusters holding two
     poles of one order are split (close modes).  A cluster counts from ``min_orders`` orders on
-    (10 % of the evaluated orders and at least 5 by default: a weak mode is often stable only over
+    (10 % of the evaluated orders and at least :data:`MIN_CANDIDATE_ORDERS` by default: a weak mode is often stable only over
     part of the order range).  Candidates are meant to be confirmed against the FRFs
     (:func:`lumpdyn.ema.identification.nls.confirm`): this step alone over-selects by design.
 
@@ -290,7 +296,7 @@ def candidates(diagram: StabilizationDiagram, *, reach: float = 0.5, min_orders=
     """
     pt = diagram.poles
     n_orders = pt.orders.size
-    need = max(5, int(np.ceil(0.1 * n_orders))) if min_orders is None else int(min_orders)
+    need = max(MIN_CANDIDATE_ORDERS, int(np.ceil(0.1 * n_orders))) if min_orders is None else int(min_orders)
     need = min(need, n_orders)
     cand = np.flatnonzero(_consistent(diagram, reach))
     groups = []

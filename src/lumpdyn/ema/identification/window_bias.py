@@ -39,8 +39,11 @@ def hann_damping_bias(frequency_hz, damping_ratio, segment_s: float, kind: str =
     ``t = 0``, where ``rho = 1``).
 
     ``zeta_w`` is the damping of the one pole (with a constant and a ``1/(j w)^2`` term) fitted by
-    nonlinear least squares to the expected windowed FRF on the lines ``k / T`` within three
-    half-power bandwidths of the mode (at least 7 lines).
+    nonlinear least squares to the expected windowed FRF on the lines ``k / T`` within ten
+    half-power half-bandwidths ``zeta f_n`` of the mode (at least 7 lines: the peak and its
+    skirts, as a fit of the whole band sees them).  Against an H1/Hann estimate of 700+ averages
+    of the ``leakage`` class's system fitted from the true poles: 0.81 / 0.140 / 0.137 here,
+    0.75 / 0.134 / 0.128 there (``tests/ema/test_first_file_classes.py``).
     """
     from lumpdyn.ema.data import FRFData
     from lumpdyn.ema.identification.nls import refine
@@ -58,7 +61,7 @@ def hann_damping_bias(frequency_hz, damping_ratio, segment_s: float, kind: str =
     df = 1.0 / segment_s
     for k, (f0, z0) in enumerate(zip(fn, zeta)):
         lam = pole_from_modal(f0, z0)[()]
-        half = max(3 * z0 * f0, 3.5 * df)
+        half = max(10 * z0 * f0, 3.5 * df)
         lines = np.arange(max(1, np.floor((f0 - half) / df)), np.ceil((f0 + half) / df) + 1) * df
         lines = lines[lines > 0]
         r = 1 / (2j * lam.imag)  # residue of one mode of unit modal mass
@@ -73,11 +76,16 @@ def hann_damping_bias(frequency_hz, damping_ratio, segment_s: float, kind: str =
 
 
 def corrected_damping(frequency_hz, damping_ratio, segment_s: float, kind: str = "accelerance",
-                      iterations: int = 4) -> np.ndarray:
+                      iterations: int = 30, rtol: float = 1e-5) -> np.ndarray:
     """Damping ratios [-] whose Hann-window estimate is ``damping_ratio``: ``zeta`` with
-    ``zeta (1 + bias(zeta)) = damping_ratio`` (fixed-point iteration of :func:`hann_damping_bias`)."""
+    ``zeta (1 + bias(zeta)) = damping_ratio`` (fixed-point iteration of :func:`hann_damping_bias`,
+    to ``rtol``)."""
     z_obs = np.atleast_1d(np.asarray(damping_ratio, dtype=float))
     z = z_obs.copy()
     for _ in range(iterations):
-        z = z_obs / (1 + hann_damping_bias(frequency_hz, z, segment_s, kind))
+        new = z_obs / (1 + hann_damping_bias(frequency_hz, z, segment_s, kind))
+        done = np.all(np.abs(new - z) <= rtol * z)
+        z = new
+        if done:
+            break
     return z
