@@ -110,8 +110,12 @@ def run_class(name, seeds, noise, orders, damping_max=None):
                 lm = float(mac(lim_shapes[:, i : i + 1], case.truth.shapes[:, i : i + 1])[0, 0])
                 for key, v in zip(keys, (*e, *le, m, lm)):
                     rows[key].append(v)
-                rows["ok"] &= within(*e, z0, le, case.damping_bias) and (m >= 0.98 or 1 - m <= 2 * (1 - lm))
+                rows["ok"] &= within(*e, z0, le, np.broadcast_to(case.damping_bias, t_shape(case))[i]) and (m >= 0.98 or 1 - m <= 2 * (1 - lm))
     return case, out
+
+
+def t_shape(case):
+    return case.truth.frequency_hz.shape
 
 
 def shape_rows(residues, data):

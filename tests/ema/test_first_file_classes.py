@@ -69,7 +69,12 @@ def test_leakage_class_one_mode_per_peak_within_the_stated_window_bias(order):
     _check(case, res, case.damping_bias)
     said = [w for w in res.warnings if "Hann window" in w]
     assert len(said) == 1 and res.damping_window_corrected is not None
-    assert np.all(res.damping_window_corrected < res.damping_ratio)
+    z = res.damping_window_corrected
+    df = case.acquisitions[0].frequency_hz[1] - case.acquisitions[0].frequency_hz[0]
+    wide = 2 * res.damping_ratio * res.frequency_hz / df >= 2
+    assert np.array_equal(np.isfinite(z), wide)  # a mode under two lines wide is not corrected
+    assert np.all(z[wide] < res.damping_ratio[wide])
+    assert np.all(np.abs(z[wide] / case.truth.damping_ratio[wide] - 1) < 0.1)  # the correction holds there
 
 
 def test_receptance_and_mobility_exports_of_an_accelerance_measurement():
@@ -105,4 +110,6 @@ def test_hann_damping_bias_matches_an_estimate_with_many_averages():
     seen = fit.damping_ratio / zeta - 1
     said = hann_damping_bias(fn, zeta, 256 / fs)
     assert np.all(seen > 0.1) and np.allclose(said, seen, rtol=0.1), (said, seen)
-    np.testing.assert_allclose(corrected_damping(fn, zeta * (1 + said), 256 / fs), zeta, rtol=1e-3)
+    back = corrected_damping(fn, zeta * (1 + said), 256 / fs)
+    assert np.isnan(back[0])  # 2 % read as 3.6 %: 1.8 lines per half-power bandwidth, under MIN_LINES
+    np.testing.assert_allclose(back[1:], zeta[1:], rtol=1e-3)

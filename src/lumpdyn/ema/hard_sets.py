@@ -98,9 +98,9 @@ class HardCase:
         Where the noise is proportional to the response (``sharp``, whose band is the data's), the
         inverse of its standard deviation profile along the lines relative to ``noise_std`` (RMS
         over the channels); None where it is additive (uniform) [-].
-    damping_bias : float
-        Relative damping bias the FRF estimator states for this set (a Hann window's, for FRFs
-        estimated from time data), 0 where the FRFs are exact plus noise [-].
+    damping_bias : float or ndarray (n_modes,)
+        Relative damping bias the FRF estimator states for each mode of this set (a Hann
+        window's, for FRFs estimated from time data), 0 where the FRFs are exact plus noise [-].
     """
 
     name: str
@@ -111,7 +111,7 @@ class HardCase:
     order: int
     noise_std: tuple
     line_weight: np.ndarray
-    damping_bias: float = 0.0
+    damping_bias: object = 0.0
 
 
 def _shape_library(points) -> dict:
@@ -302,7 +302,7 @@ def _leakage(seed: int, noise: float) -> HardCase:
     exact = modal_frf(data.frequency_hz, lam, psi, psi[:1], kind="accelerance")
     sigma = np.sqrt(np.mean(np.abs(data.frf - exact)[:, 0, :] ** 2, axis=1))  # estimation error per channel
     segment_s = data.meta["nperseg"] / fs
-    bias = float(np.max(hann_damping_bias(fn, zeta, segment_s)))
+    bias = hann_damping_bias(fn, zeta, segment_s)  # per mode
     band = (float(data.frequency_hz[0]), float(data.frequency_hz[-1]))
     truth = ModalTruth(fn, zeta, psi.astype(complex), psi[:1].astype(complex))
     return HardCase("leakage", (data,), truth, labels, band, 300, (sigma,), None, bias)

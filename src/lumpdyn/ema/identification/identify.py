@@ -155,8 +155,9 @@ class IdentifiedModes:
                 "flags": list(self.flags[k]),
                 "shape": {o: [float(v.real), float(v.imag)] for o, v in zip(self.outputs, self.shapes[:, k])},
             })
-            if self.damping_window_corrected is not None:
-                modes[-1]["damping_ratio_window_corrected"] = float(self.damping_window_corrected[k])
+            if self.damping_window_corrected is not None:  # null: too narrow to correct
+                v = float(self.damping_window_corrected[k])
+                modes[-1]["damping_ratio_window_corrected"] = v if np.isfinite(v) else None
             if self.modal_mass_kg is not None:  # null at a node of the mode (the driving point cannot scale it)
                 ok = bool(np.isfinite(self.modal_mass_kg[k]))
                 modes[-1]["modal_mass_kg"] = float(self.modal_mass_kg[k]) if ok else None
@@ -455,15 +456,19 @@ def _window_bias(data: FRFData, sel):
 
     segment_s = 1.0 / float(np.median(np.diff(data.frequency_hz)))
     z = corrected_damping(sel.frequency_hz, sel.damping_ratio, segment_s, data.kind)
+    lines = 2 * sel.damping_ratio * sel.frequency_hz * segment_s
     bias = sel.damping_ratio / z - 1
-    big = np.flatnonzero(bias > WINDOW_BIAS_NOTE)
-    if big.size == 0:
+    said = [f"{sel.frequency_hz[k]:.4g} Hz {100 * sel.damping_ratio[k]:.3g} % -> {100 * z[k]:.3g} %"
+            for k in range(len(sel)) if np.isfinite(bias[k]) and bias[k] > WINDOW_BIAS_NOTE]
+    narrow = [f"{sel.frequency_hz[k]:.4g} Hz ({lines[k]:.2g} lines)" for k in range(len(sel)) if not np.isfinite(z[k])]
+    if not said and not narrow:
         return z, []
-    said = ", ".join(f"{sel.frequency_hz[k]:.4g} Hz {100 * sel.damping_ratio[k]:.3g} % -> {100 * z[k]:.3g} %"
-                     for k in big)
+    parts = ([f"corrected for the window's bias: {', '.join(said)} (damping_ratio_window_corrected)"] if said else [])
+    parts += ([f"too narrow to correct, damping reads high: {', '.join(narrow)} (longer segments give more "
+               f"lines per bandwidth)"] if narrow else [])
     return z, [f"the FRFs were estimated through a Hann window ({segment_s:.3g} s segments, "
-               f"{data.frequency_hz[1] - data.frequency_hz[0]:.3g} Hz lines): it raises the damping of modes a few "
-               f"lines wide; corrected for the window's bias: {said} (damping_ratio_window_corrected)"]
+               f"{data.frequency_hz[1] - data.frequency_hz[0]:.3g} Hz lines), which raises the damping of modes a "
+               f"few lines wide; " + "; ".join(parts)]
 
 
 #: a mode whose unit-max shape is below this at the driving point gets no modal mass [-]

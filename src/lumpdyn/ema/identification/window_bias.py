@@ -31,7 +31,7 @@ def hann_autocorrelation(u) -> np.ndarray:
 
 
 def hann_damping_bias(frequency_hz, damping_ratio, segment_s: float, kind: str = "accelerance",
-                      n_tau: int = 8192) -> np.ndarray:
+                      n_tau: int = 2048) -> np.ndarray:
     """Relative damping bias ``zeta_w / zeta - 1`` [-] of modes (``frequency_hz`` [Hz],
     ``damping_ratio`` [-]) in FRFs of ``kind`` estimated with a Hann window on segments of
     ``segment_s`` [s].  The taper acts on the impulse response of the kind measured (for
@@ -75,17 +75,31 @@ def hann_damping_bias(frequency_hz, damping_ratio, segment_s: float, kind: str =
     return out
 
 
+#: fewest lines per half-power bandwidth for which :func:`corrected_damping` corrects [-]
+MIN_LINES = 2.0
+
+
 def corrected_damping(frequency_hz, damping_ratio, segment_s: float, kind: str = "accelerance",
-                      iterations: int = 30, rtol: float = 1e-5) -> np.ndarray:
+                      iterations: int = 12, rtol: float = 1e-4) -> np.ndarray:
     """Damping ratios [-] whose Hann-window estimate is ``damping_ratio``: ``zeta`` with
     ``zeta (1 + bias(zeta)) = damping_ratio`` (fixed-point iteration of :func:`hann_damping_bias`,
-    to ``rtol``)."""
+    to ``rtol``).  NaN for a mode whose half-power bandwidth ``2 zeta f_n`` (as estimated) is under
+    :data:`MIN_LINES` lines: there the identification's damping is not the one-pole fit of the
+    expected estimate this inverts (the ``leakage`` class's 2 % mode one line wide reads 2.9 %
+    and would be "corrected" to 0.9 %)."""
     z_obs = np.atleast_1d(np.asarray(damping_ratio, dtype=float))
+    fn = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    wide = 2 * z_obs * fn * segment_s >= MIN_LINES
+    out = np.full(z_obs.size, np.nan)
+    if not np.any(wide):
+        return out
+    fn, z_obs = fn[wide], z_obs[wide]
     z = z_obs.copy()
     for _ in range(iterations):
-        new = z_obs / (1 + hann_damping_bias(frequency_hz, z, segment_s, kind))
+        new = z_obs / (1 + hann_damping_bias(fn, z, segment_s, kind))
         done = np.all(np.abs(new - z) <= rtol * z)
         z = new
         if done:
             break
-    return z
+    out[wide] = z
+    return out
