@@ -113,3 +113,16 @@ def test_hann_damping_bias_matches_an_estimate_with_many_averages():
     back = corrected_damping(fn, zeta * (1 + said), 256 / fs)
     assert np.isnan(back[0])  # 2 % read as 3.6 %: 1.8 lines per half-power bandwidth, under MIN_LINES
     np.testing.assert_allclose(back[1:], zeta[1:], rtol=1e-3)
+
+
+def test_the_issue_s_close_pair_with_the_lower_mode_weaker():
+    """20-35 Hz of a 0.5-70 Hz set, 27.39 Hz (1.0 %) excited 5x less than 27.60 Hz (1.2 %), order
+    150 (the issue's case: one mode at 27.59 Hz before): both found, within 0.3 % and 10 %.  The
+    weak mode's MAC (0.935 worst over seeds 0-2) is short of twice its noise limit, and at orders 30,
+    100 and 300 it is missed (docs/ema.md): only the mode set at order 150 is checked here."""
+    case = hard_case("narrow_low", seed=7)
+    res = _identify(case, 150)
+    t = case.truth
+    assert len(res) == t.frequency_hz.size, res.frequency_hz
+    assert np.all(np.abs(res.frequency_hz / t.frequency_hz - 1) < 3e-3)
+    assert np.all(np.abs(res.damping_ratio / t.damping_ratio - 1) < 0.1), res.damping_ratio

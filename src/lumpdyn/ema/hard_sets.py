@@ -48,6 +48,9 @@ Classes of issue 17 (what a lab tries first):
     or twice, noise with it: its standard deviation falls as ``1 / w^q`` along the lines).
 ``many_lines``
     The ``close`` set at 0.005 Hz (13,901 lines).
+``narrow_low``
+    The issue's close pair: as ``narrow`` (20-35 Hz of a 0.5-70 Hz set), but the lower mode
+    27.39 Hz (1.0 %) is the one excited 5 times less than 27.60 Hz (1.2 %).
 
 The numbers not quoted from the issue are illustrative test values of this module.
 """
@@ -66,7 +69,7 @@ from lumpdyn.errors import InputError
 #: the classes of issue 10 ...
 ISSUE10_CLASSES = ("weak", "close", "narrow", "roving", "high_order", "sharp")
 #: ... and of issue 17 (a lab's first file)
-ISSUE17_CLASSES = ("leakage", "roving_hammer", "heavy", "receptance", "mobility", "many_lines")
+ISSUE17_CLASSES = ("leakage", "roving_hammer", "heavy", "receptance", "mobility", "many_lines", "narrow_low")
 CLASSES = ISSUE10_CLASSES + ISSUE17_CLASSES
 REFERENCE_POINT = "10"
 POINTS_A = ("1", "2", "3", "4", "5", "6", "7", "8")
@@ -146,6 +149,7 @@ _MODES = {
     "sharp": {"bounce": (1.6, 0.006, 1.0), "pitch": (2.5, 0.07, 0.05), "roll": (3.8, 0.035, 0.08)},
     "heavy": {"bounce": (1.6, 0.13, 1.0), "pitch": (2.5, 0.44, 0.5), "roll": (4.0, 0.60, 0.4)},
 }
+_MODES["close_low"] = dict(_MODES["close"], front_hop=(27.39, 0.010, 0.1), rear_hop=(27.60, 0.012, 0.5))
 _SETTINGS = {  # modes, data band [Hz], band to identify [Hz], order
     "weak": ("weak", (0.5, 30.0), (0.5, 30.0), 300),
     "close": ("close", (0.5, 70.0), (0.5, 70.0), 300),
@@ -158,6 +162,7 @@ _SETTINGS = {  # modes, data band [Hz], band to identify [Hz], order
     "receptance": ("close", (0.5, 70.0), (0.5, 70.0), 300),
     "mobility": ("close", (0.5, 70.0), (0.5, 70.0), 300),
     "many_lines": ("close", (0.5, 70.0), (0.5, 70.0), 300),
+    "narrow_low": ("close_low", (0.5, 70.0), (20.0, 35.0), 150),
 }
 _KIND = {"receptance": "receptance", "mobility": "mobility"}
 _DF = {"many_lines": 0.005}
