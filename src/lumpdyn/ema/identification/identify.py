@@ -103,7 +103,8 @@ class IdentifiedModes:
     modal_mass_kg : ndarray (n_modes,) or None
         Modal mass of each mode for ``shapes`` as scaled (largest component 1) [kg], from the
         driving-point residue (real part; ``psi_d^2 / (2 j w_d R_dd)``); NaN for a mode whose
-        shape at the driving point is under :data:`DRIVING_NODE` (a node: 0/0).
+        shape at the driving point is under :data:`DRIVING_NODE` (a node: 0/0) or whose
+        driving-point residue gives a negative mass (not collocated for it; said in a warning).
     mass_normalised_shapes : complex ndarray (n_out, n_modes) or None
         Shapes scaled to unit modal mass (``phi_o = 2 j w_d R_od / phi_d``, ``phi_d^2 = 2 j w_d R_dd``)
         [1/sqrt(kg)].
@@ -404,7 +405,12 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
                                band, int(diagram.poles.orders[-1]), diagram, sel, None,
                                warnings=tuple(notes), message=sel.message, reciprocal=reciprocal)
     corr, err = synthesis_quality(data, fit, band)
-    driving, mass, phi = _driving_point(data, fit, shapes, outputs)
+    driving, mass, phi, wrong = _driving_point(data, fit, shapes, outputs)
+    if len(wrong):
+        notes.append(f"driving point {driving}: the residues of the modes at "
+                     f"{', '.join(f'{sel.frequency_hz[k]:.4g}' for k in wrong)} Hz have the sign no collocated "
+                     f"output and reference give (phi_d^2 < 0): no modal mass for them (is the response at the "
+                     f"hammer point, in its direction?)")
     corrected, more = _window_bias(data, sel)
     for n in more:
         warnings.warn(n, AcquisitionWarning, stacklevel=2)
@@ -479,12 +485,14 @@ def _driving_point(data: FRFData, fit, shapes, outputs):
     """Driving point (a DOF both output and reference), modal masses [kg] of ``shapes`` and the
     mass-normalised shapes [1/sqrt(kg)] from the receptance-form residues ``R_od`` of ``fit``
     (``R_od = phi_o phi_d / (2 j w_d)``).  ``("", None, None)`` where no DOF is both, or where the
-    shapes are not the fit's rows (shared points merged) or the FRFs are transmissibilities."""
+    shapes are not the fit's rows (shared points merged) or the FRFs are transmissibilities.  Also
+    the modes (indices) whose driving-point residue has the sign a collocated driving point cannot
+    give; they, and modes at a node of the driving point, get NaN."""
     if fit is None or data.meta.get(READ_AS_ACCELERANCE) or tuple(outputs) != tuple(data.outputs):
-        return "", None, None
+        return "", None, None, []
     both = [r for r in data.references if r in data.outputs and data.outputs.count(r) == 1]
     if not both:
-        return "", None, None
+        return "", None, None, []
     d = both[0]
     o_d, r_d = data.outputs.index(d), data.references.index(d)
     two_j_wd = 2j * fit.poles.imag
@@ -496,9 +504,13 @@ def _driving_point(data: FRFData, fit, shapes, outputs):
     phi = phi * np.where(np.real(phi[o_d] * np.conj(shapes[o_d])) < 0, -1, 1)  # the shapes' sign
     # at a node of a mode the driving point does not scale it (0/0): no mass, no scaled shape
     near_node = np.abs(shapes[o_d]) < DRIVING_NODE
-    mass = np.where(near_node, np.nan, np.real(mass))
-    phi[:, near_node] = np.nan
-    return d, mass, phi
+    # a collocated driving point has phi_d^2 > 0 for every mode: a negative modal mass says the
+    # output and the reference are not the same point and direction for that mode (or a sign differs)
+    wrong = ~near_node & (np.real(mass) <= 0)
+    bad = near_node | wrong
+    mass = np.where(bad, np.nan, np.real(mass))
+    phi[:, bad] = np.nan
+    return d, mass, phi, np.flatnonzero(wrong)
 
 
 #: first damping range of ``damping_range="auto"`` [-] ...
