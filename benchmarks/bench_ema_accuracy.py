@@ -1,8 +1,12 @@
-"""Accuracy benchmark of ``lumpdyn.ema.identification.identify`` on FRF sets as hard as the thesis's (issue 10).
+"""Accuracy benchmark of ``lumpdyn.ema.identification.identify`` on FRF sets as hard as the thesis's
+(issues 10 and 17), each class at orders 30, 100 and 300 (``--orders``).
 
-For each class of :mod:`lumpdyn.ema.hard_sets` (weak heavily damped modes, a close pair, a narrow
-band, two roving acquisitions sharing points 1-4, order 300 on 181 lines, a 0.6 %-damped bounce
-mode under noise proportional to the response) and several noise seeds:
+For each class of :mod:`lumpdyn.ema.hard_sets` (issue 10: weak heavily damped modes, a close pair,
+a narrow band, two roving acquisitions sharing points 1-4, order 300 on 181 lines, a 0.6 %-damped
+bounce mode under noise proportional to the response; issue 17: FRFs estimated by
+``ema.estimate`` defaults from random-excitation time data (leakage), a roving hammer with more
+references than outputs, heavy damping 13-60 %, receptance and mobility exports, 13,901 lines,
+the issue's close pair with the lower mode weaker) and several noise seeds:
 
 * the noise limit: a nonlinear least-squares fit of the same FRFs (:func:`lumpdyn.ema.identification.nls.refine`)
   started from the true poles, weighted with the true noise levels (and profile along the lines);
@@ -12,9 +16,10 @@ Printed per class (worst over modes and seeds): frequency error [%], damping err
 and in percentage points below 2 % damping) of lumpdyn and of the limit, missed and extra modes,
 the smallest MAC against the true shapes (and that of the LSFD shapes at the limit's poles), and whether the issue's targets are met (frequency within
 0.3 %, damping within 10 % relative or 0.2 points below 2 %, MAC >= 0.98, or no worse than twice
-the limit where the limit is looser: ``1 - MAC <= 2 (1 - MAC_limit)`` for the shapes).  The real beam FRFs are identified at orders 60-300.
+the limit where the limit is looser: ``1 - MAC <= 2 (1 - MAC_limit)`` for the shapes; for the
+leakage class the damping tolerance adds the Hann bias the estimator states per mode).  The real beam FRFs are identified at orders 60-300.
 
-    python benchmarks/bench_ema_accuracy.py [--seeds 5] [--noise 0.01]
+    python benchmarks/bench_ema_accuracy.py [--seeds 5] [--noise 0.01] [--orders 30 100 300] [--classes ...]
 """
 
 from __future__ import annotations
