@@ -18,6 +18,7 @@ from threadpoolctl import threadpool_limits
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.identification.lsfd import _real_basis
 from lumpdyn.ema.identification.nls import _inverse_gram, _lines, _project, _refined, refine
+from lumpdyn.ema.identification.plscf import band_slice
 from lumpdyn.ema.identification.noise import LEVERAGE_FLOOR, PRECISION, Noise, noise_model  # noqa: F401 (their home before)
 from lumpdyn.ema.identification.select import Selection, candidates, select_auto
 from lumpdyn.ema.identification.stabilization import StabilizationDiagram
@@ -139,14 +140,16 @@ def bic_penalty(n_lines: int, n_frf: int) -> float:
 
 
 def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool = True,
-           widths=(3, 9, 27), penalty: float | None = None):
+           widths=(3, 9, 27), penalty: float | None = None, exclude=()):
     """Where the fitted poles leave more than noise in the FRFs: a starting pole there, or None.
 
     The noise-weighted misfit of every line, summed over the FRFs, is compared with its
     expectation in sliding windows of ``widths`` lines; the window with the largest excess over
     the expectation, if the excess exceeds ``penalty`` (:func:`bic_penalty` by default) plus four
     standard deviations of the sum over a window of noise alone (many windows are looked at), gives a
-    pole at the window's line of largest misfit with a damping ratio of its half-width.
+    pole at the window's line of largest misfit with a damping ratio of its half-width.  Windows
+    holding a line within two lines of a frequency of ``exclude`` [Hz] (where a recalled pole
+    was tried and not kept) are passed over.
 
     Returns
     -------
@@ -166,11 +169,14 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
     pen = bic_penalty(n_f, n_frf) if penalty is None else float(penalty)
     best, where = pen, None
     c = np.r_[0.0, np.cumsum(excess)]
+    tried = [int(np.searchsorted(f, x)) for x in np.atleast_1d(np.asarray(exclude, dtype=float))]
     for w in widths:
         if w >= n_f:
             continue
         s = c[w:] - c[:-w]  # window sums, window starting at line k
         s = s - 4 * np.sqrt(4 * n_frf * w)  # less 4 standard deviations of a window of noise alone
+        for i in tried:  # windows starting at k hold lines k .. k + w - 1
+            s[max(0, i - 2 - w + 1) : max(0, i + 3)] = -np.inf
         k = int(np.argmax(s))
         if s[k] > best:
             best = s[k]
@@ -180,6 +186,11 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
         return None
     wn = 2 * np.pi * where[0]
     return complex(-where[1] * wn, wn * np.sqrt(1 - where[1] ** 2))
+
+
+#: recalled poles not kept in a row before the recall stops: a window whose excess a pole cannot
+#: explain (a peak that is not quite one pole's) does not hide a missed mode elsewhere
+RECALL_MISSES = 3
 
 
 def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: bool = True,
@@ -262,14 +273,18 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
     if lam.size:  # the noise again, from the settled model (the candidates' fit overfits the peaks)
         noise = _noise_of(frf, lam, band, residuals, noise)
         lam, origin = settle(lam, origin)
-    for k in range(max_rounds):  # recall, one pole at a time, while each recalled pole stays
-        new = recall(frf, lam, noise, band, residuals=residuals)
+    tried = []  # recalled poles not kept: their windows are passed over (RECALL_MISSES in a row)
+    for k in range(max_rounds):  # recall, one pole at a time
+        new = recall(frf, lam, noise, band, residuals=residuals, exclude=tried)
         if new is None:
             break
         trial = settle(np.r_[lam, new], np.r_[origin, -2 - k], watch=-2 - k)
         if -2 - k not in trial[1] or not _fits_better(frf, trial[0], lam, band, residuals, noise):
-            break
-        lam, origin = trial
+            tried.append(abs(new) / (2 * np.pi))
+            if len(tried) >= RECALL_MISSES:
+                break
+            continue
+        lam, origin, tried = trial[0], trial[1], []
     mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
     lam, origin = lam[mode], origin[mode]
     if lam.size == 0:
@@ -304,7 +319,10 @@ def _scatter(mask, values):
 def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
     """Poles (mask) that repeat a higher-peaked neighbour: within half a half-power half-bandwidth
     with residue vectors of MAC >= ``threshold``, or a skirt (a half-bandwidth at least four times
-    the sharp pole's, within three of the sharp pole's half-bandwidths of it)."""
+    the sharp pole's, within three of the sharp pole's half-bandwidths of it).  For FRFs estimated
+    through a window (:func:`window_resolution_hz`) also within the window's resolution with alike
+    residue vectors: the estimate cannot tell two such peaks apart, and a leakage-biased peak
+    (not one pole's shape) is fitted by two."""
     live = np.flatnonzero(keep)
     out = np.zeros(lam.size, dtype=bool)
     if live.size < 2:
@@ -317,7 +335,7 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
     strength = np.sqrt(np.sum(np.abs(vec) ** 2, axis=0)) / np.maximum(sig, 1e-300)  # peak height
     wide = np.maximum(sig[:, None], sig[None, :])
     gap = np.abs(lam[live][:, None] - lam[live][None, :])
-    near = gap <= 0.5 * wide
+    near = (gap <= 0.5 * wide) | (np.abs(gap) <= 2 * np.pi * window_resolution_hz(frf))
     fgap = np.abs(lam[live].imag[:, None] - lam[live].imag[None, :])
     sharp = np.minimum(sig[:, None], sig[None, :])
     skirt = (fgap <= 3 * sharp) & (wide >= 4 * sharp)
@@ -328,6 +346,23 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
         if np.any(others & (strength >= strength[i])):
             out[live[i]] = True
     return out
+
+
+#: the resolution of a windowed estimate, in lines: the Hann window's main lobe is four lines
+#: wide, and two peaks within its half-width (two lines) are one peak to the estimate
+WINDOW_RESOLUTION_LINES = {"hann": 2.0, "hanning": 2.0}
+
+
+def window_resolution_hz(frf: FRFData) -> float:
+    """Frequency resolution [Hz] of FRFs estimated through a window by
+    :func:`lumpdyn.ema.estimate.estimate_frf` (``meta`` ``window`` and ``n_averages``): the
+    window's main-lobe half-width (:data:`WINDOW_RESOLUTION_LINES`) times the line spacing; 0 for
+    FRFs that do not say they were estimated so."""
+    meta = frf.meta if isinstance(frf.meta, dict) else {}
+    lines = WINDOW_RESOLUTION_LINES.get(str(meta.get("window", "")).lower())
+    if not lines or not meta.get("n_averages") or frf.frequency_hz.size < 2:
+        return 0.0
+    return lines * float(np.median(np.diff(frf.frequency_hz)))
 
 
 def _fits_better(frf, lam, before, band, residuals, noise) -> bool:
@@ -354,4 +389,27 @@ def _noise_of(frf, lam, band, residuals, noise=None):
     with threadpool_limits(1):
         _, misfit, hat = _gains(f, rhs, lam, frf.kind, residuals, wt, leverage=True)
     misfit = misfit / wt
-    return noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals, leverage=hat)
+    return with_coherence(noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals, leverage=hat),
+                          frf, band)
+
+
+def with_coherence(noise: Noise, frf: FRFData, band) -> Noise:
+    """``noise`` with the random error an H1 estimate states as a floor on every line, where the
+    FRFs carry their coherence ``g`` and number of averages ``n`` (:func:`lumpdyn.ema.estimate.estimate_frf`):
+    ``E|dH|^2 = (1 - g) / (n g) |H|^2`` (Bendat & Piersol's normalised random error of the gain,
+    ``(1 - g) / (2 n g)``, for each of the two parts).  Near a peak a few lines wide, the segments'
+    leakage lowers the coherence: the misfit of the modal model there is what the estimate itself
+    says it does not know, and a second pole to fit it is not needed."""
+    n_avg = frf.meta.get("n_averages") if isinstance(frf.meta, dict) else None
+    if frf.coherence is None or not n_avg or noise.noise_free:
+        return noise
+    f, rhs = _lines(frf, band)
+    idx = band_slice(frf, band)
+    idx = idx[frf.frequency_hz[idx] > 0]
+    g = np.clip(frf.coherence[:, :, idx].reshape(-1, idx.size).T, 1e-6, 1.0)  # (n_f, n_frf)
+    n_f = f.size
+    h2 = rhs[:n_f] ** 2 + rhs[n_f:] ** 2
+    var = np.maximum(noise.variance, (1 - g) / (float(n_avg) * g) * h2)
+    level = np.sqrt(np.mean(var, axis=0))
+    rel = np.mean(var / level**2, axis=1)
+    return Noise(var, level, 1.0 / np.sqrt(rel / np.mean(rel)), noise.noise_free)
