@@ -51,7 +51,7 @@ def test_the_model_s_own_damped_frfs_with_defaults(cli, tmp_path, inp, kind, suf
     exited 2 before issue 17).  At load-cell point 9 the rear hop out-of-phase mode (22.6 %,
     0.2 Hz from the in-phase one, some 1e-4 of the body modes' receptance peaks) is not found:
     it is left out of the check, not counted as found."""
-    from lumpdyn.vehicles.damped import analyse_damped
+    from lumpdyn.vehicles.dynamics.damped import analyse_damped
     from lumpdyn.vehicles.losi5ive import build
 
     path = tmp_path / f"m.{suffix}"
