@@ -4,6 +4,7 @@ geometry's wireframe, and the model's shapes at the test's sensors."""
 from __future__ import annotations
 
 import json
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
