@@ -16,7 +16,9 @@ ALLOWED = {
     "ema": {"fe"},
     "updating": {"studies", "ema", "vehicles", "fe", "springs"},
     "report": {"fe", "springs", "vehicles", "studies", "ema", "updating"},
-    "cli": {"fe", "springs", "vehicles", "studies", "ema", "updating", "report"},
+    "workflows": {"fe", "springs", "vehicles", "studies", "ema", "updating", "report"},
+    "cli": {"fe", "springs", "vehicles", "studies", "ema", "updating", "report", "workflows"},
+    "panel": {"fe", "springs", "vehicles", "studies", "ema", "updating", "report", "workflows"},
 }
 #: modules at the package root every layer may use (stdlib-only helpers)
 SHARED = {"errors", "_files", "_progress", "_frozen", "_checks", "_lazy", "__init__", "__version__"}
@@ -30,6 +32,8 @@ PLOTTING = {"matplotlib", "plotly"}
 
 def _modules():
     for pkg in ALLOWED:
+        if not (SRC / pkg).is_dir():  # a front end not written yet (the panel)
+            continue
         for path in sorted((SRC / pkg).rglob("*.py")):
             yield pkg, path
 
@@ -95,3 +99,12 @@ def test_every_package_module_is_checked():
     checked = {p for _, p in _modules()}
     every = {p for p in SRC.rglob("*.py") if p.parent != SRC and "data" not in p.relative_to(SRC).parts[:1]}
     assert every <= checked, f"modules no layer rule checks: {sorted(str(p.relative_to(SRC)) for p in every - checked)}"
+
+
+def test_the_application_layer_sits_between_the_library_and_the_front_ends():
+    """DESIGN.md: the application layer imports everything below it; the front ends import it, and
+    no package below imports it."""
+    below = {"fe", "springs", "vehicles", "studies", "ema", "updating", "report"}
+    assert ALLOWED["workflows"] == below
+    assert {"workflows"} <= ALLOWED["cli"] and {"workflows"} <= ALLOWED["panel"]
+    assert all("workflows" not in ALLOWED[p] and "cli" not in ALLOWED[p] for p in below)

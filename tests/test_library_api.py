@@ -46,7 +46,7 @@ def test_model_correlates_with_its_own_modes_from_python():
 #: a CLI option (``--resume``) or a "(CLI: ...)" aside in a message
 CLI_WORDS = re.compile(r"\(CLI: |(?<![\w-])--[a-z][a-z-]+")
 #: every library package (all but the command line)
-LIBRARY = ("fe", "springs", "vehicles", "studies", "ema", "updating", "report")
+LIBRARY = ("fe", "springs", "vehicles", "studies", "ema", "updating", "report", "workflows")
 
 
 def _messages(source: str):
@@ -121,11 +121,11 @@ def test_cli_messages_still_name_the_options(tmp_path):
         (("sweep", spec, "--out", tmp_path / "o", "--workers", "0"), ["--workers"]),
         (("sweep", bad_spec, "--out", tmp_path / "o"), ["spring_middle_n_per_m", "`lumpdyn sweep --list-parameters`"]),
         (("modal", "--set", "no_such_n_per_m=1"), ["no_such_n_per_m", "`lumpdyn sweep --list-parameters`"]),
-        (("modal", "--sensors", "test9"), ["--sensors test9: neither test1 nor test3"]),
+        (("modal", "--sensors", "test9", "--json"), ["--sensors test9: neither test1 nor test3"]),
         (("study", "dh", "--steps", "1", "--out", tmp_path / "dh"), ["--steps: 1 must be an integer, at least 2"]),
-        (("plan", "--sensors", "2"), ["--sensors 2: need between"]),
+        (("plan", "--sensor-count", "2"), ["--sensor-count 2: need between"]),
         (("plan", "--band", "9", "2"), ["--band 9 2: need LO < HI"]),
-        (("plan", "--modes", "wobble"), ["--modes: 'wobble' is not a mode"]),
+        (("plan", "--targets", "wobble"), ["--targets: 'wobble' is not a mode"]),
         (("report", "--sweep", empty, "--out", html), [f"--sweep {empty}: no *.parquet"]),
         (("report", "--study", tmp_path / "none", "--out", html), [f"--study {tmp_path / 'none'}: no such directory"]),
     ]  # fmt: skip

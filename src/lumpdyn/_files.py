@@ -22,7 +22,13 @@ def write_atomic(path, writer) -> None:
     that cannot be written (a directory, a missing or read-only parent) is an
     :class:`~lumpdyn.errors.InputError` with one line naming it.  The file gets the
     usual permissions (0666 less the umask).
+
+    ``path`` may also be an open binary stream (anything with ``write``): ``writer`` then writes to
+    it directly, so every writer built on this one takes a path or a stream.
     """
+    if hasattr(path, "write"):
+        writer(path)
+        return
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{path}: is a directory, not a file name")

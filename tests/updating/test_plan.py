@@ -26,7 +26,7 @@ def test_point_9_is_weak_for_roll_and_out_of_phase_hops_point_10_better(cli):
 def test_band_and_candidates(cli, tmp_path):
     csv = tmp_path / "c.csv"
     csv.write_text("point,x_m,y_m,z_m\nleft,-0.1,0.065,-0.05\ncentre,-0.1,0.0,-0.05\n")
-    obj = cli.json("plan", "--candidates", csv, "--band", "0", "10", "--sensors", "3")
+    obj = cli.json("plan", "--candidates", csv, "--band", "0", "10", "--sensor-count", "3")
     assert [m["label"] for m in obj["target_modes"]] == ["bounce+pitch", "pitch", "roll"]
     best, worst = obj["shaker_points"]
     assert (best["point"], worst["point"]) == ("left", "centre") and worst["weak_modes"] == ["roll"]
@@ -40,12 +40,12 @@ def test_effective_independence_keeps_independent_rows():
 
 
 @pytest.mark.parametrize("argv, words", [
-    (("--modes", "nonsense"), "nonsense"),
+    (("--targets", "nonsense"), "nonsense"),
     (("--band", "5", "1"), "LO < HI"),
     (("--band", "100", "200"), "no target mode"),
-    (("--sensors", "2"), "--sensors 2"),
-    (("--arb", "both", "--modes", "roll,front ARB torsion,rear ARB torsion,bounce+pitch,pitch,"
-      "front hop in-phase,rear hop in-phase,front hop out-of-phase,rear hop out-of-phase", "--sensors", "12"),
+    (("--sensor-count", "2"), "--sensor-count 2"),
+    (("--arb", "both", "--targets", "roll,front ARB torsion,rear ARB torsion,bounce+pitch,pitch,"
+      "front hop in-phase,rear hop in-phase,front hop out-of-phase,rear hop out-of-phase", "--sensor-count", "12"),
      "at most 7"),
 ])  # fmt: skip
 def test_plan_bad_input(cli, argv, words):

@@ -214,6 +214,15 @@ class Outputs:
         return paths
 
 
+def png_folder(outs, path, option: str = "--png") -> Path:
+    """A ``--png`` folder target for a command that draws several figures (one rule for every ``--png``:
+    a name ending in ``.png`` is one file, anything else a folder; a missing folder is created)."""
+    if Path(path).suffix.lower() == ".png":
+        raise InputError(f"{option} {path}: names a .png file, but this command draws several figures; "
+                         "give a folder")
+    return outs.directory(path, option)
+
+
 def figure_png(fig, dpi: int = 100) -> bytes:
     """PNG bytes of a matplotlib figure, which is then closed."""
     import io

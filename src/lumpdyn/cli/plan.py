@@ -14,8 +14,8 @@ COMMAND_HELP = {
 }
 
 def register(subparsers) -> None:
-    from lumpdyn.cli.update import add_parameter_options
-    from lumpdyn.cli.vehicle import add_model_options
+    from lumpdyn.cli.common import add_alias
+    from lumpdyn.cli.vehicle_options import add_model_options, add_parameter_options
 
     p = subparsers.add_parser(
         "plan", help=COMMAND_HELP["plan"],
@@ -27,68 +27,43 @@ def register(subparsers) -> None:
     )  # fmt: skip
     add_model_options(p)
     add_parameter_options(p)
-    p.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"), help="target modes in this band [Hz] (default none: see --modes)")
-    p.add_argument("--modes", default=None, metavar="LABELS",
+    p.add_argument("--band", nargs=2, type=float, metavar=("LO", "HI"), help="target modes in this band [Hz] (default none: see --targets)")
+    p.add_argument("--targets", default=None, metavar="LABELS",
                    help="target modes by label, comma-separated (default: the sprung and hop modes; bar torsion "
                    "modes only when named)")
+    add_alias(p, "--modes", "--targets")
     p.add_argument("--candidates", default=None, metavar="POINTS.csv",
                    help="candidate shaker points (columns point,x_m,y_m,z_m[,group], test frame of Table 5.2.2) "
                    "(default the load-cell points 9 and 10)")
-    p.add_argument("--sensors", type=int, default=None, metavar="N",
+    p.add_argument("--sensor-count", type=int, default=None, metavar="N",
                    help="accelerometers to place among the thesis's sensor points 1-8, 11-14 (default: 8, the "
                    "thesis's channels, or the number of target modes if larger)")
+    add_alias(p, "--sensors", "--sensor-count", type=int)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    import numpy as np
-
-    from lumpdyn.cli.update import WORDS, built_from_args
-    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
-    from lumpdyn.updating.modes import SENSOR_SETS, place
-    from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
-    from lumpdyn.vehicles.dynamics.analysis import analyse
+    from lumpdyn.cli.common import input_file
+    from lumpdyn.cli.update import WORDS
+    from lumpdyn.cli.vehicle_options import setup_from_args
+    from lumpdyn.workflows.testing import run_plan
 
     if args.band and not args.band[0] < args.band[1]:
         raise InputError(f"--band {args.band[0]:g} {args.band[1]:g}: need LO < HI")
-    built = built_from_args(args)
-    vm = analyse(built)
-    if args.modes:
-        wanted = [w.strip() for w in args.modes.split(",") if w.strip()]
-    else:  # bar torsion modes barely move the plate and the wheels: only on request
-        wanted = [lab for lab in vm.labels if "torsion" not in lab]
-    words = (*WORDS, ("target mode ", "--modes: "), ("number of sensors ", "--sensors "),
-             ("(by label or band)", "with --modes or --band"))
+    if args.sensor_count is not None and args.sensor_count < 1:
+        raise InputError(f"--sensor-count must be at least 1, got {args.sensor_count}")
+    candidates = input_file(args.candidates, "--candidates", (".csv",)) if args.candidates else None
+    wanted = [w.strip() for w in args.targets.split(",") if w.strip()] if args.targets else None
+    words = (*WORDS, ("target mode ", "--targets: "), ("number of sensors ", "--sensor-count "),
+             ("(by label or band)", "with --targets or --band"))
     with option_words(*words):
-        idx = select_modes(vm.labels, vm.frequencies_hz, args.band, wanted)
-    labels = [vm.labels[i] for i in idx]
-    shapes = vm.modes.shapes[:, :, idx]
-    model = vm.system.model
-    thesis = thesis_points()
-    if args.candidates:
-        geo = read_points_csv(args.candidates)
-        cands = place(built, geo, list(geo.point_ids), frame=thesis)
-        names = list(geo.point_ids)
-    else:
-        cands = place(built, thesis, list(DEFAULT_SHAKER_POINTS))
-        names = list(DEFAULT_SHAKER_POINTS)
-    groups = dict(zip(thesis.point_ids, thesis.meta["group"]))
-    sensor_pts = list(SENSOR_SETS["test3"])
-    chassis = place(built, thesis, [p for p in sensor_pts if groups[p] == "chassis"])
-    sensors = place(built, thesis, sensor_pts)
-    phi_c = cands.response(model, shapes)
-    phi_ref = np.vstack([phi_c, chassis.response(model, shapes)])
-    n_sensors = max(8, len(labels)) if args.sensors is None else args.sensors
-    if n_sensors < 1:
-        raise InputError(f"--sensors must be at least 1, got {n_sensors}")
-    with option_words(*words):
-        res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
-                   vm.frequencies_hz[idx], n_sensors)  # fmt: skip
+        run_ = run_plan(setup_from_args(args), wanted, args.band, candidates, args.sensor_count)
     if args.json:
-        print_json({"config": built.config.to_dict(), **res.to_dict()})
+        print_json(run_.to_dict())
         return 0
-    print(f"target modes: {', '.join(f'{lab} {f:.3f} Hz' for lab, f in zip(labels, vm.frequencies_hz[idx]))}")
+    res, labels, freqs = run_.extra["plan"], run_.extra["labels"], run_.extra["frequencies_hz"]
+    print(f"target modes: {', '.join(f'{lab} {f:.3f} Hz' for lab, f in zip(labels, freqs))}")
     print("shaker points, best first: normalised driving-point residue per mode (1 = the best chassis point; "
           f"below {res.to_dict()['weak_residue']:g} = near a node line)")  # fmt: skip
     print(f"{'point':>6} {'score':>7}  " + " ".join(f"{lab[:14]:>14}" for lab in labels))

@@ -7,20 +7,20 @@ options these and other commands share live in :mod:`lumpdyn.cli.vehicle_options
 from __future__ import annotations
 
 import argparse
-import io
-from pathlib import Path
 
-from lumpdyn.cli.common import add_alias, format_table, print_json, write_atomic
+from lumpdyn.cli.common import add_alias, format_table, print_json
 from lumpdyn.cli.vehicle_options import (  # noqa: F401 (the shared options, re-exported: their home before)
     ARB,
     STRUT,
     _tyre_list,
     add_damping_option,
     add_model_options,
+    add_parameter_options,
     config_from_args,
     damping_from_args,
+    setup_from_args,
 )
-from lumpdyn.errors import InputError, LumpdynError
+from lumpdyn.errors import InputError
 
 #: one-line help of each command this module registers (main lists them without importing more)
 COMMAND_HELP = {
@@ -50,14 +50,12 @@ def register(subparsers) -> None:
     p.add_argument("--modes", type=int, default=None, metavar="N",
                    help="number of modes (default: sprung, hop and bar modes, 7 to 9)")  # fmt: skip
     p.add_argument("--png", dest="plot", default=None, metavar="DIR",
-                   help="write a PNG of every mode shape to DIR (default none)")
+                   help="write a PNG of every mode shape to the folder DIR (default none)")
     add_alias(p, "--plot", "--png", dest="plot")
-    from lumpdyn.cli.update import add_parameter_options
-
     add_parameter_options(p)
     p.add_argument("--sensors", default=None, metavar="test1|test3|CSV",
                    help="add each mode's shape at these sensor points (Tables 5.2.2, 5.3.3.1, or a points CSV), "
-                   "in the form `ema identify --json` writes; with --damped the complex shapes (default none)")  # fmt: skip
+                   "in the form `ema identify --json` writes; with --damped the complex shapes; needs --json (default none)")  # fmt: skip
     p.add_argument("--damped", action="store_true",
                    help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
                    "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
@@ -80,98 +78,40 @@ def register(subparsers) -> None:
 
 
 # ---------------------------------------------------------------------------------- modal
-def _render_plots(vm) -> dict:
-    """Every mode figure as PNG bytes, keyed by file name (nothing written yet)."""
-    from lumpdyn.vehicles.dynamics.plot import mode_figure, mode_file_name
-
-    out = {}
-    for k in range(vm.modes.n_modes):
-        buf = io.BytesIO()
-        mode_figure(vm, k).savefig(buf, format="png", dpi=100)
-        out[mode_file_name(vm, k)] = buf.getvalue()
-    return out
-
-
-def _write_plots(vm, directory: str) -> list[str]:
-    """Render every mode, then write them all to ``directory``; a failure leaves no partial set.
-
-    The figures are rendered first and the targets checked (``directory`` must be, or become,
-    a directory; no target may be a directory), so a bad target fails before anything is
-    written.  Should a write still fail (a full disk), the files and directories this call
-    created are removed again and one ``InputError`` line is raised; a file of the same name
-    that existed before and was already replaced stays replaced (each write is atomic).
-
-    Returns
-    -------
-    list of str
-        The paths written, in mode order.
-    """
-    out = Path(directory)
-    missing = [d for d in (out, *out.parents) if not d.exists()]
-    blocker = next((d for d in (out, *out.parents) if d.exists()), None)
-    if blocker is not None and not blocker.is_dir():
-        what = "" if blocker == out else f" {blocker} is"
-        raise InputError(f"--png {directory}:{what} not a directory")
-    pngs = _render_plots(vm)
-    paths = [out / name for name in pngs]
-    taken = [p for p in paths if p.exists() and not p.is_file()]
-    if taken:
-        raise InputError(f"--png {directory}: {taken[0]} exists and is not a file")
-    written = []
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        for path, png in zip(paths, pngs.values()):
-            existed = path.exists()
-            write_atomic(path, lambda f, png=png: f.write(png))
-            if not existed:
-                written.append(path)
-    except (OSError, LumpdynError) as exc:
-        for path in written:
-            path.unlink(missing_ok=True)
-        for d in missing:  # innermost first
-            try:
-                d.rmdir()
-            except OSError:
-                break
-        if isinstance(exc, LumpdynError):
-            raise
-        raise InputError(f"--png {directory}: {exc.strerror or exc}") from None
-    return [str(p) for p in paths]
-
-
 def run_modal(args) -> int:
-    from lumpdyn.cli.update import built_from_args, set_values
-    from lumpdyn.vehicles.dynamics.analysis import analyse
+    from lumpdyn.cli.common import Outputs, option_words, png_folder
+    from lumpdyn.cli.update import WORDS
+    from lumpdyn.workflows.model import mode_pngs, run_damped, run_modal as modal
 
     if args.modes is not None and args.modes < 1:
         raise InputError(f"--modes must be at least 1, got {args.modes}")
-    built = built_from_args(args)
-    args.values_set = set_values(args)
-    damping = damping_from_args(args)
-    if damping and not args.damped:
+    if args.sensors and not args.json:
+        raise InputError("--sensors adds the shapes at the sensors to the JSON only; add --json")
+    outs = Outputs()
+    png = png_folder(outs, args.plot, "--png") if args.plot else None
+    setup = setup_from_args(args, modes=args.modes)
+    if setup.model.damping and not args.damped:
         raise InputError("--damping changes the damped analysis only; add --damped")
-    if args.damped:
-        return _run_damped(args, built, damping)
-    vm = analyse(built, args.modes)
-    plots = _write_plots(vm, args.plot) if args.plot else []
-    cfg = built.config
-    rows = vm.rows()
-    if args.sensors:
-        from lumpdyn.cli.common import option_words
-        from lumpdyn.cli.update import WORDS
-        from lumpdyn.updating.modes import layout, model_modes
-
-        with option_words(*WORDS):
-            rows = model_modes(vm, layout(built, args.sensors))["modes"]
-    ref = vm.reference()
-    rows = _with_reference(rows, ref)
+    with option_words(*WORDS):
+        res = (run_damped if args.damped else modal)(setup, args.sensors)
+    if png is not None:
+        for name, data in mode_pngs(res.modes.real if args.damped else res.modes).items():
+            outs.add(png / name, data, "--png")
+    written = outs.commit()
     if args.json:
-        obj = {"config": cfg.to_dict(), **_set_key(args), "counts": built.model.summary(), "modes": rows}
-        if ref:
-            obj["reference"] = {"table": ref["table"], "frequency_hz": list(ref["frequency_hz"]),
-                                "description": list(ref["description"])}
-        print_json(obj)
+        print_json({**res.to_dict(), **({"written": written} if written else {})})
         return 0
+    if args.damped:
+        _print_damped(res, setup)
+    else:
+        _print_modal(res)
+    for p in written:
+        print(f"wrote {p}" + (" (real mode shape)" if args.damped else ""))
+    return 0
+
+
+def _print_modal(res) -> None:
+    built, cfg, rows, ref = res.built, res.built.config, res.rows, res.reference
     bars = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
             "both": "both anti-roll bars"}[cfg.arb]  # fmt: skip
     source = "" if cfg.stiffness_source == "nominal" else f" ({cfg.stiffness_source} stiffness)"
@@ -186,7 +126,7 @@ def run_modal(args) -> int:
         print("note: dh < 0 lies below the ring-nut's highest position (the measured condition); "
               "the car cannot reach it, the model can")  # fmt: skip
     print("model: " + ", ".join(f"{k} {v}" for k, v in built.model.summary().items() if v))
-    _print_set(args.values_set, ref)
+    _print_set(res.values_set, ref)
     head = ["mode", "f [Hz]", "label"]
     table = [[k + 1, r["frequency_hz"], r["label"] + (" *" if r.get("named_differently_on_purpose") else "")]
              for k, r in enumerate(rows)]
@@ -199,14 +139,6 @@ def run_modal(args) -> int:
     if any(r.get("named_differently_on_purpose") for r in rows):
         print("* lumpdyn names this mode differently from the thesis table on purpose: the thesis contradicts "
               "itself there (see docs/vehicle.md, 'Thesis naming slips')")
-    for p in plots:
-        print(f"wrote {p}")
-    return 0
-
-
-def _set_key(args) -> dict:
-    """``{"set": {name: value}}`` where the run sets parameters by name, else nothing (the JSON stays as it was)."""
-    return {"set": args.values_set} if args.values_set else {}
 
 
 def _print_set(values: dict, ref=None) -> None:
@@ -216,50 +148,13 @@ def _print_set(values: dict, ref=None) -> None:
         print("parameters set: " + ", ".join(f"{k} = {v:g}" for k, v in values.items()) + beside)
 
 
-def _with_reference(rows: list[dict], ref: dict) -> list[dict]:
-    """Mode rows with the thesis's frequency and description beside them, and a flag where the
-    lumpdyn name differs from the thesis's on purpose (``label_corrected`` in the data file)."""
-    if not ref:
-        return rows
-    out = []
-    for k, row in enumerate(rows):
-        row = dict(row)
-        if k < len(ref["frequency_hz"]):
-            row["thesis_frequency_hz"] = float(ref["frequency_hz"][k])
-            row["thesis_description"] = ref["description"][k]
-            printed = ref.get("label", ())
-            corrected = ref.get("label_corrected", printed)
-            if k < len(printed) and k < len(corrected):
-                row["named_differently_on_purpose"] = bool(printed[k] != corrected[k] and row["label"] == corrected[k])
-        out.append(row)
-    return out
-
-
-def _run_damped(args, built, damping) -> int:
+def _print_damped(res, setup) -> None:
     """``lumpdyn modal --damped``: complex modes named after the real modes they pair with."""
-    from lumpdyn.vehicles.dynamics.damped import analyse_damped, damping_values, with_damping
-
-    built = with_damping(built, damping)
-    dm = analyse_damped(built, args.modes)
-    rows = dm.rows()
-    if args.sensors:  # complex shapes at the sensors, in the form `ema identify --json` writes
-        from lumpdyn.cli.common import option_words
-        from lumpdyn.cli.update import WORDS
-        from lumpdyn.updating.modes import damped_model_modes, layout
-
-        with option_words(*WORDS):
-            rows = damped_model_modes(dm, layout(built, args.sensors))["modes"]
-    plots = _write_plots(dm.real, args.plot) if args.plot else []
-    values = damping_values(built)
-    if args.json:
-        print_json({"config": built.config.to_dict(), **_set_key(args), "counts": built.model.summary(),
-                    "damping_n_s_per_m": values, "modes": rows, "unpaired_real_modes": list(dm.missing)})  # fmt: skip
-        return 0
-    cfg = built.config
+    cfg, values, rows = res.built.config, res.damping_n_s_per_m, res.rows
     print(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, arb {cfg.arb}; springs front {cfg.front}, "
           f"rear {cfg.rear}; tyre {cfg.tyre}; strut {cfg.strut}; dh = {cfg.dh_m * 1e3:.2f} mm")  # fmt: skip
-    _print_set(args.values_set)
-    given = "given" if damping else "ASSUMED, data file"
+    _print_set(res.values_set)
+    given = "given" if setup.model.damping else "ASSUMED, data file"
     print(f"damping ({given}): strut front {values['strut_front_n_s_per_m']:.4g} N s/m, rear "
           f"{values['strut_rear_n_s_per_m']:.4g} N s/m, tyre {values['tyre_n_s_per_m']:.4g} N s/m")  # fmt: skip
     print(f"{'mode':>4}  {'f [Hz]':>8}  {'f_d [Hz]':>8}  {'zeta [%]':>8}  {'label':<24}  {'MAC':>5}")
@@ -267,11 +162,8 @@ def _run_damped(args, built, damping) -> int:
         print(f"{k + 1:>4}  {row['frequency_hz']:8.3f}  {row['damped_frequency_hz']:8.3f}  "
               f"{100 * row['damping_ratio']:8.2f}  {row['label']:<24}  {row['mac']:5.3f}")  # fmt: skip
     print("f = |lambda| / 2 pi, f_d = Im(lambda) / 2 pi; labels from the real modes, paired by mass-weighted MAC")
-    if dm.missing:
-        print(f"no oscillating complex mode pairs with: {', '.join(dm.missing)} (overdamped?)")
-    for p in plots:
-        print(f"wrote {p} (real mode shape)")
-    return 0
+    if res.unpaired_real_modes:
+        print(f"no oscillating complex mode pairs with: {', '.join(res.unpaired_real_modes)} (overdamped?)")
 
 
 # -------------------------------------------------------------------------------- halfcar

@@ -20,8 +20,27 @@ def _tyre_list(data) -> str:
     return "; ".join(f'"{name}" ({slug})' for slug, name in data.tyre_slugs().items())
 
 
+def choice(values, what: str = "value"):
+    """An argparse ``type`` taking one of ``values`` in any case (choices are case-insensitive everywhere)."""
+    import argparse
+
+    lower = {str(v).lower(): v for v in values}
+
+    def parse(text: str):
+        try:
+            return lower[str(text).lower()]
+        except KeyError:
+            raise argparse.ArgumentTypeError(f"invalid choice: {text!r} (choose from {', '.join(map(str, values))})") from None
+
+    parse.__name__ = what
+    return parse
+
+
 def add_model_options(p, data=None) -> None:
-    """The vehicle configuration options shared by ``modal`` and ``ema correlate``.
+    """The vehicle configuration options shared by every model command.
+
+    Every option defaults to None (not given): the configuration's own defaults
+    (:class:`~lumpdyn.vehicles.config.VehicleConfig`) apply, or a ``--config`` Setup's.
 
     Parameters
     ----------
@@ -29,35 +48,53 @@ def add_model_options(p, data=None) -> None:
     data : VehicleData, optional
         Vehicle data (default: the shipped file), for the colour and tyre lists.
     """
+    from lumpdyn.vehicles.config import RIDE_HEIGHT_CHOICES, VehicleConfig
     from lumpdyn.vehicles.spring_rates import SOURCES
 
     if data is None:
         from lumpdyn.vehicles.data import load
 
         data = load()
+    d = VehicleConfig()
     tyres = _tyre_list(data)
-    p.add_argument("--body", action="store_true", help="add the body (section 3.3)")
-    p.add_argument("--arb", default="none", type=str.lower, metavar="{" + ",".join(ARB) + "}",
-                   help="anti-roll bars (section 3.4); default none")  # fmt: skip
-    p.add_argument("--front", default="blue", type=str.lower, metavar="{" + ",".join(data.colours("front")) + "}",
-                   help="front springs (Table 3.1.7); default blue")  # fmt: skip
-    p.add_argument("--rear", default="blue", type=str.lower, metavar="{" + ",".join(data.colours("rear")) + "}",
-                   help="rear springs (Table 3.1.7; there is no rear gold); default blue")  # fmt: skip
-    p.add_argument("--stiffness", default="nominal", type=str.lower, metavar="{" + ",".join(SOURCES) + "}",
-                   help="spring stiffness: nominal = catalogue (Table 3.1.7, default); computed by lumpdyn.springs: "
-                   "theoretic = eq. 2.2.1, fe = FE coil at 16 nodes per coil, measured = fit of the shipped "
-                   "tension-test readings")  # fmt: skip
+    p.add_argument("--body", action="store_true", default=None, help="add the body (section 3.3)")
+    p.add_argument("--arb", default=None, type=str.lower, metavar="{" + ",".join(ARB) + "}",
+                   help=f"anti-roll bars (section 3.4); default {d.arb}")  # fmt: skip
+    p.add_argument("--front", default=None, type=str.lower, metavar="{" + ",".join(data.colours("front")) + "}",
+                   help=f"front springs (Table 3.1.7); default {d.front}")  # fmt: skip
+    p.add_argument("--rear", default=None, type=str.lower, metavar="{" + ",".join(data.colours("rear")) + "}",
+                   help=f"rear springs (Table 3.1.7; there is no rear gold); default {d.rear}")  # fmt: skip
+    p.add_argument("--stiffness", default=None, type=str.lower, metavar="{" + ",".join(SOURCES) + "}",
+                   help=f"spring stiffness: nominal = catalogue (Table 3.1.7, default {d.stiffness_source}); "
+                   "computed by lumpdyn.springs: theoretic = eq. 2.2.1, fe = FE coil at 16 nodes per coil, "
+                   "measured = fit of the shipped tension-test readings")  # fmt: skip
     p.add_argument("--tyre", default=None, metavar="NAME",
                    help=f"tyre of Table 3.1.6, by name or short name (case-insensitive): {tyres} "
                    f"(default the data file's nominal tyre, \"{data.nominal_tyre}\")")  # fmt: skip
     height = p.add_mutually_exclusive_group()
-    height.add_argument("--dh", type=float, default=0.0, metavar="METRES",
-                        help="ring-nut barycentre height change [m] (eq. 3.1.1-3.1.4); default 0")  # fmt: skip
-    height.add_argument("--ride-height", choices=("nominal",), default=None,
-                        help="nominal: the dh that brings the barycentre to its Blue-spring height "
-                        "(static sag under gravity); default none (--dh applies)")  # fmt: skip
-    p.add_argument("--strut", default="decomposed", type=str.lower, metavar="{" + ",".join(STRUT) + "}",
-                   help="strut stiffness along the strut, or decomposed as eq. 3.2.7-3.2.9 (default)")  # fmt: skip
+    height.add_argument("--dh", type=float, default=None, metavar="METRES",
+                        help=f"ring-nut barycentre height change [m] (eq. 3.1.1-3.1.4); default {d.dh_m:g}")  # fmt: skip
+    height.add_argument("--ride-height", type=choice(RIDE_HEIGHT_CHOICES), default=None,
+                        metavar="{" + ",".join(RIDE_HEIGHT_CHOICES) + "}",
+                        help="measured: build at --dh (the default); nominal: the dh that brings the barycentre to "
+                        "its Blue-spring height (static sag under gravity)")  # fmt: skip
+    p.add_argument("--strut", default=None, type=str.lower, metavar="{" + ",".join(STRUT) + "}",
+                   help=f"strut stiffness along the strut, or decomposed as eq. 3.2.7-3.2.9 (default {d.strut})")  # fmt: skip
+
+
+def add_parameter_options(p) -> None:
+    """``--set``, ``--config`` and ``--rig-point`` on a model command's parser."""
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="set a model parameter for this run [SI], repeatable; names: `lumpdyn sweep "
+                   "--list-parameters` (e.g. spring_front_n_per_m, chassis_iyy_kg_m2, geometry.wheelbase_m), "
+                   "and with --rig-point rig_stiffness_n_per_m, rig_mass_kg, rig_ground_n_per_m (default none)")  # fmt: skip
+    p.add_argument("--config", default=None, metavar="SETUP.toml",
+                   help="a Setup file (docs/workflows.md), e.g. the updated.toml `lumpdyn update --out` writes: its "
+                   "[model], [set] and [damping]; model options given here replace its [model] keys, --set values "
+                   "apply after its [set] (default none)")  # fmt: skip
+    p.add_argument("--rig-point", default=None, choices=("9", "10"),
+                   help="attach the shaker rig (stinger + moving mass, data/rig.toml) at point 9 or 10 "
+                   "(default none: the free car)")
 
 
 def add_damping_option(p) -> None:
@@ -85,18 +122,62 @@ def damping_from_args(args) -> dict:
     return check_damping(out)
 
 
+def model_keys(args) -> dict:
+    """The configuration keys the model options of :func:`add_model_options` give (only those given)."""
+    names = {"body": "body", "arb": "arb", "front": "front", "rear": "rear", "tyre": "tyre", "dh": "dh_m",
+             "ride_height": "ride_height", "strut": "strut", "stiffness": "stiffness_source"}  # fmt: skip
+    out = {key: getattr(args, dest) for dest, key in names.items() if getattr(args, dest, None) is not None}
+    if out.get("body") is False:
+        del out["body"]
+    return out
+
+
 def config_from_args(args):
     """The :class:`~lumpdyn.vehicles.config.VehicleConfig` the options of :func:`add_model_options` name."""
     from lumpdyn.vehicles.config import VehicleConfig
 
-    return VehicleConfig(
-        body=args.body,
-        arb=args.arb,
-        front=args.front,
-        rear=args.rear,
-        tyre=args.tyre,
-        dh_m=args.dh,
-        ride_height=args.ride_height or "measured",
-        strut=args.strut,
-        stiffness_source=getattr(args, "stiffness", "nominal"),
-    )
+    return VehicleConfig(**model_keys(args))
+
+
+def parse_set(items) -> dict:
+    """``["NAME=VALUE", ...]`` -> ``{NAME: float}``; a malformed item is one InputError line."""
+    import math
+
+    out = {}
+    for item in items or []:
+        name, sep, value = str(item).partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise InputError(f"--set {item}: expected NAME=VALUE")
+        try:
+            v = float(value)
+        except ValueError:
+            raise InputError(f"--set {item}: {value.strip()!r} is not a number") from None
+        if not math.isfinite(v):
+            raise InputError(f"--set {item}: the value must be finite")
+        out[name] = v
+    return out
+
+
+def setup_from_args(args, modes=None):
+    """The :class:`~lumpdyn.workflows.setup.Setup` of the model options, ``--config``, ``--set``,
+    ``--damping`` and ``--rig-point`` (where the parser has them); ``modes`` a number of modes."""
+    from dataclasses import replace
+
+    from lumpdyn.cli.common import input_file
+    from lumpdyn.updating.rig import RIG_PARAMETERS
+    from lumpdyn.workflows.setup import Setup, read_setup
+
+    setup = Setup()
+    if getattr(args, "config", None):
+        setup = read_setup(input_file(args.config, "--config", (".toml",)))
+    given = parse_set(getattr(args, "set", None))
+    rig_point = getattr(args, "rig_point", None) or setup.model.rig_point
+    rig = [k for k in given if k in RIG_PARAMETERS]
+    if rig and not rig_point:
+        raise InputError(f"--set {rig[0]}: the rig parameters need --rig-point 9|10")
+    model = replace(setup.model, config={**setup.model.config, **model_keys(args)},
+                    values={**setup.model.values, **given}, damping={**setup.model.damping, **damping_from_args(args)},
+                    rig_point=rig_point)  # fmt: skip
+    solution = setup.solution if modes is None else replace(setup.solution, modes=modes)
+    return replace(setup, model=model, solution=solution)

@@ -1,0 +1,270 @@
+"""Test workflows against a Setup's model: plan a test, correlate identified modes, update the model.
+
+Each run call takes a :class:`~lumpdyn.workflows.setup.Setup` and returns a result object with
+``to_dict()`` (the JSON of the command's ``--json``) and ``from_dict()``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lumpdyn.errors import DataFileError, InputError
+
+#: smallest MAC of a measured-model pair, one default for correlation and updating
+MIN_MAC = 0.6
+#: the thesis's wheel-centre points (Table 5.2.2: points 1-4), which place a test geometry on the model
+WHEEL_POINTS = ("1", "2", "3", "4")
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """A run's JSON-ready document, with the solved objects beside it (``extra``, not serialised)."""
+
+    doc: dict
+    extra: dict = field(default_factory=dict, compare=False)
+
+    def to_dict(self) -> dict:
+        return self.doc
+
+    @classmethod
+    def from_dict(cls, d: dict):
+        return cls(dict(d))
+
+
+# ------------------------------------------------------------------------------- planning
+
+
+class PlanRun(RunResult):
+    """Ranked shaker points and chosen sensors; ``extra``: ``labels``, ``frequencies_hz``, ``plan``."""
+
+
+def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) -> PlanRun:
+    """Pre-test planning: rank shaker points for the target modes, choose ``n_sensors`` sensors.
+
+    Parameters
+    ----------
+    targets : list of str, optional
+        Target modes by label (default the sprung and hop modes; bar torsion modes only when named).
+    band : (lo, hi), optional
+        Target modes in this band [Hz].
+    candidates : path, optional
+        Candidate shaker points (a points CSV in the test frame); default the load-cell points 9, 10.
+    n_sensors : int, optional
+        Sensors to place (default 8, the thesis's channels, or the number of target modes if larger).
+    """
+    import numpy as np
+
+    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
+    from lumpdyn.updating.modes import SENSOR_SETS, place
+    from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
+    from lumpdyn.vehicles.dynamics.analysis import analyse
+
+    if band is not None and not band[0] < band[1]:
+        raise InputError(f"band {band[0]:g} {band[1]:g}: need LO < HI")
+    geo = read_points_csv(candidates) if candidates else None  # read before the model is built
+    built = setup.model.build()
+    vm = analyse(built)
+    wanted = list(targets) if targets else [lab for lab in vm.labels if "torsion" not in lab]
+    idx = select_modes(vm.labels, vm.frequencies_hz, band, wanted)
+    labels = [vm.labels[i] for i in idx]
+    shapes = vm.modes.shapes[:, :, idx]
+    model = vm.system.model
+    thesis = thesis_points()
+    if geo is not None:
+        cands, names = place(built, geo, list(geo.point_ids), frame=thesis), list(geo.point_ids)
+    else:
+        cands, names = place(built, thesis, list(DEFAULT_SHAKER_POINTS)), list(DEFAULT_SHAKER_POINTS)
+    groups = dict(zip(thesis.point_ids, thesis.meta["group"]))
+    sensor_pts = list(SENSOR_SETS["test3"])
+    chassis = place(built, thesis, [p for p in sensor_pts if groups[p] == "chassis"])
+    sensors = place(built, thesis, sensor_pts)
+    phi_c = cands.response(model, shapes)
+    phi_ref = np.vstack([phi_c, chassis.response(model, shapes)])
+    n = max(8, len(labels)) if n_sensors is None else n_sensors
+    if n < 1:
+        raise InputError(f"number of sensors {n}: must be at least 1")
+    res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
+               vm.frequencies_hz[idx], n)  # fmt: skip
+    return PlanRun({"config": built.config.to_dict(), **res.to_dict()},
+                   {"labels": labels, "frequencies_hz": vm.frequencies_hz[idx], "plan": res})  # fmt: skip
+
+
+# ---------------------------------------------------------------------------- correlation
+
+
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def read_identified_modes(path):
+    """(frequencies [Hz], point labels, complex shapes (p, n)) from an identification JSON."""
+    import numpy as np
+
+    p = Path(path)
+    try:
+        raw = p.read_bytes()  # UTF-8, with or without a byte-order mark, or UTF-16 with one (Windows shells)
+        data = json.loads(raw.decode("utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"))
+    except FileNotFoundError:
+        raise DataFileError(f"{p}: no such file") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise DataFileError(f"{p}: not valid JSON ({exc})") from None
+    modes = data.get("modes") if isinstance(data, dict) else None
+    if not isinstance(modes, list) or not modes:
+        raise DataFileError(f"{p}: no \"modes\" list with at least one mode")
+    labels = None
+    freqs, cols = [], []
+    for i, m in enumerate(modes):
+        try:
+            f = float(m["frequency_hz"])
+            shape = m["shape"]
+            if labels is None:
+                labels = list(shape)
+            if list(shape) != labels:
+                raise DataFileError(f"{p}: mode {i + 1} has other points than mode 1")
+            if not isinstance(shape, dict) or not shape:
+                raise DataFileError(f"{p}: mode {i + 1} has no shape points")
+            col = []
+            for k in labels:
+                v = shape[k]
+                if not (isinstance(v, list) and len(v) == 2 and all(_is_number(x) for x in v)):
+                    raise DataFileError(f"{p}: mode {i + 1} point {k!r} must be [re, im] numbers, got {v!r}")
+                col.append(complex(float(v[0]), float(v[1])))
+            cols.append(col)
+        except (KeyError, TypeError, ValueError):
+            raise DataFileError(f"{p}: mode {i + 1} needs frequency_hz and shape {{POINT: [re, im]}}") from None
+        if isinstance(m.get("frequency_hz"), bool) or not np.isfinite(f) or f <= 0:
+            raise DataFileError(f"{p}: mode {i + 1} has frequency {m.get('frequency_hz')!r}")
+        if not np.all(np.isfinite(col)) or max(abs(c) for c in col) > 1e150:
+            raise DataFileError(f"{p}: mode {i + 1} has a non-finite or overflowing shape value")
+        freqs.append(f)
+    if len(labels) < 2:  # the MAC of one-component vectors is 1 whatever the shapes
+        raise DataFileError(f"{p}: the shapes have one point ({labels[0]}); a MAC needs two points at least")
+    return np.array(freqs), labels, np.array(cols).T
+
+
+def sensor_geometry(points=None, geometry=None, wheels=WHEEL_POINTS):
+    """The test's sensor geometry: a points CSV, a geometry UFF (``wheels`` its wheel-centre nodes), or the
+    thesis's points (Tables 5.2.2, 5.3.3.1)."""
+    from dataclasses import replace
+
+    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
+    from lumpdyn.ema.io.uff import read_uff_geometry
+
+    if points:
+        return read_points_csv(points)
+    if not geometry:
+        return thesis_points()
+    geo = read_uff_geometry(geometry)
+    missing = [w for w in wheels if w not in geo.point_ids]
+    if missing:
+        raise InputError(f"geometry {geometry}: wheel node(s) {', '.join(missing)} not in the file "
+                         "(name the wheel centres)")  # fmt: skip
+    group = tuple("wheel" if p in wheels else "chassis" for p in geo.point_ids)
+    return replace(geo, meta={**geo.meta, "group": group})
+
+
+class CorrelationRun(RunResult):
+    """Identified modes paired with the model's; ``extra``: ``link`` (ModelCorrelation), ``f_exp``."""
+
+
+def run_correlate(setup, result, geometry, min_mac: float = MIN_MAC, max_frequency_error_pct: float = 25.0):
+    """Correlate the identified modes of ``result`` (an identification JSON) with ``setup``'s model.
+
+    A shape point the geometry lacks, or a rotational one, is an :class:`InputError` naming ``result``."""
+    from lumpdyn.updating.correlation import correlate_with_model
+
+    f_exp, labels, phi_exp = read_identified_modes(result)
+    built = setup.model.build()
+    try:
+        link = correlate_with_model(built, f_exp, labels, phi_exp, geometry, setup.solution.modes, min_mac=min_mac,
+                                    max_frequency_error_pct=max_frequency_error_pct)  # fmt: skip
+    except DataFileError:
+        raise
+    except InputError as exc:  # the library names the shape point; the file it came from is named here
+        raise InputError(f"{result}: {exc}") from None
+    out = link.correlation.to_dict()
+    for pair in out["pairs"]:
+        pair["label"] = link.modes.labels[pair["numerical_mode"] - 1]
+    doc = {"config": built.config.to_dict(), "sensors": {lab: int(n) for lab, n in zip(labels, link.carriers)}, **out}
+    return CorrelationRun(doc, {"link": link, "f_exp": f_exp})
+
+
+def mac_png(run: CorrelationRun) -> bytes:
+    """The MAC matrix of a correlation as PNG bytes."""
+    from lumpdyn.ema.correlate import plot_mac
+    from lumpdyn.workflows.files import figure_png
+
+    link, f_exp = run.extra["link"], run.extra["f_exp"]
+    vm = link.modes
+    return figure_png(plot_mac(link.correlation, exp_labels=[f"{f:.3g} Hz" for f in f_exp],
+                               num_labels=[f"{lab} {f:.3g}" for lab, f in zip(vm.labels, vm.frequencies_hz)]))
+
+
+# ------------------------------------------------------------------------------- updating
+
+
+def update_sensors(base, measured, sensors):
+    """Sensor layout of the measured points on ``base`` (test3 where the modes have no shapes and are
+    paired by label); ``sensors`` a sensor set name, a points CSV or None (the thesis's points)."""
+    from lumpdyn.ema.io.geometry import parse_dof, read_points_csv, thesis_points
+    from lumpdyn.updating.modes import layout, place
+
+    if measured.shapes is None:
+        return layout(base, sensors or "test3")
+    geo = thesis_points() if sensors in (None, "test1", "test3") else read_points_csv(sensors)
+    bad = [lab for lab in measured.points if abs(parse_dof(lab)[1]) != 3]
+    if bad:
+        raise InputError(f"{measured.source or 'measured modes'}: only vertical (+Z/-Z) sensors can be used, "
+                         f"got {bad[0]}")  # fmt: skip
+    pts = [parse_dof(lab)[0] for lab in measured.points]
+    try:
+        lay = place(base, geo, [geo.point_ids[geo.index(p)] for p in pts])
+    except InputError as exc:
+        raise InputError(f"a measured shape point is not in the sensor geometry ({exc})") from None
+    signs = [1.0 if parse_dof(lab)[1] > 0 else -1.0 for lab in measured.points]
+    return type(lay)(tuple(measured.points), lay.xyz, lay.directions * [[s] for s in signs], lay.carriers)
+
+
+class UpdateRun(RunResult):
+    """An update's document; ``extra``: ``result`` (UpdateResult), ``measured``, ``setup`` (the updated
+    Setup, which ``lumpdyn modal --config`` reads back)."""
+
+
+def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: float = MIN_MAC,
+               mac_weight: float = 0.0, regularisation: float = 0.0, frequency_std: float = 0.01,
+               on_solve=None) -> UpdateRun:
+    """Fit the parameters ``names`` of ``setup``'s model to the modes of ``measured_path``.
+
+    ``on_solve`` is called once per model solve (progress).  The result's ``extra["setup"]`` is the
+    updated Setup: ``setup`` with the fitted values in ``[set]``."""
+    from lumpdyn.updating.fit import inertia_checks, pairing_checks, update
+    from lumpdyn.updating.modes import read_modes
+    from lumpdyn.updating.sensitivity import Evaluator
+    from lumpdyn.vehicles.dynamics.analysis import analyse, default_mode_count
+    from lumpdyn.workflows.setup import setup_of
+
+    measured = read_modes(measured_path)
+    base = setup.model.base()
+    rig_point, rig = setup.model.rig_point, setup.model.rig_values()
+    n_modes = setup.solution.modes or default_mode_count(base)
+    ev = Evaluator(base, n_modes, rig_point, rig)
+    lay = update_sensors(base, measured, sensors)
+    if on_solve is not None:
+        ev.on_solve = on_solve
+    res = update(ev, measured, lay, names, bounds or {}, labels_of=lambda s: analyse(s.built, n_modes).labels,
+                 min_mac=min_mac, mac_weight=mac_weight, regularisation=regularisation,
+                 frequency_std=frequency_std)  # fmt: skip
+    model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
+    cautions = pairing_checks(res.pairs_before) + inertia_checks(model_values)
+    doc = {"measured": str(measured_path), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),
+           "warnings": cautions}  # fmt: skip
+    fitted = {p.name: p.fitted for p in res.parameters if p.fitted != p.initial}
+    loose = [p.name for p in res.parameters if not p.determined and p.name in fitted]
+    note = (f"lumpdyn update {measured_path}: updated {', '.join(res.values) or 'nothing'}"
+            + (f"\nfitted but undetermined by the data (kept so the model is the one fitted): {', '.join(loose)}"
+               if loose else ""))  # fmt: skip
+    nonrig = {k: v for k, v in setup.model.values.items() if k not in rig}
+    updated = setup_of(base, {**nonrig, **rig, **fitted}, rig_point, note, setup.model.damping)
+    return UpdateRun(doc, {"result": res, "measured": measured, "setup": updated})
