@@ -103,7 +103,7 @@ def test_modal_says_which_parameters_a_run_sets(capsys):
 @pytest.mark.parametrize("text, words", [
     ('[model]\nbody = "false"\n', "[model] body = 'false' must be true or false"),
     ('[model]\ndh_m = "0.01"\n', "[model] dh_m = '0.01' must be a number [m]"),
-    ("[modell]\nbody = true\n", "unknown table [modell]; a configuration has [model] and [set]"),
+    ("[modell]\nbody = true\n", "unknown table [modell]; a setup has [model], [set]"),
     ('[base]\narb = "none"\n[sweep]\nmode = "product"\n', "unknown table [base]"),  # a sweep spec given by mistake
 ])  # fmt: skip
 def test_a_configuration_file_of_the_wrong_form_is_refused(tmp_path, capsys, text, words):

@@ -77,9 +77,9 @@ def test_wheel_points_must_be_in_the_geometry_and_need_it(capsys, tmp_path, mode
 def test_points_and_geometry_together_refused(capsys, tmp_path, modes_json, data_dir):
     csv = tmp_path / "p.csv"
     csv.write_text("point,x_m,y_m,z_m\n1,0,0,0\n")
-    rc, out, err = correlate(capsys, modes_json, "--points", csv, "--geometry",
+    rc, out, err = correlate(capsys, modes_json, "--sensors", csv, "--geometry",
                              data_dir / "testlab_geometry_161_164_18_15_82.uff")
-    assert rc == 2 and "--points and --geometry" in err and err.count("\n") == 1 and not out
+    assert rc == 2 and "--sensors and --geometry" in err and err.count("\n") == 1 and not out
 
 
 @pytest.mark.parametrize("name, needle", [("g.csv", "expected a file ending in .uff"),

@@ -208,10 +208,8 @@ def test_bad_inputs_get_one_line_and_no_file(tmp_path, capsys):
     _one_line_exit_2(capsys, ["report", "--study", empty, "--out", out], out, "--study", "springs.csv")
     pts = tmp_path / "points.csv"
     pts.write_text("point,x_m,y_m,z_m\n1,0,0,0\n")
-    _one_line_exit_2(capsys, ["report", "--points", pts, "--out", out], out, "--points", "--ema")
-    missing = tmp_path / "no" / "such" / "r.html"
-    _one_line_exit_2(capsys, ["report", "--out", missing], missing, "--out", "does not exist")
-    assert not (tmp_path / "no").exists()
+    _one_line_exit_2(capsys, ["report", "--sensors", pts, "--out", out], out, "--sensors", "--ema")
+    # a missing --out folder is created, as by every command (tests/test_cli_defects.py)
 
 
 def test_a_folder_above_a_sweep_is_not_searched(sweep_dir, tmp_path):

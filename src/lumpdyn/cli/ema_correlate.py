@@ -2,16 +2,14 @@
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
-from lumpdyn.cli.common import (Outputs, add_alias, figure_png, input_file, positive_float, positive_int, print_json,
+from lumpdyn.cli.common import (Outputs, add_alias, input_file, option_words, positive_float, positive_int, print_json,
                                 requires)
-from lumpdyn.errors import DataFileError, InputError
+from lumpdyn.errors import InputError
 
 
 #: default of --max-frequency-error [%] (as lumpdyn.ema.correlate.MAX_FREQUENCY_ERROR_PCT, not imported: help stays fast)
 MAX_FREQUENCY_ERROR_PCT = 25.0
+MIN_MAC = 0.6  #: default of --min-mac, as lumpdyn.workflows.testing.MIN_MAC (one default with `update`)
 WHEEL_POINTS = "1,2,3,4"  #: default of --wheel-points (thesis Table 5.2.2: points 1-4 are the wheel centres)
 
 
@@ -19,7 +17,7 @@ def register(ema_sub) -> None:
     """Add ``correlate`` to the ``lumpdyn ema`` sub-commands."""
     from lumpdyn.cli.ema import SUBCOMMAND_HELP
 
-    from lumpdyn.cli.vehicle import add_model_options
+    from lumpdyn.cli.vehicle_options import add_model_options, add_parameter_options
 
     p = ema_sub.add_parser(
         "correlate",
@@ -29,16 +27,19 @@ def register(ema_sub) -> None:
     )
     p.add_argument("result", metavar="RESULT.json", help="identified modes: {\"modes\": [{\"frequency_hz\", \"shape\"}]}")
     add_model_options(p)
+    add_parameter_options(p)
     p.add_argument("--modes", type=positive_int, default=None, metavar="N", help="model modes to consider (default 7 to 9)")
-    p.add_argument("--points", default=None, metavar="CSV",
-                   help="sensor points as CSV: point, x_m, y_m, z_m (default: thesis Tables 5.2.2 and 5.3.3.1)")  # fmt: skip
+    p.add_argument("--sensors", default=None, metavar="CSV",
+                   help="sensor geometry as a points CSV: point, x_m, y_m, z_m (default: thesis Tables 5.2.2 and "
+                   "5.3.3.1)")  # fmt: skip
+    add_alias(p, "--points", "--sensors")
     p.add_argument("--geometry", default=None, metavar="FILE.uff",
                    help="sensor points as a geometry UFF: nodes (15 or 2411) with their coordinate systems "
-                        "(18, 2420) and units (164); instead of --points (default none)")
+                        "(18, 2420) and units (164); instead of --sensors (default none)")
     p.add_argument("--wheel-points", default=WHEEL_POINTS, metavar="N1,N2,N3,N4",
                    help="with --geometry: the four nodes at the wheel centres, which place the test geometry "
                         f"on the model; the others are chassis points (default {WHEEL_POINTS}, the thesis numbering)")
-    p.add_argument("--min-mac", type=float, default=0.3, help="smallest MAC reported as a pair (default 0.3)")
+    p.add_argument("--min-mac", type=float, default=MIN_MAC, help=f"smallest MAC reported as a pair (default {MIN_MAC:g})")
     p.add_argument("--max-frequency-error", type=positive_float, default=MAX_FREQUENCY_ERROR_PCT, metavar="PCT",
                    help="pairs whose frequencies differ by more are flagged as doubtful "
                    f"[%%] (default {MAX_FREQUENCY_ERROR_PCT:g})")
@@ -48,114 +49,40 @@ def register(ema_sub) -> None:
     p.set_defaults(func=run)
 
 
-def read_modes(path) -> tuple["np.ndarray", list[str], "np.ndarray"]:
-    """(frequencies [Hz], point labels, complex shapes (p, n)) from an identification JSON."""
-    import numpy as np
-
-    p = Path(path)
-    try:
-        raw = p.read_bytes()  # UTF-8, with or without a byte-order mark, or UTF-16 with one (Windows shells)
-        data = json.loads(raw.decode("utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"))
-    except FileNotFoundError:
-        raise DataFileError(f"{p}: no such file") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise DataFileError(f"{p}: not valid JSON ({exc})") from None
-    modes = data.get("modes") if isinstance(data, dict) else None
-    if not isinstance(modes, list) or not modes:
-        raise DataFileError(f"{p}: no \"modes\" list with at least one mode")
-    labels = None
-    freqs, cols = [], []
-    for i, m in enumerate(modes):
-        try:
-            f = float(m["frequency_hz"])
-            shape = m["shape"]
-            if labels is None:
-                labels = list(shape)
-            if list(shape) != labels:
-                raise DataFileError(f"{p}: mode {i + 1} has other points than mode 1")
-            if not isinstance(shape, dict) or not shape:
-                raise DataFileError(f"{p}: mode {i + 1} has no shape points")
-            col = []
-            for k in labels:
-                v = shape[k]
-                if not (isinstance(v, list) and len(v) == 2 and all(_is_number(x) for x in v)):
-                    raise DataFileError(f"{p}: mode {i + 1} point {k!r} must be [re, im] numbers, got {v!r}")
-                col.append(complex(float(v[0]), float(v[1])))
-            cols.append(col)
-        except (KeyError, TypeError, ValueError):
-            raise DataFileError(f"{p}: mode {i + 1} needs frequency_hz and shape {{POINT: [re, im]}}") from None
-        if isinstance(m.get("frequency_hz"), bool) or not np.isfinite(f) or f <= 0:
-            raise DataFileError(f"{p}: mode {i + 1} has frequency {m.get('frequency_hz')!r}")
-        if not np.all(np.isfinite(col)) or max(abs(c) for c in col) > 1e150:
-            raise DataFileError(f"{p}: mode {i + 1} has a non-finite or overflowing shape value")
-        freqs.append(f)
-    if len(labels) < 2:  # the MAC of one-component vectors is 1 whatever the shapes
-        raise DataFileError(f"{p}: the shapes have one point ({labels[0]}); a MAC needs two points at least")
-    return np.array(freqs), labels, np.array(cols).T
-
-
-def _grouped(geo, wheels, path):
-    """``geo`` with a ``group`` per point: ``wheel`` for the four wheel nodes, ``chassis`` for the others."""
-    from dataclasses import replace
-
-    missing = [w for w in wheels if w not in geo.point_ids]
-    if missing:
-        raise InputError(f"--geometry {path}: wheel node(s) {', '.join(missing)} not in the file "
-                         "(name the wheel centres with --wheel-points)")
-    group = tuple("wheel" if p in wheels else "chassis" for p in geo.point_ids)
-    return replace(geo, meta={**geo.meta, "group": group})
-
-
-def _is_number(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool)
-
-
 def run(args) -> int:
-    from lumpdyn.cli.vehicle import config_from_args
-    from lumpdyn.ema.correlate import plot_mac
-    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
-    from lumpdyn.ema.io.uff import read_uff_geometry
-    from lumpdyn.updating.correlation import correlate_with_model
-    from lumpdyn.vehicles.losi5ive import build
+    from lumpdyn.cli.vehicle_options import setup_from_args
+    from lumpdyn.workflows.testing import mac_png, run_correlate, sensor_geometry
 
     if not 0.0 <= args.min_mac <= 1.0:
         raise InputError(f"--min-mac must be in [0, 1], got {args.min_mac}")
     input_file(args.result, "RESULT.json")
-    if args.points and args.geometry:
-        raise InputError("--points and --geometry both give the sensor points; give one of them")
-    if args.points:
-        input_file(args.points, "--points", (".csv",))
+    if args.sensors and args.geometry:
+        raise InputError("--sensors and --geometry both give the sensor points; give one of them")
+    if args.sensors:
+        input_file(args.sensors, "--sensors", (".csv",))
     if args.geometry:
         input_file(args.geometry, "--geometry", (".uff", ".unv"))
-    outs = Outputs()
+    outs = Outputs(inputs=[args.result])
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
-    f_exp, labels, phi_exp = read_modes(args.result)
     wheels = [t.strip() for t in args.wheel_points.split(",") if t.strip()]
     requires(args, "--wheel-points", "--geometry", given=args.wheel_points != WHEEL_POINTS)
     if len(wheels) != 4 or len(set(wheels)) != 4:
         raise InputError(f"--wheel-points {args.wheel_points}: give four different node numbers")
-    geo = (read_points_csv(args.points) if args.points else
-           _grouped(read_uff_geometry(args.geometry), wheels, args.geometry) if args.geometry else thesis_points())
-    built = build(config_from_args(args))
-    try:
-        link = correlate_with_model(built, f_exp, labels, phi_exp, geo, args.modes, min_mac=args.min_mac,
-                                    max_frequency_error_pct=args.max_frequency_error)
-    except InputError as exc:
-        raise InputError(f"{args.result}: {exc}") if "shape point" in str(exc) or "rotational" in str(exc) else exc
-    c, vm, carriers = link.correlation, link.modes, link.carriers
+    with option_words((f"geometry {args.geometry}:", f"--geometry {args.geometry}:"),
+                      ("(name the wheel centres)", "(name the wheel centres with --wheel-points)")):
+        geo = sensor_geometry(args.sensors, args.geometry, wheels)
+    run_ = run_correlate(setup_from_args(args, modes=args.modes), args.result, geo, args.min_mac,
+                         args.max_frequency_error)  # fmt: skip
     if png:
-        outs.add(png, figure_png(plot_mac(c, exp_labels=[f"{f:.3g} Hz" for f in f_exp],
-                                          num_labels=[f"{lab} {f:.3g}" for lab, f in zip(vm.labels, vm.frequencies_hz)])))
-    outs.commit()
-    out = c.to_dict()
-    for pair in out["pairs"]:
-        pair["label"] = vm.labels[pair["numerical_mode"] - 1]
+        outs.add(png, mac_png(run_))
+    written = outs.commit()
+    out = {**run_.to_dict(), **({"written": written} if written else {})}
     if args.json:
-        print_json({"config": built.config.to_dict(),
-                    "sensors": {lab: int(n) for lab, n in zip(labels, carriers)}, **out})  # fmt: skip
+        print_json(out)
         return 0
-    print(f"{len(f_exp)} identified modes against the model ({len(vm.frequencies_hz)} modes); "
-          f"sensors carried by nodes {sorted(set(int(n) for n in carriers))}")  # fmt: skip
+    link = run_.extra["link"]
+    print(f"{len(run_.extra['f_exp'])} identified modes against the model ({len(link.modes.frequencies_hz)} modes); "
+          f"sensors carried by nodes {sorted(set(int(n) for n in link.carriers))}")  # fmt: skip
     print(f"{'exp':>4} {'f_exp [Hz]':>11} {'num':>4} {'label':<24} {'f_num [Hz]':>11} {'error':>8} {'MAC':>6}")
     for p in out["pairs"]:
         print(f"{p['experimental_mode']:>4} {p['frequency_exp_hz']:11.4g} {p['numerical_mode']:>4} {p['label']:<24} "
@@ -166,4 +93,6 @@ def run(args) -> int:
               "(--max-frequency-error): paired by shape alone, check the configuration")
     if out["unpaired_experimental"]:
         print(f"unpaired identified modes (MAC < {args.min_mac}): {out['unpaired_experimental']}")
+    for path in written:
+        print(f"wrote {path}")
     return 0

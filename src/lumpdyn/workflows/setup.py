@@ -64,7 +64,7 @@ def _is(value, kind: str) -> bool:
     return isinstance(value, str)
 
 
-_WANT = {"bool": "true or false", "int": "an integer", "number": "a finite number", "str": "a string"}
+_WANT = {"bool": "true or false", "int": "an integer", "number": "a number", "str": "a string"}
 
 
 def config_keys(mapping: dict, where: str, extra: dict | None = None, table: str = "[model]") -> dict:
@@ -88,7 +88,8 @@ def config_keys(mapping: dict, where: str, extra: dict | None = None, table: str
         if key == "rig_point" and _is(value, "int"):
             value = str(value)
         if not _is(value, known[key]):
-            raise DataFileError(f"{where}: {table} {key} = {value!r} must be {_WANT[known[key]]}")
+            unit = " [m]" if key.endswith("_m") else ""
+            raise DataFileError(f"{where}: {table} {key} = {value!r} must be {_WANT[known[key]]}{unit}")
         out[key] = float(value) if known[key] == "number" else value
     return out
 
