@@ -44,7 +44,7 @@ def _run(capsys, *argv):
      "range = [1800.0, 2200.0]").replace("steps = 3", ""), "power of two"),
     ("[sweep\nmode = 1", "not a TOML file"),
     (GOOD.replace('arb = "none"', 'arb = "middle"'), "anti-roll"),
-    (GOOD.replace('arb = "none"', 'colour = "red"'), "not a lumpdyn modal option"),
+    (GOOD.replace('arb = "none"', 'colour = "red"'), "is not a setup key"),
 ])  # fmt: skip
 def test_bad_specs_are_one_line_exit_2_and_write_nothing(tmp_path, capsys, text, words):
     spec = tmp_path / "spec.toml"

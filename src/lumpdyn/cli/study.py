@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import (Outputs, figure_png, finite_float, format_table, fraction, number_type,
-                                option_words, print_json)
-from lumpdyn.cli.vehicle import add_model_options, config_from_args
+from lumpdyn.cli.common import Outputs, finite_float, format_table, fraction, number_type, option_words, print_json
+from lumpdyn.cli.vehicle_options import add_model_options
 from lumpdyn.errors import InputError
 
 #: one-line help of each command this module registers (lumpdyn --help reads it without importing)
@@ -24,7 +23,6 @@ SWEPT = {
     "dh": {"dh": "--dh", "ride_height": "--ride-height"},
     "tyres": {"tyre": "--tyre"},
 }
-_UNSET = object()
 #: the fewest dh values a study can have (:func:`lumpdyn.studies.catalogue.dh_values` needs two)
 MIN_DH_STEPS = 2
 dh_steps = number_type(f"an integer, at least {MIN_DH_STEPS}", lambda v: v >= MIN_DH_STEPS, int)
@@ -53,7 +51,6 @@ def register(subparsers) -> None:
         s = sub.add_parser(name, help=DESCRIPTIONS[name].split(":")[0], description=DESCRIPTIONS[name],
                            formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
         add_model_options(s, data)
-        s.set_defaults(**{dest: _UNSET for dest in SWEPT[name]})
         for action in s._actions:  # the options this study varies: parsed only to be refused in one line
             if action.dest in SWEPT[name]:
                 action.help = "not accepted: this study varies it (no default)"
@@ -73,71 +70,39 @@ def register(subparsers) -> None:
 
 
 def _config(args):
-    """The base configuration, refusing the options the study varies itself."""
-    given = [opt for dest, opt in SWEPT[args.study].items() if getattr(args, dest) is not _UNSET]
+    """The base Setup, refusing the options the study varies itself."""
+    from lumpdyn.cli.vehicle_options import setup_from_args
+
+    given = [opt for dest, opt in SWEPT[args.study].items() if getattr(args, dest) is not None]
     if given:
         raise InputError(f"study {args.study} varies {' and '.join(SWEPT[args.study].values())} itself; "
                          f"do not give {', '.join(given)}")  # fmt: skip
-    defaults = {"front": "blue", "rear": "blue", "dh": 0.0, "ride_height": None, "tyre": None}
-    for dest in SWEPT[args.study]:
-        setattr(args, dest, defaults[dest])
-    return config_from_args(args)
-
-
-def _render(study) -> dict:
-    """Every figure as PNG bytes, keyed by file name (nothing written yet)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from lumpdyn.report.study_figures import study_figures
-
-    return {f"{stem}.png": figure_png(fig, dpi=110) for stem, fig in study_figures(study).items()}
+    return setup_from_args(args)
 
 
 def run_study(args) -> int:
     from lumpdyn._progress import progress
     from lumpdyn.studies import catalogue
+    from lumpdyn.workflows.studies import run_study as study_run, study_total
 
-    cfg = _config(args)
+    setup = _config(args)
     outs = Outputs()
     out = outs.directory(args.out, "--out")
-    kw = {"threshold": args.mac_threshold}
+    values = None
     if args.study == "dh":
         with option_words(("steps = ", "--steps "), ("the high end", "--dh-max")):
-            kw["values"] = catalogue.dh_values(steps=args.steps or catalogue.DH_STEPS, low=args.dh_min,
-                                               high=args.dh_max)
-        total = len(kw["values"])
-    elif args.study == "springs":
-        from lumpdyn.vehicles.data import load
-
-        data = load()
-        total = len(data.colours("front")) * len(data.colours("rear"))
-    else:
-        from lumpdyn.vehicles.data import load
-
-        total = len(load().tyres)
-    with progress(total, f"study {args.study}", quiet=args.json, unit="config") as bar:
-        study = catalogue.STUDIES[args.study](cfg, step=bar.update, **kw)
-    for name, content in {f"{study.name}.csv": study.csv(), **_render(study)}.items():
+            values = catalogue.dh_values(steps=args.steps or catalogue.DH_STEPS, low=args.dh_min, high=args.dh_max)
+    with progress(study_total(args.study, values), f"study {args.study}", quiet=args.json, unit="config") as bar:
+        run_ = study_run(setup, args.study, args.mac_threshold, values, step=bar.update)
+    for name, content in run_.files.items():
         outs.add(out / name, content, "--out")
     paths = outs.commit()
-    lost = study.lost()
+    study = run_.study
     if args.json:
-        print_json({
-            "study": study.name,
-            "config": study.base.to_dict(),
-            "thesis_section": study.section,
-            "columns": list(study.column_names()),
-            "modes": [{"label": lab, "kind": kind, "column": col}
-                      for lab, kind, col in zip(study.labels, study.kinds, study.column_names()[len(study.keys):])],
-            "rows": study.rows(),
-            "lost": lost,
-            "mac_threshold": args.mac_threshold,
-            "files": paths,
-        })  # fmt: skip
+        print_json({**run_.to_dict(), "files": paths, "written": paths})
         return 0
     _print_table(study)
-    for item in lost:
+    for item in run_.doc["lost"]:
         p = study.points[item["configuration"]]
         where = ", ".join(f"{k}={v:g}" if not isinstance(v, str) else f"{k}={v}" for k, v in zip(study.keys, p))
         print(f"lost: {item['label']} at {where} "

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 
 from lumpdyn.cli.common import option_words, output_dir, positive_int, print_json
-from lumpdyn.cli.vehicle import add_model_options, config_from_args
+from lumpdyn.cli.vehicle_options import add_model_options
 from lumpdyn.errors import InputError
 
 #: one-line help of each command this module registers (lumpdyn --help reads it without importing)
@@ -48,35 +48,27 @@ def register(subparsers) -> None:
     p.set_defaults(func=run_sweep)
 
 
-def _model_options_given(args) -> bool:
-    from lumpdyn.vehicles.config import VehicleConfig
-
-    return config_from_args(args) != VehicleConfig()
-
-
 def run_list(args) -> int:
-    from lumpdyn.vehicles import build
-    from lumpdyn.vehicles.parameters import list_parameters
+    from lumpdyn.cli.vehicle_options import setup_from_args
+    from lumpdyn.workflows.model import run_parameters
 
-    built = build(config_from_args(args))
-    params = list_parameters(built)
+    run_ = run_parameters(setup_from_args(args))
     if args.json:
-        print_json({"config": built.config.to_dict(), "parameters": [
-            {"name": q.name, "unit": q.unit, "nominal": q.nominal, "kind": q.kind, "description": q.description}
-            for q in params]})  # fmt: skip
+        print_json(run_.to_dict())
         return 0
-    width = max(len(q.name) for q in params)
-    print(f"parameters of the {built.config.key} configuration (SI units; dotted names are data-file values)")
+    params = run_.parameters
+    width = max(len(q["name"]) for q in params)
+    print(f"parameters of the {run_.key} configuration (SI units; dotted names are data-file values)")
     print(f"{'name':<{width}}  {'unit':<7} {'nominal':>14}  {'kind':<9} description")
     for q in params:
-        print(f"{q.name:<{width}}  {q.unit:<7} {q.nominal:14.6g}  {q.kind:<9} {q.description}")
+        print(f"{q['name']:<{width}}  {q['unit']:<7} {q['nominal']:14.6g}  {q['kind']:<9} {q['description']}")
     return 0
 
 
 def run_sweep(args) -> int:
     from lumpdyn._progress import progress
-    from lumpdyn.studies.spec import read_spec
-    from lumpdyn.studies.sweep import prepare, run_sweep as run
+    from lumpdyn.cli.vehicle_options import model_keys
+    from lumpdyn.workflows.studies import check_sweep_folder, prepare_sweep, run_sweep as run
 
     if args.list_parameters:
         if args.spec or args.out:
@@ -87,20 +79,21 @@ def run_sweep(args) -> int:
     if args.out is None:
         raise InputError("--out DIR is required")
     output_dir(args.out, "--out")  # before any work: a sweep can run for minutes
-    if _model_options_given(args):
+    check_sweep_folder(args.out, args.resume, "--out")
+    if model_keys(args):
         raise InputError("model options go in the spec's [base] table (on the command line: --list-parameters only)")
     words = (("results folder", "--out"), ("resume them (resume=True)", "use --resume"),
              ("Dask scheduler", "--scheduler"),
              ("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters` lists them"))
     with option_words(*words):
-        prepared = prepare(read_spec(args.spec), args.method)
+        prepared = prepare_sweep(args.spec, args.method)
     if prepared.evaluator.note:
         import warnings
 
         warnings.warn(prepared.evaluator.note, stacklevel=1)
     with option_words(*words), progress(prepared.values.shape[0], "sweep", quiet=args.json, unit="config") as bar:
         summary = run(prepared, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
-                      on_progress=bar.update)  # fmt: skip
+                      on_progress=bar.update).to_dict()  # fmt: skip
     if args.json:
         print_json(summary)
         return 0
@@ -111,4 +104,9 @@ def run_sweep(args) -> int:
     print(f"results: {summary['out']} (chunk-*.parquet)")
     if "sobol" in summary:
         print(f"Sobol' indices: {summary['sobol']}")
+    written = summary["written"]
+    for path in written if len(written) <= 10 else [p for p in written if "chunk-" not in p]:
+        print(f"wrote {path}")
+    if len(written) > 10:
+        print(f"wrote {sum('chunk-' in p for p in written)} chunks to {args.out}")
     return 0

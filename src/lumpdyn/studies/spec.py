@@ -1,9 +1,10 @@
 """Sweep specifications (TOML): a base configuration and the parameters to vary.
 
-A spec has a ``[base]`` table (any ``lumpdyn modal`` option, by its option name with
-underscores: ``body``, ``arb``, ``front``, ``rear``, ``stiffness``, ``tyre``, ``dh``,
-``ride_height``, ``strut``, ``modes``, ``damped``, and ``damping`` as a table of ``--damping``
-overrides, e.g. ``damping = {strut_front_n_s_per_m = 10.0}``) and a ``[sweep]`` table::
+A spec has a ``[base]`` table (the configuration keys of a Setup file's ``[model]``, see
+``docs/workflows.md``: ``body``, ``arb``, ``front``, ``rear``, ``stiffness_source``, ``tyre``, ``dh_m``,
+``ride_height``, ``strut``; and ``modes``, ``damped``, and ``damping`` as a table of ``--damping``
+overrides, e.g. ``damping = {strut_front_n_s_per_m = 10.0}``; the older spellings ``dh`` and
+``stiffness`` are read with a deprecation note) and a ``[sweep]`` table::
 
     [sweep]
     mode = "random"             # product | zip | random | sobol
@@ -39,9 +40,13 @@ from lumpdyn.errors import InputError
 
 MODES = ("product", "zip", "random", "sobol")
 DISTRIBUTIONS = ("uniform", "normal", "lognormal")
-#: [base] keys and their types (the ``lumpdyn modal`` options)
-BASE_KEYS = {"body": bool, "arb": str, "front": str, "rear": str, "stiffness": str, "tyre": str, "dh": float,
-             "ride_height": str, "strut": str, "modes": int, "damped": bool, "damping": dict}  # fmt: skip
+#: [base] keys and their types: the Setup file's configuration keys, and what a sweep solves
+BASE_KEYS = {"body": bool, "arb": str, "front": str, "rear": str, "stiffness_source": str, "tyre": str,
+             "dh_m": float, "ride_height": str, "strut": str, "modes": int, "damped": bool, "damping": dict}  # fmt: skip
+#: older [base] spellings (the option names), read with a deprecation note
+OLD_BASE_KEYS = {"dh": "dh_m", "stiffness": "stiffness_source"}
+#: the [base] keys that are VehicleConfig fields (absent ones take its defaults: they live there only)
+CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
 SWEEP_KEYS = ("mode", "samples", "seed", "chunk_size", "parameter")
 PARAMETER_KEYS = ("name", "values", "range", "bounds", "steps", "distribution", "mean", "std", "relative_std")
 #: parameter kinds that must stay positive (damping may be zero, geometry may be negative)
@@ -92,11 +97,8 @@ class SweepSpec:
         """The base :class:`~lumpdyn.vehicles.config.VehicleConfig` (not yet validated)."""
         from lumpdyn.vehicles.config import VehicleConfig
 
-        b = self.base
-        return VehicleConfig(body=b.get("body", False), arb=b.get("arb", "none"), front=b.get("front", "blue"),
-                             rear=b.get("rear", "blue"), tyre=b.get("tyre"), dh_m=b.get("dh", 0.0),
-                             ride_height=b.get("ride_height", "measured"), strut=b.get("strut", "decomposed"),
-                             stiffness_source=b.get("stiffness", "nominal"))  # fmt: skip
+        keys = {OLD_BASE_KEYS.get(k, k): v for k, v in self.base.items()}
+        return VehicleConfig(**{k: v for k, v in keys.items() if k in CONFIG_KEYS})
 
 
 def _fail(where: str, what: str):
@@ -184,9 +186,16 @@ def parse_spec(raw: dict, source: str = "spec") -> SweepSpec:
     if not isinstance(base, dict):
         _fail(source, "[base] must be a table")
     for key, v in base.items():
-        if key not in BASE_KEYS:
-            _fail(source, f"[base] {key!r} is not a lumpdyn modal option; options are {', '.join(BASE_KEYS)}")
-        want = BASE_KEYS[key]
+        new = OLD_BASE_KEYS.get(key)
+        if new is not None:
+            import warnings
+
+            if new in base:
+                _fail(source, f"[base] {key!r} and {new!r} both given; write {new!r} only")
+            warnings.warn(f"{source}: [base] key {key!r} is deprecated; write {new!r}", FutureWarning, stacklevel=2)
+        if OLD_BASE_KEYS.get(key, key) not in BASE_KEYS:
+            _fail(source, f"[base] {key!r} is not a setup key; keys are {', '.join(BASE_KEYS)}")
+        want = BASE_KEYS[OLD_BASE_KEYS.get(key, key)]
         ok = isinstance(v, want) and not (want is not bool and isinstance(v, bool))
         if want is float and isinstance(v, int) and not isinstance(v, bool):
             base = {**base, key: float(v)}
