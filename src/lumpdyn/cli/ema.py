@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 import warnings
 
-from lumpdyn.cli.common import (Outputs, add_alias, figure_png, fraction, input_file, non_negative_float, option_words,
-                                reword, positive_float, print_json, requires)
+from lumpdyn.cli.common import (Outputs, add_alias, fraction, input_file, non_negative_float, option_words, reword,
+                                positive_float, print_json, requires)
 from lumpdyn.fe.kinds import FRF_KINDS
 from lumpdyn.errors import InputError
 
@@ -184,8 +184,8 @@ def _read(paths, kind, df=None, f0=None, points=None, reference=None):
 
 
 def run_identify(args) -> int:
-    from lumpdyn.ema.identification.identify import AcquisitionWarning, identify
-    from lumpdyn.ema.identification.stabilization import plot_stabilization
+    from lumpdyn.ema.identification.identify import STAGES, AcquisitionWarning
+    from lumpdyn.workflows.ema import modes_uff, run_identify as identify, stabilization_png, summed, synthesis_uff
 
     if args.order < 2:
         raise InputError(f"--order: {args.order} is too low (at least 2)")
@@ -205,38 +205,35 @@ def run_identify(args) -> int:
     with option_words(*READ_WORDS):
         sets = _read(args.files, args.kind, args.df, args.f0, args.points, args.reference)
     from lumpdyn._progress import progress
-    from lumpdyn.ema.identification.identify import STAGES
 
     band_words = (("band [", "--band ["),) if args.band else ()  # the library names the band it was given
     with (warnings.catch_warnings(), option_words(*band_words),
           progress(STAGES, "identify", quiet=args.json, unit="stage") as bar):
         warnings.simplefilter("ignore", AcquisitionWarning)  # printed below, as one line each
-        result = identify(sets if len(sets) > 1 else sets[0], args.band, args.order, select=select,
-                          damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
-                          rig_tolerance=args.rig_tolerance / 100.0, method=args.method, fit_kind=args.fit_kind,
-                          on_progress=bar.update)
-    if len(result) == 0:
-        raise InputError(result.message or "no physical pole found")
+        run_ = identify(sets, args.band, args.order, min_mpc=args.min_mpc, rig_tolerance=args.rig_tolerance / 100.0,
+                        select=select, damping_range=(0.0, args.damping_max / 100.0), rig_frequencies_hz=rig,
+                        method=args.method, fit_kind=args.fit_kind, on_progress=bar.update)  # fmt: skip
+    result, flags = run_.result, run_.flags
+    if synthesis and result.lsfd is None:
+        raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
     if png:  # every output made first, then all written together (each atomically)
-        outs.add(png, figure_png(plot_stabilization(result.diagram, _summed(sets), None, background=args.background,
-                                                    selected_hz=result.frequency_hz)))
-    if uff or synthesis:
-        _make_outputs(outs, uff, synthesis, args.complex, result, _summed(sets))
-    outs.commit()
-    flags = [tuple(result.flags[k]) + (("low-MPC",) if result.mpc[k] < args.min_mpc else ()) for k in range(len(result))]
+        outs.add(png, stabilization_png(result, summed(sets), args.background))
+    for target, option, make in ((uff, "--uff", lambda: modes_uff(result, args.complex)),
+                                 (synthesis, "--synthesis", lambda: synthesis_uff(result, summed(sets)))):
+        if target:
+            try:
+                outs.add(target, make(), option)
+            except InputError as exc:
+                raise InputError(f"{option} {target}: {exc}{_POINTS_HINT}") from None
+    written = outs.commit()
     notes = [reword(w, WORDS) for w in result.warnings]
     for w in notes:
         print(f"lumpdyn: warning: {w}", file=sys.stderr)
     if result.message:
         print(f"lumpdyn: note: {result.message}", file=sys.stderr)
     if args.json:
-        doc = result.to_dict()
-        doc["warnings"] = notes
-        for mode, f in zip(doc.get("modes", []), flags):
-            mode["flags"] = list(f)
-        doc["rig_tolerance_pct"] = args.rig_tolerance
-        doc["min_mpc"] = args.min_mpc
-        print_json(doc)
+        doc = {**run_.to_dict(), "warnings": notes, "rig_tolerance_pct": args.rig_tolerance}
+        print_json({**doc, "written": written} if written else doc)
         return 0
     print(f"band {result.band_hz[0]:g}-{result.band_hz[1]:g} Hz, model order up to {result.max_order}, "
           f"{len(result)} modes")
@@ -248,53 +245,9 @@ def run_identify(args) -> int:
         print(f"rig: modes within {args.rig_tolerance:g} % of {', '.join(f'{f:g}' for f in rig)} Hz are flagged 'rig'")
     if any("low-MPC" in f for f in flags):
         print(f"low-MPC: modal phase collinearity below {args.min_mpc:g} (a doubtful, complex-looking pole)")
+    for path in written:
+        print(f"wrote {path}")
     return 0
 
 
-def _made(write, suffix: str = ".uff") -> bytes:
-    """Bytes a path-writing function produces, made in a temporary folder (nothing written in place)."""
-    import tempfile
-    from pathlib import Path
-
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / f"out{suffix}"
-        write(path)
-        return path.read_bytes()
-
-
-def _make_outputs(outs, uff, synthesis, complex_modes, result, frf) -> None:
-    """UFF 55 modes and UFF 58 synthesis, made in memory and queued on ``outs``."""
-    from lumpdyn.ema.data import READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, read_as_meta
-    from lumpdyn.ema.identification.lsfd import synthesize
-    from lumpdyn.ema.io.uff import write_uff55, write_uff58
-
-    if synthesis and result.lsfd is None:
-        raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
-    if uff:
-        try:  # one shape value per point (shared points of several acquisitions merged)
-            outs.add(uff, _made(lambda p: write_uff55(p, result.frequency_hz, result.damping_ratio, result.shapes,
-                                                      result.outputs, complex_modes=complex_modes)))
-        except InputError as exc:
-            raise InputError(f"--uff {uff}: {exc}{_POINTS_HINT}") from None
-    if synthesis:
-        lo, hi = result.band_hz
-        keep = (frf.frequency_hz >= lo) & (frf.frequency_hz <= hi) & (frf.frequency_hz > 0)
-        f = frf.frequency_hz[keep]
-        first = [frf.outputs.index(o) for o in dict.fromkeys(frf.outputs)]  # a shared point once: its first copy
-        H = synthesize(result.lsfd, f)[first]
-        data = FRFData(f, H, [frf.outputs[i] for i in first], frf.references, kind=result.lsfd.kind,
-                       meta=read_as_meta(TRANSMISSIBILITY if frf.meta.get(READ_AS_ACCELERANCE) else None))
-        try:
-            outs.add(synthesis, _made(lambda p: write_uff58(p, data, coherence=False, id_line="lumpdyn synthesis")))
-        except InputError as exc:
-            raise InputError(f"--synthesis {synthesis}: {exc}{_POINTS_HINT}") from None
-
-
 _POINTS_HINT = " (name the points of .txt files with --points and --reference)"
-
-
-def _summed(sets):
-    """The acquisitions stacked as :func:`lumpdyn.ema.identification.identify.identify` stacks them (shared points kept)."""
-    from lumpdyn.ema.data import combine_frf
-
-    return sets[0] if len(sets) == 1 else combine_frf(sets, duplicates="keep")

@@ -131,11 +131,7 @@ def _segment_length(n_samples: int, averages: int | None, overlap: float) -> int
 
 
 def run(args) -> int:
-    from lumpdyn.cli.ema import _made
-    from lumpdyn.ema.estimate import estimate_frf
-    from lumpdyn.ema.io.tabular import write_frf_csv
-    from lumpdyn.ema.io.uff import write_uff58
-    import numpy as np
+    from lumpdyn.workflows.ema import frf_file, run_estimate
 
     if not args.overlap < 100:
         raise InputError(f"--overlap {args.overlap:g}: must be below 100 %")
@@ -152,29 +148,20 @@ def run(args) -> int:
     overlap = args.overlap / 100.0
     nperseg = _segment_length(data.n_samples, args.averages, overlap)
     with option_words(*WORDS):
-        frf = estimate_frf(data, refs, method=args.estimator, nperseg=nperseg, overlap=overlap,
-                           window="hann" if args.window == "hann" else "boxcar", kind=args.kind)
-    if int(frf.meta["n_averages"]) == 1:
+        run_ = run_estimate(data, refs, args.estimator, nperseg, overlap, args.window, args.kind)
+    frf, doc = run_.frf, {"out": str(out), **run_.to_dict(), "overlap_pct": args.overlap}
+    if doc["n_averages"] == 1:
         print("lumpdyn: warning: one average: the coherence of a single average is 1 by construction and tells "
               "nothing of noise or nonlinearity; average several segments (--averages N, N > 1)", file=sys.stderr)
-    if out.suffix.lower() == ".csv":
-        outs.add(out, _made(lambda p: write_frf_csv(p, frf), ".csv"))
-    else:
-        try:
-            outs.add(out, _made(lambda p: write_uff58(p, frf, id_line=f"lumpdyn {args.estimator}")))
-        except InputError as exc:
-            raise InputError(f"--out {out}: {exc}; write a .csv instead") from None
-    outs.commit()
-    f = frf.frequency_hz
-    doc = {"out": str(out), "estimator": args.estimator, "kind": frf.kind, "references": list(frf.references),
-           "outputs": list(frf.outputs), "sample_rate_hz": data.sample_rate_hz, "n_samples": data.n_samples,
-           "n_averages": int(frf.meta["n_averages"]), "segment_samples": int(frf.meta["nperseg"]),
-           "window": args.window, "overlap_pct": args.overlap, "line_spacing_hz": float(f[1] - f[0]),
-           "band_hz": [float(f[0]), float(f[-1])],
-           "coherence_mean": [float(np.mean(frf.coherence[o])) for o in range(frf.n_outputs)]}
+    try:
+        outs.add(out, frf_file(frf, "csv" if out.suffix.lower() == ".csv" else "uff", f"lumpdyn {args.estimator}"))
+    except InputError as exc:
+        raise InputError(f"--out {out}: {exc}; write a .csv instead") from None
+    doc["written"] = outs.commit()
     if args.json:
         print_json(doc)
         return 0
+    f = frf.frequency_hz
     print(f"{args.estimator} {frf.kind}: {frf.n_outputs} outputs x {frf.n_references} references "
           f"({', '.join(frf.references)}), {f.size} lines {f[0]:g}-{f[-1]:g} Hz at {doc['line_spacing_hz']:g} Hz, "
           f"{doc['n_averages']} averages of {doc['segment_samples']} samples ({args.window} window, "

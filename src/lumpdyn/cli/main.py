@@ -43,6 +43,14 @@ EXIT_INTERRUPTED = 130
 class _Parser(argparse.ArgumentParser):
     """ArgumentParser whose usage errors follow the one-line, exit-2 rule, with one prefix."""
 
+    def _get_value(self, action, arg_string):  # noqa: D401 - argparse API
+        """Choices are case-insensitive everywhere: a value matching a choice but for case becomes it."""
+        choices = action.choices
+        if choices and isinstance(arg_string, str) and not isinstance(choices, dict) and arg_string not in choices:
+            canonical = {str(c).lower(): c for c in choices if isinstance(c, str)}
+            arg_string = canonical.get(arg_string.lower(), arg_string)
+        return super()._get_value(action, arg_string)
+
     def error(self, message: str):  # noqa: D401 - argparse API
         where = self.prog[len("lumpdyn"):].strip()
         self.exit(2, f"lumpdyn: error: {where + ': ' if where else ''}{message}\n")

@@ -1,4 +1,4 @@
-"""``lumpdyn solve MODEL --analysis static|modal|complex``."""
+"""``lumpdyn solve MODEL --analysis static|modal|complex``: the work is :func:`lumpdyn.workflows.solve.run_solve`."""
 
 from __future__ import annotations
 
@@ -47,24 +47,10 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _node_map(node_ids, values) -> dict:
-    return {str(int(n)): [float(v) for v in row] for n, row in zip(node_ids, values)}
-
-
-def _split(node_ids, values, translation_key: str, rotation_key: str) -> dict:
-    """Per-node 6-DOF rows as two maps, each in one unit: DOFs 1-3 under ``translation_key``,
-    DOFs 4-6 under ``rotation_key`` (the keys carry the units)."""
-    return {translation_key: _node_map(node_ids, [row[:3] for row in values]),
-            rotation_key: _node_map(node_ids, [row[3:] for row in values])}
-
-
-def _optional(values) -> list:
-    return [None if v != v else float(v) for v in values]
-
-
 def run(args) -> int:
     from lumpdyn._progress import progress
-    from lumpdyn.fe import load_model
+    from lumpdyn.cli.common import dumps
+    from lumpdyn.workflows.solve import read_model, run_solve
 
     input_file(args.model, "MODEL", MODEL_SUFFIXES)
     n_modes = _modes(args.modes)
@@ -73,34 +59,22 @@ def run(args) -> int:
             warnings.warn("--modes means nothing for --analysis static; ignored", UserWarning, stacklevel=1)
         if args.lumped:
             warnings.warn("--lumped means nothing for --analysis static (no mass); ignored", UserWarning, stacklevel=1)
-    model = load_model(args.model)
-    from lumpdyn.fe.schema import unit_warnings
-
-    for text in unit_warnings(model):
+    model, notes = read_model(args.model)
+    for text in notes:
         warnings.warn(f"{args.model}: {text}", UserWarning, stacklevel=1)
     with progress(1, f"{args.analysis} analysis", quiet=progress_quiet(args)) as bar, \
             option_words(("give the number of modes", "give --modes N")):
-        out = {"static": _static, "modal": _modal, "complex": _complex}[args.analysis](args, model, n_modes)
+        run_ = run_solve(model, args.analysis, n_modes, args.lumped)
         bar.update(1)
-    print(out)
+    print(dumps(run_.to_dict()) if args.json else
+          {"static": _static, "modal": _modal, "complex": _complex}[args.analysis](args, run_.model, run_.result))
     return 0
 
 
-def _static(args, model, n_modes) -> str:
-    from lumpdyn.cli.common import dumps
-    from lumpdyn.fe import DOF_NAMES, solve_static
+def _static(args, model, res) -> str:
+    from lumpdyn.fe import DOF_NAMES
 
-    res = solve_static(model)
     eq = res.equilibrium
-    balance = {"residual_relative": eq.residual,
-               "resultant_force_n": _optional(eq.resultant[:3]), "resultant_moment_n_m": _optional(eq.resultant[3:]),
-               "resultant_relative": None if eq.resultant_error != eq.resultant_error else eq.resultant_error}
-    if args.json:
-        held = res.fixed.any(axis=1)
-        return dumps({"analysis": "static",
-                      **_split(res.node_ids, res.displacements, "translations_m", "rotations_rad"),
-                      **_split(res.node_ids[held], res.reactions[held], "reaction_forces_n", "reaction_moments_n_m"),
-                      "equilibrium": balance})
     lines = [f"static analysis of {args.model}: {model.n_nodes} nodes", "displacements [m, rad]:"]
     rows = [[int(n), *map(float, row)] for n, row in zip(res.node_ids, res.displacements)]
     lines.append(format_table(["node", *DOF_NAMES], rows, ["d"] + [".4e"] * 6))
@@ -122,18 +96,9 @@ def _zero_note(n_zero: int, what: str) -> str:
             if n_zero else "")
 
 
-def _modal(args, model, n_modes) -> str:
-    from lumpdyn.cli.common import dumps
-    from lumpdyn.fe import find_mechanisms, solve_modal
+def _modal(args, model, res) -> str:
+    from lumpdyn.fe import find_mechanisms
 
-    res = solve_modal(model, n_modes, lumped=args.lumped)
-    if args.json:
-        # mass-normalised (phi^T M phi = 1, M in kg and kg m^2): the modal coordinate is in m sqrt(kg)
-        modes = [{"frequency_hz": float(f), **_split(res.node_ids, res.shapes[:, :, k], "shape_translation_per_sqrt_kg",
-                                                     "shape_rotation_rad_per_m_sqrt_kg")}
-                 for k, f in enumerate(res.frequencies_hz)]
-        return dumps({"analysis": "modal", "frequencies_hz": [float(f) for f in res.frequencies_hz],
-                      "n_zero_frequency": res.n_zero, "modes": modes})
     lines = [f"real modal analysis of {args.model}: {model.n_nodes} nodes, {res.n_modes} modes"]
     lines.append(format_table(["mode", "frequency [Hz]"], [[k + 1, float(f)] for k, f in enumerate(res.frequencies_hz)],
                               ["d", ".6g"]))
@@ -145,17 +110,7 @@ def _modal(args, model, n_modes) -> str:
     return "\n".join(lines)
 
 
-def _complex(args, model, n_modes) -> str:
-    from lumpdyn.cli.common import dumps
-    from lumpdyn.fe import solve_complex
-
-    res = solve_complex(model, n_modes, lumped=args.lumped)
-    if args.json:
-        modes = [{"frequency_hz": float(f), "damped_frequency_hz": float(fd), "damping_ratio": float(z),
-                  "eigenvalue_rad_per_s": [float(lam.real), float(lam.imag)]}
-                 for f, fd, z, lam in zip(res.frequencies_hz, res.damped_frequencies_hz, res.damping_ratios,
-                                          res.eigenvalues)]
-        return dumps({"analysis": "complex", "n_zero_frequency": res.n_zero, "modes": modes})
+def _complex(args, model, res) -> str:
     lines = [f"complex modal analysis of {args.model}: {res.n_modes} modes"]
     rows = [[k + 1, float(f), float(fd), 100 * float(z)]
             for k, (f, fd, z) in enumerate(zip(res.frequencies_hz, res.damped_frequencies_hz, res.damping_ratios))]

@@ -39,7 +39,7 @@ def register(sub) -> None:
     t.set_defaults(func=run_table)
 
     c = ss.add_parser("convergence", help="FE stiffness against nodes per coil (Table 2.2.1)")
-    c.add_argument("spring", metavar="SPRING", help=f"one of {names}")
+    c.add_argument("spring", metavar="SPRING", type=str.lower, help=f"one of {names} (case-insensitive)")
     c.add_argument("--nodes", default=DEFAULT_NODES,
                    help=f"comma-separated nodes per coil, each {nodes_range} (default {DEFAULT_NODES})")
     c.add_argument("--force", type=float, default=coil.DEFAULT_FORCE_N,
@@ -69,7 +69,7 @@ def register(sub) -> None:
     f.set_defaults(func=run_fit)
 
     b = ss.add_parser("build", help="write the FE coil as a model file for `lumpdyn solve`")
-    b.add_argument("spring", metavar="SPRING", help=f"one of {names}")
+    b.add_argument("spring", metavar="SPRING", type=str.lower, help=f"one of {names} (case-insensitive)")
     b.add_argument("--nodes", type=int, default=coil.DEFAULT_NODES_PER_COIL,
                    help=f"nodes per coil, {nodes_range} (default {coil.DEFAULT_NODES_PER_COIL})")
     b.add_argument("--force", type=float, default=coil.DEFAULT_FORCE_N,

@@ -20,22 +20,6 @@ def _tyre_list(data) -> str:
     return "; ".join(f'"{name}" ({slug})' for slug, name in data.tyre_slugs().items())
 
 
-def choice(values, what: str = "value"):
-    """An argparse ``type`` taking one of ``values`` in any case (choices are case-insensitive everywhere)."""
-    import argparse
-
-    lower = {str(v).lower(): v for v in values}
-
-    def parse(text: str):
-        try:
-            return lower[str(text).lower()]
-        except KeyError:
-            raise argparse.ArgumentTypeError(f"invalid choice: {text!r} (choose from {', '.join(map(str, values))})") from None
-
-    parse.__name__ = what
-    return parse
-
-
 def add_model_options(p, data=None) -> None:
     """The vehicle configuration options shared by every model command.
 
@@ -74,8 +58,7 @@ def add_model_options(p, data=None) -> None:
     height = p.add_mutually_exclusive_group()
     height.add_argument("--dh", type=float, default=None, metavar="METRES",
                         help=f"ring-nut barycentre height change [m] (eq. 3.1.1-3.1.4); default {d.dh_m:g}")  # fmt: skip
-    height.add_argument("--ride-height", type=choice(RIDE_HEIGHT_CHOICES), default=None,
-                        metavar="{" + ",".join(RIDE_HEIGHT_CHOICES) + "}",
+    height.add_argument("--ride-height", choices=RIDE_HEIGHT_CHOICES, default=None,
                         help="measured: build at --dh (the default); nominal: the dh that brings the barycentre to "
                         "its Blue-spring height (static sag under gravity)")  # fmt: skip
     p.add_argument("--strut", default=None, type=str.lower, metavar="{" + ",".join(STRUT) + "}",
