@@ -266,16 +266,34 @@ def add_alias(parser, old: str, new: str, **kwargs) -> None:
     """Keep ``old`` as a deprecated spelling of ``new`` (same destination, warned on use).
 
     ``kwargs`` are those of the new option that matter for parsing (``nargs``, ``type``,
-    ``action="store_true"``); the alias is hidden from ``--help``.
+    ``action="store_true"``); the alias is hidden from ``--help``.  Giving both spellings is refused
+    (the one given last would silently win).
     """
     dest = kwargs.pop("dest", new.lstrip("-").replace("-", "_"))
     store_true = kwargs.pop("action", None) == "store_true"
 
+    def mark(namespace, option):
+        given = namespace.__dict__.setdefault("_spellings", {})
+        other = given.get(dest)
+        if other is not None and other != option:
+            parser.error(f"{old} and {new} are one option ({old} is deprecated); give {new} once")
+        given[dest] = option
+
     class _Deprecated(argparse.Action):
         def __call__(self, p, namespace, values, option_string=None):
+            mark(namespace, old)
             warnings.warn(f"{old} is deprecated; use {new}", FutureWarning, stacklevel=2)
             setattr(namespace, self.dest, True if store_true else values)
 
+    action = parser._option_string_actions.get(new)
+    if action is not None:  # the new spelling marks its use too
+        base = type(action)
+
+        def call(self, p, namespace, values, option_string=None):
+            mark(namespace, new)
+            base.__call__(self, p, namespace, values, option_string)
+
+        action.__class__ = type(f"Marked{base.__name__}", (base,), {"__call__": call})
     if store_true:
         kwargs["nargs"] = 0
     parser.add_argument(old, dest=dest, action=_Deprecated, help=argparse.SUPPRESS, default=argparse.SUPPRESS,

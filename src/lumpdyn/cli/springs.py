@@ -62,7 +62,7 @@ def register(sub) -> None:
                    help="springs in parallel in CSV2 (default 1; the thesis's compression rig had 2); "
                    "needs --compression")
     f.add_argument("--gravity", type=positive_float, default=None, help="g [m/s^2] (default: the data file's, 9.81)")
-    f.add_argument("--tolerance", type=non_negative_float, default=5.0,
+    f.add_argument("--tolerance", type=non_negative_float, default=None,
                    help="largest tension/compression slope difference still linear [%%] (default 5); "
                    "needs --compression")
     f.add_argument("--json", action="store_true", help="print one JSON object")
@@ -170,7 +170,8 @@ def run_convergence(args) -> int:
             "error_vs_nominal_pct": float(theory.percent_error(k, nominal)) if nominal else None} for n, k in rows]
     if args.json:
         print_json({"spring": spec.name, "force_n": args.force, "helix_diameter_m": spec.helix_diameter_m,
-                    "theoretic_n_per_m": theory.spring_stiffness(spec), "nominal_n_per_m": nominal, "rows": out})
+                    "theoretic_n_per_m": theory.spring_stiffness(spec), "nominal_n_per_m": nominal, "rows": out,
+                    **({"written": written} if written else {})})
         return 0
     ref = data.reference("convergence")
     thesis = dict(zip(ref.get("nodes_per_coil", []), ref.get("stiffness_n_per_m", [])))
@@ -199,7 +200,7 @@ def run_fit(args) -> int:
 
     input_file(args.csv, "CSV")
     requires(args, "--compression-parallel", "--compression", given=args.compression_parallel is not None)
-    requires(args, "--tolerance", "--compression", given=args.tolerance != 5.0)
+    requires(args, "--tolerance", "--compression", given=args.tolerance is not None)
     if args.compression:
         input_file(args.compression, "--compression")
         if args.test != "tension":
@@ -210,7 +211,8 @@ def run_fit(args) -> int:
     if args.compression:
         tests.append(tension.read_readings(args.compression, "compression", args.compression_parallel or 1, g))
     fits = [tension.fit(t) for t in tests]
-    check = tension.linearity(tests[0], tests[1], args.tolerance) if len(tests) == 2 else None
+    tol = {} if args.tolerance is None else {"tolerance_pct": args.tolerance}  # default: the library's
+    check = tension.linearity(tests[0], tests[1], **tol) if len(tests) == 2 else None
     if args.json:
         obj = {"tests": [_fit_dict(t, r) for t, r in zip(tests, fits)]}
         if check:
@@ -246,10 +248,10 @@ def run_build(args) -> int:
     spec = data.spring(args.spring, args.diameter)
     model, layout = coil.spring_model(spec, args.nodes, args.force)
     outs.add(out, model_text(model, out.suffix.lower()))
-    outs.commit()
+    written = outs.commit()
     info = {"spring": spec.name, "out": str(args.out), "nodes_per_coil": args.nodes, "n_rod": layout.n_segments,
             "n_nodes": model.n_nodes, "bottom_node": layout.bottom_node, "top_node": layout.top_node,
-            "force_n": args.force, "helix_diameter_m": spec.helix_diameter_m}
+            "force_n": args.force, "helix_diameter_m": spec.helix_diameter_m, "written": written}
     if args.json:
         print_json(info)
     else:

@@ -187,6 +187,9 @@ def run_correlate(setup, result, geometry, min_mac: float = MIN_MAC, max_frequen
     out = link.correlation.to_dict()
     for pair in out["pairs"]:
         pair["label"] = link.modes.labels[pair["numerical_mode"] - 1]
+        # the pair keys of `update` beside these (one pair vocabulary; the experimental/numerical keys stay)
+        pair.update(measured_mode=pair["experimental_mode"], model_mode=pair["numerical_mode"],
+                    frequency_measured_hz=pair["frequency_exp_hz"], frequency_model_hz=pair["frequency_num_hz"])
     doc = {"config": built.config.to_dict(), "sensors": {lab: int(n) for lab, n in zip(labels, link.carriers)}, **out}
     return CorrelationRun(doc, {"link": link, "f_exp": f_exp})
 
