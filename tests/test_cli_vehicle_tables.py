@@ -31,7 +31,7 @@ def test_modal_json_carries_the_thesis_reference():
 
 
 def test_format_table_sizes_columns_to_content():
-    from lumpdyn.cli.common import format_table
+    from lumpdyn.workflows.files import format_table
 
     text = format_table(["mode", "f [Hz]", "label"], [[1, 1.582, "bounce"], [12, 12078.225, "other"]],
                         ["d", ".3f", ""])

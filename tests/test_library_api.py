@@ -20,7 +20,7 @@ def test_ema_exports_its_public_api():
 
 
 def test_model_correlates_with_its_own_modes_from_python():
-    from lumpdyn.cli.ema_correlate import read_modes
+    from lumpdyn.workflows.testing import read_identified_modes as read_modes
     from lumpdyn.ema import thesis_points
     from lumpdyn.updating.correlation import correlate_with_model
     from lumpdyn.vehicles.config import VehicleConfig

@@ -82,7 +82,7 @@ def test_a_sweep_spec_base_reads_the_setup_dialect_and_the_old_keys_with_a_note(
 
 
 def test_run_calls_give_result_objects_that_round_trip_through_their_dicts():
-    from lumpdyn.cli.common import dumps
+    from lumpdyn.workflows.files import dumps
     from lumpdyn.workflows.model import DampedRun, ModalRun, run_damped, run_modal
 
     setup = Setup(ModelSetup({"arb": "front"}, {"chassis_iyy_kg_m2": 0.05}), Solution(modes=5))
@@ -102,7 +102,7 @@ def test_run_calls_give_result_objects_that_round_trip_through_their_dicts():
 
 
 def test_fe_results_json_round_trips(tmp_path):
-    from lumpdyn.cli.common import dumps
+    from lumpdyn.workflows.files import dumps
     from lumpdyn.fe import Model
     from lumpdyn.workflows.solve import SolveRun, run_solve
     from lumpdyn.springs import coil, data
@@ -135,7 +135,7 @@ def test_model_frf_files_are_read_back_by_the_one_reader(tmp_path, fmt, source):
 
 def test_update_writes_a_setup_that_reproduces_the_updated_frequencies(tmp_path):
     """The loop closed in the library: the updated Setup rebuilds the fitted model."""
-    from lumpdyn.cli.common import dumps
+    from lumpdyn.workflows.files import dumps
     from lumpdyn.vehicles import build
     from lumpdyn.workflows.model import run_modal
     from lumpdyn.workflows.testing import run_update

@@ -85,6 +85,9 @@ def run_study(args) -> int:
     from lumpdyn.studies import catalogue
     from lumpdyn.workflows.studies import run_study as study_run, study_total
 
+    import matplotlib
+
+    matplotlib.use("Agg")
     setup = _config(args)
     outs = Outputs()
     out = outs.directory(args.out, "--out")

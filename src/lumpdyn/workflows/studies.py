@@ -40,9 +40,6 @@ def study_total(name: str, values=None) -> int:
 
 def run_study(setup, name: str, threshold: float = 0.8, values=None, step=None) -> StudyRun:
     """Study ``name`` (springs, dh, tyres) of ``setup``'s configuration; ``values`` the dh values [m]."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     from lumpdyn.report.study_figures import study_figures
     from lumpdyn.studies import catalogue
     from lumpdyn.workflows.files import figure_png
