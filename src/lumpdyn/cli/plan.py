@@ -62,15 +62,7 @@ def run(args) -> int:
     if args.json:
         print_json(run_.to_dict())
         return 0
-    res, labels, freqs = run_.extra["plan"], run_.extra["labels"], run_.extra["frequencies_hz"]
-    print(f"target modes: {', '.join(f'{lab} {f:.3f} Hz' for lab, f in zip(labels, freqs))}")
-    print("shaker points, best first: normalised driving-point residue per mode (1 = the best chassis point; "
-          f"below {res.to_dict()['weak_residue']:g} = near a node line)")  # fmt: skip
-    print(f"{'point':>6} {'score':>7}  " + " ".join(f"{lab[:14]:>14}" for lab in labels))
-    for d in res.shaker_points:
-        print(f"{d['point']:>6} {d['score']:7.3f}  " + " ".join(f"{d['residues'][lab]:14.3f}" for lab in labels))
-        if d["weak_modes"]:
-            print(f"{'':>6} weak: {', '.join(d['weak_modes'])}")
-    print(f"{len(res.sensors)} sensors by effective independence: {', '.join(res.sensors)}; "
-          f"largest off-diagonal AutoMAC {res.automac_max:.3f}")  # fmt: skip
+    from lumpdyn.workflows.text import plan_text
+
+    print(plan_text(run_))
     return 0

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from lumpdyn.cli.common import Outputs, finite_float, format_table, fraction, number_type, option_words, print_json
+from lumpdyn.cli.common import Outputs, finite_float, fraction, number_type, option_words, print_json
 from lumpdyn.cli.vehicle_options import add_model_options
 from lumpdyn.errors import InputError
 
@@ -100,29 +100,12 @@ def run_study(args) -> int:
     for name, content in run_.files.items():
         outs.add(out / name, content, "--out")
     paths = outs.commit()
-    study = run_.study
     if args.json:
         print_json({**run_.to_dict(), "files": paths, "written": paths})
         return 0
-    _print_table(study)
-    for item in run_.doc["lost"]:
-        p = study.points[item["configuration"]]
-        where = ", ".join(f"{k}={v:g}" if not isinstance(v, str) else f"{k}={v}" for k, v in zip(study.keys, p))
-        print(f"lost: {item['label']} at {where} "
-              f"(best MAC {item['mac']:.2f} < {args.mac_threshold}; its value is the best candidate's)")  # fmt: skip
+    from lumpdyn.workflows.text import study_text
+
+    print(study_text(run_))
     for p in paths:
         print(f"wrote {p}")
     return 0
-
-
-def _print_table(study) -> None:
-    sec = f" (thesis section {study.section})" if study.section and study.name == "springs" else ""
-    print(f"study {study.name}{sec}: {len(study.points)} configurations, {len(study.labels)} tracked modes "
-          f"named at {', '.join(str(v) for v in study.points[study.nominal])}; frequencies [Hz]")  # fmt: skip
-    heads = {"dh_m": "dh [mm]", "tyre_n_per_m": "k_tyre [N/m]", "spring_front_n_per_m": "k_f [N/m]",
-             "spring_rear_n_per_m": "k_r [N/m]"}  # fmt: skip
-    short = [lab.replace("front hop ", "F ").replace("rear hop ", "R ").replace(" torsion", "") for lab in study.labels]
-    rows = [[v * 1e3 if k == "dh_m" else v for k, v in zip(study.keys, p)] + list(map(float, f))
-            for p, f in zip(study.points, study.frequencies_hz)]  # fmt: skip
-    formats = ["" if isinstance(v, str) else ".2f" for v in study.points[0]] + [".4f"] * len(short)
-    print(format_table([heads.get(k, k) for k in study.keys] + short, rows, formats))

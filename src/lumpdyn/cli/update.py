@@ -106,7 +106,7 @@ def run(args) -> int:
         run_ = run_update(setup, measured, names, bounds, sensors, min_mac=args.min_mac, mac_weight=args.mac_weight,
                           regularisation=args.regularisation, frequency_std=args.frequency_std / 100.0,
                           on_solve=lambda: bar.update(1))  # fmt: skip
-    res, out = run_.extra["result"], run_.to_dict()
+    out = run_.to_dict()
     if out_dir is not None:
         toml = out_dir / "updated.toml"
         updated = run_.extra["setup"]
@@ -118,13 +118,9 @@ def run(args) -> int:
     if args.json:
         print_json(out)
     else:
-        _print(res, args)
-        ref = run_.extra["measured"].reference or {}
-        if isinstance(ref.get("numerical_frequency_hz"), list):
-            before = ", ".join(f"{p.frequency_model_hz:.3f}" for p in res.pairs_before)
-            print(f"reference: {ref.get('table', 'thesis')} numerical column ({ref.get('model', '')}): "
-                  f"{', '.join(f'{float(f):.3f}' for f in ref['numerical_frequency_hz'])} Hz; this model before "
-                  f"updating: {before} Hz")  # fmt: skip
+        from lumpdyn.workflows.text import update_text
+
+        print(update_text(run_))
         for path in out.get("written", []):
             print(f"wrote {path}")
     import warnings
@@ -133,27 +129,3 @@ def run(args) -> int:
     for text in out["warnings"]:  # one `lumpdyn: warning:` line each on stderr, as every command warns
         warnings.warn(text, UserWarning, stacklevel=1)
     return 0
-
-
-def _print(res, args) -> None:
-    print(f"model updating against {args.measured}: {len(res.pairs_before)} paired modes, "
-          f"{res.iterations} evaluations ({res.message})")  # fmt: skip
-    print(f"{'parameter':<26} {'initial':>12} {'updated':>12} {'std':>10} {'change':>8}")
-    for p in res.parameters:
-        if p.determined:
-            change = f"{100 * (p.updated - p.initial) / p.initial:+7.1f}%" if p.initial else "       -"
-            print(f"{p.name:<26} {p.initial:12.5g} {p.updated:12.5g} {p.std:10.3g} {change}")
-        else:
-            held = "held at its start" if p.fitted == p.initial else f"fitted to {p.fitted:.5g} but not pinned"
-            print(f"{p.name:<26} {p.initial:12.5g} {'undetermined':>12} (relative std {p.relative_std:.3g}; "
-                  f"{held})")  # fmt: skip
-    for title, pairs in (("before", res.pairs_before), ("after", res.pairs_after)):
-        print(f"correlation {title}:")
-        print(f"  {'meas':>4} {'f_meas [Hz]':>11} {'model':>5} {'label':<24} {'f_model [Hz]':>12} {'error':>8} {'MAC':>6}")
-        for p in pairs:
-            d = p.to_dict()
-            mac = "  -   " if p.mac is None else f"{p.mac:6.3f}"
-            print(f"  {p.measured + 1:>4} {p.frequency_measured_hz:11.4f} {p.model + 1:>5} {p.label:<24} "
-                  f"{p.frequency_model_hz:12.4f} {d['frequency_error_pct']:+7.2f}% {mac}")  # fmt: skip
-    print(f"weighted cost 0.5 sum r^2: {res.cost_before:.4g} -> {res.cost_after:.4g}; singular values of the "
-          f"sensitivity matrix: {', '.join(f'{s:.3g}' for s in res.singular_values)}")  # fmt: skip

@@ -101,143 +101,35 @@ def run_modal(args) -> int:
     if args.json:
         print_json({**res.to_dict(), **({"written": written} if written else {})})
         return 0
-    if args.damped:
-        _print_damped(res, setup)
-    else:
-        _print_modal(res)
+    from lumpdyn.workflows.text import damped_text, modal_text
+
+    print(damped_text(res, bool(setup.model.damping)) if args.damped else modal_text(res))
     for p in written:
         print(f"wrote {p}" + (" (real mode shape)" if args.damped else ""))
     return 0
 
 
-def _print_modal(res) -> None:
-    built, cfg, rows, ref = res.built, res.built.config, res.rows, res.reference
-    bars = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
-            "both": "both anti-roll bars"}[cfg.arb]  # fmt: skip
-    source = "" if cfg.stiffness_source == "nominal" else f" ({cfg.stiffness_source} stiffness)"
-    print(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, {bars}; springs front {cfg.front}, "
-          f"rear {cfg.rear}{source}; tyre {cfg.tyre}; strut {cfg.strut}")  # fmt: skip
-    if source:
-        print(f"spring rates: front {built.values['spring_front_n_per_m']:.2f} N/m, "
-              f"rear {built.values['spring_rear_n_per_m']:.2f} N/m")  # fmt: skip
-    print(f"dh = {cfg.dh_m * 1e3:.2f} mm" + (" (ride height nominal: Blue-spring barycentre height)"
-                                            if cfg.ride_height == "nominal" else ""))  # fmt: skip
-    if cfg.dh_m < 0:
-        print("note: dh < 0 lies below the ring-nut's highest position (the measured condition); "
-              "the car cannot reach it, the model can")  # fmt: skip
-    print("model: " + ", ".join(f"{k} {v}" for k, v in built.model.summary().items() if v))
-    _print_set(res.values_set, ref)
-    head = ["mode", "f [Hz]", "label"]
-    table = [[k + 1, r["frequency_hz"], r["label"] + (" *" if r.get("named_differently_on_purpose") else "")]
-             for k, r in enumerate(rows)]
-    if ref:
-        head += [ref["table"] + " [Hz]", "diff [%]", "thesis description"]
-        for line, r in zip(table, rows):
-            f0 = r.get("thesis_frequency_hz")
-            line += [f0, None if f0 is None else 100 * (r["frequency_hz"] - f0) / f0, r.get("thesis_description", "")]
-    print(format_table(head, table, ["d", ".3f", "", ".3f", "+.1f", ""]))
-    if any(r.get("named_differently_on_purpose") for r in rows):
-        print("* lumpdyn names this mode differently from the thesis table on purpose: the thesis contradicts "
-              "itself there (see docs/vehicle.md, 'Thesis naming slips')")
-
-
-def _print_set(values: dict, ref=None) -> None:
-    """One line naming the parameters set by name (``--set``, ``--config``), which the header does not show."""
-    if values:
-        beside = f"; {ref['table']} is for the configuration without them" if ref else ""
-        print("parameters set: " + ", ".join(f"{k} = {v:g}" for k, v in values.items()) + beside)
-
-
-def _print_damped(res, setup) -> None:
-    """``lumpdyn modal --damped``: complex modes named after the real modes they pair with."""
-    cfg, values, rows = res.built.config, res.damping_n_s_per_m, res.rows
-    print(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, arb {cfg.arb}; springs front {cfg.front}, "
-          f"rear {cfg.rear}; tyre {cfg.tyre}; strut {cfg.strut}; dh = {cfg.dh_m * 1e3:.2f} mm")  # fmt: skip
-    _print_set(res.values_set)
-    given = "given" if setup.model.damping else "ASSUMED, data file"
-    print(f"damping ({given}): strut front {values['strut_front_n_s_per_m']:.4g} N s/m, rear "
-          f"{values['strut_rear_n_s_per_m']:.4g} N s/m, tyre {values['tyre_n_s_per_m']:.4g} N s/m")  # fmt: skip
-    print(f"{'mode':>4}  {'f [Hz]':>8}  {'f_d [Hz]':>8}  {'zeta [%]':>8}  {'label':<24}  {'MAC':>5}")
-    for k, row in enumerate(rows):
-        print(f"{k + 1:>4}  {row['frequency_hz']:8.3f}  {row['damped_frequency_hz']:8.3f}  "
-              f"{100 * row['damping_ratio']:8.2f}  {row['label']:<24}  {row['mac']:5.3f}")  # fmt: skip
-    print("f = |lambda| / 2 pi, f_d = Im(lambda) / 2 pi; labels from the real modes, paired by mass-weighted MAC")
-    if res.unpaired_real_modes:
-        print(f"no oscillating complex mode pairs with: {', '.join(res.unpaired_real_modes)} (overdamped?)")
-
-
 # -------------------------------------------------------------------------------- halfcar
+# ---------------------------------------------------------------------------------- scale
 def run_halfcar(args) -> int:
     from lumpdyn.vehicles import halfcar
     from lumpdyn.vehicles.data import load
+    from lumpdyn.workflows.text import halfcar_text
 
     data = load()
     p = halfcar.parameters(data)
-    main = halfcar.solve(p, "consistent")
     if args.json:
-        cfg = p.to_dict()
-        cfg["matrix_form"] = main.form
-        print_json({"config": cfg, "counts": {"dofs": 4}, "modes": main.rows()})
+        main = halfcar.solve(p, "consistent")
+        print_json({"config": {**p.to_dict(), "matrix_form": main.form}, "counts": {"dofs": 4}, "modes": main.rows()})
         return 0
-    printed = halfcar.solve(p, "thesis")
-    geo = halfcar.solve(halfcar.parameters(data, ir_source="geometry"), "consistent")
-    geo_axial = halfcar.solve(halfcar.parameters(data, ir_source="geometry", strut="axial"), "consistent")
-    ref = data.reference("halfcar")
-    print("4-DOF half-car model, thesis section 5.3.1 (eq. 5.3.1.1-5.3.1.4)")
-    print(f"k_p = {p.kp:.1f} N/m, k_s1 = {p.ks1:.1f} N/m, k_s2 = {p.ks2:.1f} N/m  "
-          f"(thesis Table 5.3.1.2: {ref['kp_n_per_m']:.0f}, {ref['ks1_n_per_m']:.1f}, {ref['ks2_n_per_m']:.1f})")  # fmt: skip
-    print(f"IR front {p.ir_front:.4f}, rear {p.ir_rear:.4f} from c/d (thesis Table 5.3.1.3: {ref['ir_front']}, "
-          f"{ref['ir_rear']}); from the 3D model's geometry: decomposed {geo.parameters.ir_front:.4f}, "
-          f"{geo.parameters.ir_rear:.4f}; axial strut {geo_axial.parameters.ir_front:.4f}, "
-          f"{geo_axial.parameters.ir_rear:.4f}")  # fmt: skip
-    print(f"{'mode':>4}  {'label':<14} {'Hessian K':>10} {'K printed':>10} {'IR geom':>10} {'IR axial':>10}"
-          f" {'Table 5.3.1.4':>14}  {'diff':>7}")  # fmt: skip
-    for k in range(4):
-        f0 = ref["frequency_hz"][k]
-        f = main.frequencies_hz[k]
-        print(f"{k + 1:>4}  {main.labels[k]:<14} {f:10.3f} {printed.frequencies_hz[k]:10.3f} "
-              f"{geo.frequencies_hz[k]:10.3f} {geo_axial.frequencies_hz[k]:10.3f} {f0:14.2f}  "
-              f"{100 * (f - f0) / f0:+6.1f}%")  # fmt: skip
+    print(halfcar_text(p, data))
     return 0
 
 
-# ---------------------------------------------------------------------------------- scale
 def run_scale(args) -> int:
     from lumpdyn.vehicles.scale import comparison
+    from lumpdyn.workflows.text import scale_text
 
     c = comparison(args.factor)
-    if args.json:
-        print_json(c)
-        return 0
-    lam = c["factor"]
-    print(f"Scale 1:{lam:g}, Froude similarity (same density and gravity): full size = model x lambda^n")
-    print("  " + ", ".join(f"{k.split('_')[0]} n={v:g}" for k, v in c["exponents"].items()))
-    keys = ("mass_kg", "cg_from_front_axle_m", "cg_height_m", "roll_inertia_kg_m2", "pitch_inertia_kg_m2",
-            "yaw_inertia_kg_m2", "wheelbase_m", "track_m")  # fmt: skip
-    veh = c["vehicles"]
-    print("  whole car: chassis (Chassis case) or chassis + body (Body case), and the four wheels")
-    names = ["model car", "full car", "full car + body"] + list(veh)
-    cols = [c["car"]["chassis"]["model"], c["car"]["chassis"]["full_size"], c["car"]["body"]["full_size"]]
-    cols += [{**v, "track_m": v["track_front_m"]} for v in veh.values()]
-    print(format_table(["", *names], [[key, *(col.get(key) for col in cols)] for key in keys],
-                       [""] + [".3f"] * len(cols), align="<" + ">" * len(cols)))
-    for case in ("chassis", "body"):
-        e = c["car"][case]["estimates"]
-        full = c["car"][case]["full_size"]
-        print(f"estimates for the full-size {case} case (m = {full['mass_kg']:.0f} kg):"
-              f" h_g {e['cg_height_m'][0]:.3f}-{e['cg_height_m'][1]:.3f} m (eq. 1.2.1)")  # fmt: skip
-        for form, eq in (("linear", "1.2.2 as printed"), ("linear_q_added", "1.2.2 with +q"), ("power", "1.2.3"),
-                         ("dimensions", "1.2.4")):  # fmt: skip
-            j = e[form]
-            print(f"  eq. {eq:<17} J_roll {j['roll_inertia_kg_m2']:8.0f}  J_pitch {j['pitch_inertia_kg_m2']:8.0f}"
-                  f"  J_yaw {j['yaw_inertia_kg_m2']:8.0f} kg m^2")  # fmt: skip
-    typ = c["typical_full_size"]
-    print("modes (model -> full size); typical full-size car (not from the thesis): sprung "
-          f"{typ['sprung_mass_hz'][0]:g}-{typ['sprung_mass_hz'][1]:g} Hz, wheel hop "
-          f"{typ['wheel_hop_hz'][0]:g}-{typ['wheel_hop_hz'][1]:g} Hz")  # fmt: skip
-    for case, rows in c["modes"].items():
-        for r in rows:
-            print(
-                f"  {case:<8} {r['label']:<24} {r['model_frequency_hz']:8.3f} Hz -> {r['full_size_frequency_hz']:7.3f} Hz"
-            )
+    print_json(c) if args.json else print(scale_text(c))
     return 0
