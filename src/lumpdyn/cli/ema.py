@@ -235,16 +235,9 @@ def run_identify(args) -> int:
         doc = {**run_.to_dict(), "warnings": notes, "rig_tolerance_pct": args.rig_tolerance}
         print_json({**doc, "written": written} if written else doc)
         return 0
-    print(f"band {result.band_hz[0]:g}-{result.band_hz[1]:g} Hz, model order up to {result.max_order}, "
-          f"{len(result)} modes")
-    print(f"{'mode':>4} {'f [Hz]':>10} {'zeta [%]':>9} {'MPC':>6} {'MPD [deg]':>9}  flags")
-    for k in range(len(result)):
-        print(f"{k + 1:>4} {result.frequency_hz[k]:>10.4f} {100 * result.damping_ratio[k]:>9.3f} "
-              f"{result.mpc[k]:>6.3f} {result.mpd_deg[k]:>9.2f}  {','.join(flags[k])}")
-    if rig:
-        print(f"rig: modes within {args.rig_tolerance:g} % of {', '.join(f'{f:g}' for f in rig)} Hz are flagged 'rig'")
-    if any("low-MPC" in f for f in flags):
-        print(f"low-MPC: modal phase collinearity below {args.min_mpc:g} (a doubtful, complex-looking pole)")
+    from lumpdyn.workflows.text import identify_text
+
+    print(identify_text(run_, rig))
     for path in written:
         print(f"wrote {path}")
     return 0

@@ -80,14 +80,9 @@ def run(args) -> int:
     if args.json:
         print_json(out)
         return 0
-    link = run_.extra["link"]
-    print(f"{len(run_.extra['f_exp'])} identified modes against the model ({len(link.modes.frequencies_hz)} modes); "
-          f"sensors carried by nodes {sorted(set(int(n) for n in link.carriers))}")  # fmt: skip
-    print(f"{'exp':>4} {'f_exp [Hz]':>11} {'num':>4} {'label':<24} {'f_num [Hz]':>11} {'error':>8} {'MAC':>6}")
-    for p in out["pairs"]:
-        print(f"{p['experimental_mode']:>4} {p['frequency_exp_hz']:11.4g} {p['numerical_mode']:>4} {p['label']:<24} "
-              f"{p['frequency_num_hz']:11.4g} {p['frequency_error_pct']:+7.1f}% {p['mac']:6.3f}"
-              + ("  frequency!" if p["frequency_mismatch"] else ""))  # fmt: skip
+    from lumpdyn.workflows.text import correlate_text
+
+    print(correlate_text(run_))
     if any(p["frequency_mismatch"] for p in out["pairs"]):
         print(f"frequency!: the frequencies of this pair differ by more than {args.max_frequency_error:g} % "
               "(--max-frequency-error): paired by shape alone, check the configuration")

@@ -59,7 +59,7 @@ def run(args) -> int:
     from lumpdyn.cli.vehicle_options import setup_from_args
     from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.workflows.files import to_bytes
-    from lumpdyn.workflows.frf import PEAK_KEYS, frequency_lines, parse_points, run_frf, write_model_frf
+    from lumpdyn.workflows.frf import frequency_lines, parse_points, run_frf, write_model_frf
 
     if args.road and args.kind:
         raise InputError("--kind applies to force input; road FRFs are transmissibilities "
@@ -80,17 +80,9 @@ def run(args) -> int:
     if args.json:
         print_json(doc)
         return 0
-    d, res = doc["damping_n_s_per_m"], run_.frf
-    key, unit = PEAK_KEYS[res.kind]
-    cfg = doc["config"]
-    print(f"Losi 5ive-T {'body' if cfg['body'] else 'chassis'}-{cfg['arb']}; damping (ASSUMED) strut front "
-          f"{d['strut_front_n_s_per_m']:.4g}, rear {d['strut_rear_n_s_per_m']:.4g}, tyre {d['tyre_n_s_per_m']:.4g} "
-          "N s/m")  # fmt: skip
-    print(f"{res.kind} [{unit}], {f.size} lines {f[0]:g}-{f[-1]:g} Hz, inputs {', '.join(res.inputs)}; "
-          f"outputs {', '.join(res.outputs)}")  # fmt: skip
-    print(f"{'output':>6} {'input':>6} {'peak [Hz]':>10} {'|H| peak':>11}")
-    for pk in doc["peaks"]:
-        print(f"{pk['output']:>6} {pk['input']:>6} {pk['frequency_hz']:10.3f} {pk[key]:11.4g}")
+    from lumpdyn.workflows.text import frf_text
+
+    print(frf_text(run_))
     for path in written:
         print(f"wrote {path}")
     return 0

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from lumpdyn.cli.common import (Outputs, add_alias, figure_png, format_table, input_file, non_negative_float,
-                                positive_float, positive_int, print_json, progress_quiet, requires)
+from lumpdyn.cli.common import (Outputs, add_alias, input_file, non_negative_float, positive_float, positive_int,
+                                print_json, progress_quiet, requires)
 from lumpdyn.errors import InputError
 
 #: one-line help of each command this module registers (main lists them without importing more)
@@ -124,79 +124,30 @@ def run_table(args) -> int:
     return 0
 
 
-def convergence_figure(spec, rows, force, ax=None):
-    """The convergence diagram (Figure 2.2.2) as a matplotlib Figure (drawn on ``ax`` if given)."""
-    from lumpdyn.springs import theory
-
-    if ax is None:
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(6.4, 4.0))
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
-    ax.plot([n for n, _ in rows], [k for _, k in rows], "o-", label=f"FE coil, F = {force:g} N")
-    if spec.nominal_stiffness_n_per_m:
-        ax.axhline(spec.nominal_stiffness_n_per_m, color="k", ls="--", lw=1, label="nominal (catalogue)")
-    ax.axhline(theory.spring_stiffness(spec), color="C3", ls=":", lw=1, label="theory, eq. 2.2.1")
-    ax.set_xlabel("nodes per coil [-]")
-    ax.set_ylabel("stiffness [N/m]")
-    ax.set_title(f"{spec.name}: convergence")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    return fig
-
-
 def run_convergence(args) -> int:
     from lumpdyn._progress import progress
-    from lumpdyn.springs import coil, data, theory
+    from lumpdyn.workflows.springs import convergence_png, convergence_text, run_convergence as convergence
 
-    spec = data.spring(args.spring, args.diameter)
     nodes = _nodes_list(args.nodes)
     _check_force(args.force)
     outs = Outputs()
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
-    rows = []
-    with progress(len(nodes), f"{spec.name} convergence", quiet=progress_quiet(args), unit="model") as bar:
-        for n in nodes:
-            rows.append((n, coil.fe_stiffness(spec, n, args.force)))
-            bar.update(1)
-    nominal = spec.nominal_stiffness_n_per_m
+    with progress(len(nodes), f"{args.spring} convergence", quiet=progress_quiet(args), unit="model") as bar:
+        run_ = convergence(args.spring, nodes, args.force, args.diameter, step=bar.update)
     if png:
-        outs.add(png, figure_png(convergence_figure(spec, rows, args.force)))
+        outs.add(png, convergence_png(run_))
     written = outs.commit()
-    out = [{"nodes_per_coil": n, "stiffness_n_per_m": k,
-            "error_vs_nominal_pct": float(theory.percent_error(k, nominal)) if nominal else None} for n, k in rows]
     if args.json:
-        print_json({"spring": spec.name, "force_n": args.force, "helix_diameter_m": spec.helix_diameter_m,
-                    "theoretic_n_per_m": theory.spring_stiffness(spec), "nominal_n_per_m": nominal, "rows": out,
-                    **({"written": written} if written else {})})
+        print_json({**run_.to_dict(), **({"written": written} if written else {})})
         return 0
-    ref = data.reference("convergence")
-    thesis = dict(zip(ref.get("nodes_per_coil", []), ref.get("stiffness_n_per_m", [])))
-    if ref.get("spring") != spec.name or spec.diameter_source != "printed" or args.force != ref.get("force_n", args.force):
-        thesis = {}  # Table 2.2.1 is for front-gold only; the stiffness is linear, so any force compares
-    print(f"{spec.name}: FE stiffness against nodes per coil (F = {args.force:g} N, nominal {nominal} N/m)")
-    head = ["nodes", "stiffness [N/m]", "error [%]"] + (["thesis T2.2.1 [N/m]"] if thesis else [])
-    table = [[r["nodes_per_coil"], r["stiffness_n_per_m"], r["error_vs_nominal_pct"]]
-             + ([thesis.get(r["nodes_per_coil"])] if thesis else []) for r in out]
-    print(format_table(head, table, ["d", ".2f", "+.2f", ".2f"][:len(head)]))
+    print(convergence_text(run_))
     for path in written:
         print(f"wrote {path}")
     return 0
 
 
-def _fit_dict(readings, result) -> dict:
-    return {"kind": readings.kind, "file": readings.source, "n_points": result.n_points,
-            "springs_in_parallel": readings.springs_in_parallel, "gravity_m_per_s2": readings.gravity_m_per_s2,
-            "stiffness_n_per_m": result.stiffness_n_per_m, "free_fit_slope_n_per_m": result.free_slope_n_per_m,
-            "free_fit_intercept_n": result.free_intercept_n, "r2": result.r2, "r2_adjusted": result.r2_adjusted,
-            "elongation_m": result.elongation_m, "force_n": result.force_n}
-
-
 def run_fit(args) -> int:
-    from lumpdyn.springs import data, tension
+    from lumpdyn.workflows.springs import fit_text, run_fit as fit
 
     input_file(args.csv, "CSV")
     requires(args, "--compression-parallel", "--compression", given=args.compression_parallel is not None)
@@ -205,56 +156,25 @@ def run_fit(args) -> int:
         input_file(args.compression, "--compression")
         if args.test != "tension":
             raise InputError("--compression needs CSV to be a tension test (--test tension)")
-    g = data.gravity() if args.gravity is None else args.gravity
-    first = tension.read_readings(args.csv, args.test, args.parallel, g)
-    tests = [first]
-    if args.compression:
-        tests.append(tension.read_readings(args.compression, "compression", args.compression_parallel or 1, g))
-    fits = [tension.fit(t) for t in tests]
-    tol = {} if args.tolerance is None else {"tolerance_pct": args.tolerance}  # default: the library's
-    check = tension.linearity(tests[0], tests[1], **tol) if len(tests) == 2 else None
-    if args.json:
-        obj = {"tests": [_fit_dict(t, r) for t, r in zip(tests, fits)]}
-        if check:
-            obj["linearity"] = {"linear": check.linear, "slope_difference_pct": check.slope_difference_pct,
-                                "tolerance_pct": check.tolerance_pct,
-                                "combined_stiffness_n_per_m": check.combined.stiffness_n_per_m,
-                                "combined_r2_adjusted": check.combined.r2_adjusted}
-        print_json(obj)
-        return 0
-    for t, r in zip(tests, fits):
-        par = f", {t.springs_in_parallel} springs in parallel (force split)" if t.springs_in_parallel > 1 else ""
-        print(f"{t.kind} test {t.source}: {r.n_points} points, g = {t.gravity_m_per_s2} m/s^2{par}")
-        print(f"  stiffness (line through 0,0)  {r.stiffness_n_per_m:10.2f} N/m")
-        print(f"  free fit: slope {r.free_slope_n_per_m:.2f} N/m, intercept {r.free_intercept_n:+.3f} N, "
-              f"R2 {r.r2:.4f}, adjusted R2 (eq. 2.4.4) {r.r2_adjusted:.4f}")
-    if check:
-        verdict = "linear" if check.linear else "NOT linear"
-        print(f"tension vs compression: slopes differ by {check.slope_difference_pct:+.2f} % "
-              f"(tolerance {check.tolerance_pct:g} %): the spring is {verdict} across them; "
-              f"one line through both: {check.combined.stiffness_n_per_m:.2f} N/m, "
-              f"adjusted R2 {check.combined.r2_adjusted:.4f}")
+    run_ = fit(args.csv, args.test, args.parallel, args.compression, args.compression_parallel or 1, args.gravity,
+               args.tolerance)  # fmt: skip
+    print_json(run_.to_dict()) if args.json else print(fit_text(run_))
     return 0
 
 
 def run_build(args) -> int:
-    from lumpdyn.fe.io import model_text
-    from lumpdyn.springs import coil, data
+    from lumpdyn.workflows.springs import run_build as build
 
     outs = Outputs()
     out = outs.file(args.out, "--out", MODEL_SUFFIXES)
     _check_nodes(args.nodes)
     _check_force(args.force)
-    spec = data.spring(args.spring, args.diameter)
-    model, layout = coil.spring_model(spec, args.nodes, args.force)
-    outs.add(out, model_text(model, out.suffix.lower()))
-    written = outs.commit()
-    info = {"spring": spec.name, "out": str(args.out), "nodes_per_coil": args.nodes, "n_rod": layout.n_segments,
-            "n_nodes": model.n_nodes, "bottom_node": layout.bottom_node, "top_node": layout.top_node,
-            "force_n": args.force, "helix_diameter_m": spec.helix_diameter_m, "written": written}
+    run_ = build(args.spring, args.nodes, args.force, args.diameter, out.suffix.lower())
+    outs.add(out, run_.extra["text"])
+    d = {**run_.to_dict(), "out": str(args.out), "written": outs.commit()}
     if args.json:
-        print_json(info)
+        print_json(d)
     else:
-        print(f"wrote {args.out}: {spec.name}, {layout.n_segments} Rod elements, {model.n_nodes} nodes; "
-              f"load {args.force:g} N on node {layout.bottom_node} (uz), node {layout.top_node} fixed")
+        print(f"wrote {args.out}: {d['spring']}, {d['n_rod']} Rod elements, {d['n_nodes']} nodes; "
+              f"load {args.force:g} N on node {d['bottom_node']} (uz), node {d['top_node']} fixed")
     return 0

@@ -267,3 +267,54 @@ def study_text(run) -> str:
     return "\n".join(lines)
 
 
+def identify_text(run, rig=()) -> str:
+    """The text `lumpdyn ema identify` prints: the modes with their flags (``rig``: the rig frequencies)."""
+    result, flags, lines = run.result, run.flags, []
+    say = lines.append
+    say(f"band {result.band_hz[0]:g}-{result.band_hz[1]:g} Hz, model order up to {result.max_order}, "
+          f"{len(result)} modes")
+    say(f"{'mode':>4} {'f [Hz]':>10} {'zeta [%]':>9} {'MPC':>6} {'MPD [deg]':>9}  flags")
+    for k in range(len(result)):
+        say(f"{k + 1:>4} {result.frequency_hz[k]:>10.4f} {100 * result.damping_ratio[k]:>9.3f} "
+              f"{result.mpc[k]:>6.3f} {result.mpd_deg[k]:>9.2f}  {','.join(flags[k])}")
+    if rig:
+        say(f"rig: modes within {run.doc['rig_tolerance_pct']:g} % of {', '.join(f'{f:g}' for f in rig)} Hz are flagged 'rig'")
+    if any("low-MPC" in f for f in flags):
+        say(f"low-MPC: modal phase collinearity below {run.doc['min_mpc']:g} (a doubtful, complex-looking pole)")
+    return "\n".join(lines)
+
+
+def correlate_text(run) -> str:
+    """The pairs of identified and model modes, as `lumpdyn ema correlate` prints them."""
+    lines = []
+    say = lines.append
+    link = run.extra["link"]
+    say(f"{len(run.extra['f_exp'])} identified modes against the model ({len(link.modes.frequencies_hz)} modes); "
+          f"sensors carried by nodes {sorted(set(int(n) for n in link.carriers))}")  # fmt: skip
+    say(f"{'exp':>4} {'f_exp [Hz]':>11} {'num':>4} {'label':<24} {'f_num [Hz]':>11} {'error':>8} {'MAC':>6}")
+    for p in run.doc["pairs"]:
+        say(f"{p['experimental_mode']:>4} {p['frequency_exp_hz']:11.4g} {p['numerical_mode']:>4} {p['label']:<24} "
+              f"{p['frequency_num_hz']:11.4g} {p['frequency_error_pct']:+7.1f}% {p['mac']:6.3f}"
+              + ("  frequency!" if p["frequency_mismatch"] else ""))  # fmt: skip
+    return "\n".join(lines)
+
+
+def frf_text(run) -> str:
+    """The summary `lumpdyn frf` prints: the damping, the kind, each FRF's peak."""
+    from lumpdyn.workflows.frf import PEAK_KEYS
+
+    doc, lines = run.doc, []
+    say = lines.append
+    d, res = doc["damping_n_s_per_m"], run.frf
+    key, unit = PEAK_KEYS[res.kind]
+    cfg = doc["config"]
+    say(f"Losi 5ive-T {'body' if cfg['body'] else 'chassis'}-{cfg['arb']}; damping (ASSUMED) strut front "
+          f"{d['strut_front_n_s_per_m']:.4g}, rear {d['strut_rear_n_s_per_m']:.4g}, tyre {d['tyre_n_s_per_m']:.4g} "
+          "N s/m")  # fmt: skip
+    f = res.frequency_hz
+    say(f"{res.kind} [{unit}], {f.size} lines {f[0]:g}-{f[-1]:g} Hz, inputs {', '.join(res.inputs)}; "
+        f"outputs {', '.join(res.outputs)}")  # fmt: skip
+    say(f"{'output':>6} {'input':>6} {'peak [Hz]':>10} {'|H| peak':>11}")
+    for pk in doc["peaks"]:
+        say(f"{pk['output']:>6} {pk['input']:>6} {pk['frequency_hz']:10.3f} {pk[key]:11.4g}")
+    return "\n".join(lines)
