@@ -52,86 +52,9 @@ def register(ema_sub) -> None:
     p.set_defaults(func=run)
 
 
-def _read_time(paths, channels):
-    """One TimeData from every file, stacked channel by channel."""
-    from lumpdyn.ema.data import TimeData
-    from lumpdyn.ema.estimate import volts_to_si
-    from lumpdyn.ema.io.tabular import read_channel_table, read_time_csv
-    from lumpdyn.ema.io.uff import read_uff_time
-    import numpy as np
-
-    table = read_channel_table(channels) if channels else None
-    parts = []
-    for p in paths:
-        if p.suffix.lower() == ".csv":
-            t = read_time_csv(p, quantity="voltage" if table else "unknown")
-            parts.append(volts_to_si(t, table) if table else t)
-        else:
-            parts.append(read_uff_time(p))
-    first = parts[0]
-    for p, t in zip(paths[1:], parts[1:]):
-        if t.n_samples != first.n_samples or abs(t.sample_rate_hz - first.sample_rate_hz) > 1e-9 * first.sample_rate_hz:
-            raise InputError(f"{p}: {t.n_samples} samples at {t.sample_rate_hz:g} Hz, {paths[0]} has "
-                             f"{first.n_samples} at {first.sample_rate_hz:g} Hz (the files must match)")
-    if len(parts) == 1:
-        return first
-    return TimeData(np.vstack([t.signals for t in parts]), first.sample_rate_hz,
-                    sum((t.labels for t in parts), ()), sum((t.quantities for t in parts), ()), first.start_s,
-                    {"source": ", ".join(str(p) for p in paths)})
-
-
-def _references(data, option: str | None) -> list[str]:
-    """The reference labels: named ones checked to be single force channels, or every force channel."""
-    labels, quantities = list(data.labels), list(data.quantities)
-    if option is None:
-        refs = [s for s, q in zip(labels, quantities) if q == "force"]
-        if not refs:
-            raise InputError(f"no force channel among {', '.join(labels)}: no usable FRF reference (name a force "
-                             "channel with --reference, or give CSV quantities with --channels)")
-        return refs
-    refs = [t.strip() for t in option.split(",") if t.strip()]
-    if not refs:
-        raise InputError(f"--reference {option!r}: no channel named; give the force channel(s), e.g. 9+Z")
-    twice = sorted({r for r in refs if refs.count(r) > 1})
-    if twice:
-        raise InputError(f"--reference {option}: {', '.join(twice)} named twice (each force channel once)")
-    for r in refs:
-        hits = [i for i, s in enumerate(labels) if s == r]
-        if len(hits) != 1:
-            where = f"is repeated (channels {', '.join(str(i + 1) for i in hits)})" if hits else "is not a channel"
-            raise InputError(f"--reference {r}: {where} of the time data ({', '.join(labels)})")
-        q = quantities[hits[0]]
-        if q not in ("force", "unknown", "voltage"):
-            raise InputError(f"--reference {r}: the channel is {q}, not a force; an FRF needs a force reference "
-                             "(this data holds no usable one)")
-    return refs
-
-
-def _unique_responses(data, refs) -> None:
-    """Refuse response channels that share a label: an FRF file holds one FRF per response and reference."""
-    labels = list(data.labels)
-    for r in dict.fromkeys(s for s in labels if s not in refs):
-        hits = [i + 1 for i, s in enumerate(labels) if s == r]
-        if len(hits) > 1:
-            raise InputError(f"response {r} is recorded twice (channels {', '.join(map(str, hits))} of "
-                             f"{', '.join(labels)}): an FRF file holds one FRF per response and reference; "
-                             "give the channels their own points (--channels for CSV)")
-
-
-def _segment_length(n_samples: int, averages: int | None, overlap: float) -> int | None:
-    """Samples per segment giving ``averages`` segments at ``overlap``, or None for the library default."""
-    if averages is None:
-        return None
-    n = int(n_samples / (1 + (averages - 1) * (1 - overlap)))
-    while n >= 8 and 1 + (n_samples - n) // max(1, int(round(n * (1 - overlap)))) < averages:
-        n -= 1  # the library rounds the step between segments: a few samples shorter may be needed
-    if n < 8:
-        raise InputError(f"--averages {averages}: segments of {n} samples are too short ({n_samples} samples)")
-    return n
-
-
 def run(args) -> int:
-    from lumpdyn.workflows.ema import frf_file, run_estimate
+    from lumpdyn.workflows.ema import (check_unique_responses, frf_file, read_time_files, reference_channels,
+                                       run_estimate, segment_length)
 
     if not args.overlap < 100:
         raise InputError(f"--overlap {args.overlap:g}: must be below 100 %")
@@ -142,11 +65,14 @@ def run(args) -> int:
             raise InputError("--channels applies to CSV time files only (UFF files carry their units)")
     outs = Outputs(inputs=paths + ([args.channels] if args.channels else []))
     out = outs.file(args.out, "--out", OUT_SUFFIXES)
-    data = _read_time(paths, args.channels)
-    refs = _references(data, args.reference)
-    _unique_responses(data, refs)
+    data = read_time_files(paths, args.channels)
+    if args.reference is None and "force" not in data.quantities:
+        raise InputError(f"no force channel among {', '.join(data.labels)}: no usable FRF reference (name a force "
+                         "channel with --reference, or give CSV quantities with --channels)")  # fmt: skip
+    refs = reference_channels(data, args.reference, "--reference")
+    check_unique_responses(data, refs)
     overlap = args.overlap / 100.0
-    nperseg = _segment_length(data.n_samples, args.averages, overlap)
+    nperseg = segment_length(data.n_samples, args.averages, overlap, "--averages")
     with option_words(*WORDS):
         run_ = run_estimate(data, refs, args.estimator, nperseg, overlap, args.window, args.kind)
     frf, doc = run_.frf, {"out": str(out), **run_.to_dict(), "overlap_pct": args.overlap}

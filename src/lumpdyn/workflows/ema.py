@@ -146,3 +146,84 @@ def frf_file(frf, fmt: str, id_line: str = "lumpdyn") -> bytes:
     if fmt == "csv":
         return to_bytes(write_frf_csv, frf)
     return to_bytes(write_uff58, frf, id_line=id_line)
+
+
+def read_time_files(paths, channels=None):
+    """One TimeData from time files (CSV or UFF 58), stacked channel by channel; ``channels`` a channel
+    table for CSV signals in volts."""
+    from lumpdyn.ema.data import TimeData
+    from lumpdyn.ema.estimate import volts_to_si
+    from lumpdyn.ema.io.tabular import read_channel_table, read_time_csv
+    from lumpdyn.ema.io.uff import read_uff_time
+    import numpy as np
+
+    table = read_channel_table(channels) if channels else None
+    parts = []
+    for p in paths:
+        if p.suffix.lower() == ".csv":
+            t = read_time_csv(p, quantity="voltage" if table else "unknown")
+            parts.append(volts_to_si(t, table) if table else t)
+        else:
+            parts.append(read_uff_time(p))
+    first = parts[0]
+    for p, t in zip(paths[1:], parts[1:]):
+        if t.n_samples != first.n_samples or abs(t.sample_rate_hz - first.sample_rate_hz) > 1e-9 * first.sample_rate_hz:
+            raise InputError(f"{p}: {t.n_samples} samples at {t.sample_rate_hz:g} Hz, {paths[0]} has "
+                             f"{first.n_samples} at {first.sample_rate_hz:g} Hz (the files must match)")
+    if len(parts) == 1:
+        return first
+    return TimeData(np.vstack([t.signals for t in parts]), first.sample_rate_hz,
+                    sum((t.labels for t in parts), ()), sum((t.quantities for t in parts), ()), first.start_s,
+                    {"source": ", ".join(str(p) for p in paths)})
+
+
+def reference_channels(data, given: str | None, name: str = "reference") -> list[str]:
+    """The reference labels: those ``given`` (comma-separated) checked to be single force channels, or every
+    force channel; ``name`` is what messages call the choice (a front end passes its option's name)."""
+    option = given
+    labels, quantities = list(data.labels), list(data.quantities)
+    if option is None:
+        refs = [s for s, q in zip(labels, quantities) if q == "force"]
+        if not refs:
+            raise InputError(f"no force channel among {', '.join(labels)}: no usable FRF reference (name a force "
+                             f"channel as the {name}, or give the CSV channels' quantities in a channel table)")
+        return refs
+    refs = [t.strip() for t in option.split(",") if t.strip()]
+    if not refs:
+        raise InputError(f"{name} {option!r}: no channel named; give the force channel(s), e.g. 9+Z")
+    twice = sorted({r for r in refs if refs.count(r) > 1})
+    if twice:
+        raise InputError(f"{name} {option}: {', '.join(twice)} named twice (each force channel once)")
+    for r in refs:
+        hits = [i for i, s in enumerate(labels) if s == r]
+        if len(hits) != 1:
+            where = f"is repeated (channels {', '.join(str(i + 1) for i in hits)})" if hits else "is not a channel"
+            raise InputError(f"{name} {r}: {where} of the time data ({', '.join(labels)})")
+        q = quantities[hits[0]]
+        if q not in ("force", "unknown", "voltage"):
+            raise InputError(f"{name} {r}: the channel is {q}, not a force; an FRF needs a force reference "
+                             "(this data holds no usable one)")
+    return refs
+
+
+def check_unique_responses(data, refs) -> None:
+    """Refuse response channels that share a label: an FRF file holds one FRF per response and reference."""
+    labels = list(data.labels)
+    for r in dict.fromkeys(s for s in labels if s not in refs):
+        hits = [i + 1 for i, s in enumerate(labels) if s == r]
+        if len(hits) > 1:
+            raise InputError(f"response {r} is recorded twice (channels {', '.join(map(str, hits))} of "
+                             f"{', '.join(labels)}): an FRF file holds one FRF per response and reference; "
+                             "give the channels their own points (a channel table for CSV)")
+
+
+def segment_length(n_samples: int, averages: int | None, overlap: float, name: str = "averages") -> int | None:
+    """Samples per segment giving ``averages`` segments at ``overlap``, or None for the library default."""
+    if averages is None:
+        return None
+    n = int(n_samples / (1 + (averages - 1) * (1 - overlap)))
+    while n >= 8 and 1 + (n_samples - n) // max(1, int(round(n * (1 - overlap)))) < averages:
+        n -= 1  # the library rounds the step between segments: a few samples shorter may be needed
+    if n < 8:
+        raise InputError(f"{name} {averages}: segments of {n} samples are too short ({n_samples} samples)")
+    return n

@@ -79,9 +79,9 @@ def config_keys(mapping: dict, where: str, extra: dict | None = None, table: str
     for key, value in mapping.items():
         new = OLD_KEYS.get(key)
         if new is not None:
-            warnings.warn(f"{where}: {table} key {key!r} is deprecated; write {new!r}", FutureWarning, stacklevel=2)
             if new in mapping:
                 raise DataFileError(f"{where}: {table} {key!r} and {new!r} both given; write {new!r} only")
+            warnings.warn(f"{where}: {table} key {key!r} is deprecated; write {new!r}", FutureWarning, stacklevel=2)
             key = new
         if key not in known:
             raise DataFileError(f"{where}: unknown {table} key {key!r}; keys are {', '.join(known)}")
