@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from lumpdyn.cli.common import (Outputs, add_alias, input_file, option_words, positive_float, positive_int, print_json,
-                                requires)
+from lumpdyn.cli.common import Outputs, add_alias, input_file, positive_float, positive_int, print_json, requires
 from lumpdyn.errors import InputError
 
 
@@ -68,9 +67,7 @@ def run(args) -> int:
     requires(args, "--wheel-points", "--geometry", given=args.wheel_points != WHEEL_POINTS)
     if len(wheels) != 4 or len(set(wheels)) != 4:
         raise InputError(f"--wheel-points {args.wheel_points}: give four different node numbers")
-    with option_words((f"geometry {args.geometry}:", f"--geometry {args.geometry}:"),
-                      ("(name the wheel centres)", "(name the wheel centres with --wheel-points)")):
-        geo = sensor_geometry(args.sensors, args.geometry, wheels)
+    geo = sensor_geometry(args.sensors, args.geometry, wheels, ("--geometry", "--wheel-points"))
     run_ = run_correlate(setup_from_args(args, modes=args.modes), args.result, geo, args.min_mac,
                          args.max_frequency_error)  # fmt: skip
     if png:

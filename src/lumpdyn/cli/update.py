@@ -71,25 +71,11 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _parse_bounds(items) -> dict:
-    out = {}
-    for item in items:
-        name, sep, rng = str(item).partition("=")
-        lo, sep2, hi = rng.partition(":")
-        try:
-            if not (sep and sep2 and name.strip()):
-                raise ValueError
-            out[name.strip()] = (float(lo), float(hi))
-        except ValueError:
-            raise InputError(f"--bounds {item}: expected NAME=LO:HI with numbers") from None
-    return out
-
-
 def run(args) -> int:
     from lumpdyn._progress import progress
     from lumpdyn.cli.vehicle_options import setup_from_args
     from lumpdyn.workflows.setup import setup_text
-    from lumpdyn.workflows.testing import run_update
+    from lumpdyn.workflows.testing import parse_bounds, run_update
 
     outs = Outputs()
     out_dir = outs.directory(args.out, "--out") if args.out else None
@@ -98,7 +84,7 @@ def run(args) -> int:
         raise InputError(f"--out {args.out}: would overwrite MEASURED {args.measured} with the update's results; "
                          "choose another folder")
     names = [n.strip() for n in args.parameters.split(",") if n.strip()]
-    bounds = _parse_bounds(args.bounds)
+    bounds = parse_bounds(args.bounds, "--bounds")
     measured = input_file(args.measured, "MEASURED")
     sensors = args.sensors if args.sensors in (None, "test1", "test3") else input_file(args.sensors, "--sensors")
     setup = setup_from_args(args, modes=args.modes)

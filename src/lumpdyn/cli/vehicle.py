@@ -90,7 +90,7 @@ def run_modal(args) -> int:
     outs = Outputs()
     png = png_folder(outs, args.plot, "--png") if args.plot else None
     setup = setup_from_args(args, modes=args.modes)
-    if setup.model.damping and not args.damped:
+    if args.damping and not args.damped:  # a --config Setup's [damping] is for the runs that use it
         raise InputError("--damping changes the damped analysis only; add --damped")
     with option_words(*WORDS):
         res = (run_damped if args.damped else modal)(setup, args.sensors)

@@ -124,22 +124,9 @@ def config_from_args(args):
 
 def parse_set(items) -> dict:
     """``["NAME=VALUE", ...]`` -> ``{NAME: float}``; a malformed item is one InputError line."""
-    import math
+    from lumpdyn.workflows.setup import parse_values
 
-    out = {}
-    for item in items or []:
-        name, sep, value = str(item).partition("=")
-        name = name.strip()
-        if not sep or not name:
-            raise InputError(f"--set {item}: expected NAME=VALUE")
-        try:
-            v = float(value)
-        except ValueError:
-            raise InputError(f"--set {item}: {value.strip()!r} is not a number") from None
-        if not math.isfinite(v):
-            raise InputError(f"--set {item}: the value must be finite")
-        out[name] = v
-    return out
+    return parse_values(items, "--set")
 
 
 def setup_from_args(args, modes=None):

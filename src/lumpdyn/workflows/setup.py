@@ -311,3 +311,21 @@ def setup_of(built, values: dict, rig_point=None, note: str = "", damping: dict 
     cfg = {k: v for k, v in cfg.items() if v is not None and k in CONFIG_KEYS}
     return Setup(ModelSetup(cfg, {k: float(v) for k, v in values.items()}, dict(damping or {}),
                             None if rig_point is None else str(rig_point)), note=note)  # fmt: skip
+
+
+def parse_values(items, name: str = "value") -> dict:
+    """``["NAME=VALUE", ...]`` -> ``{NAME: float}`` (finite); ``name`` is what messages call an item."""
+    out = {}
+    for item in items or []:
+        key, sep, value = str(item).partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise InputError(f"{name} {item}: expected NAME=VALUE")
+        try:
+            v = float(value)
+        except ValueError:
+            raise InputError(f"{name} {item}: {value.strip()!r} is not a number") from None
+        if not math.isfinite(v):
+            raise InputError(f"{name} {item}: the value must be finite")
+        out[key] = v
+    return out

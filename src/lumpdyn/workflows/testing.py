@@ -144,9 +144,9 @@ def read_identified_modes(path):
     return np.array(freqs), labels, np.array(cols).T
 
 
-def sensor_geometry(points=None, geometry=None, wheels=WHEEL_POINTS):
+def sensor_geometry(points=None, geometry=None, wheels=WHEEL_POINTS, names=("geometry", "wheel centres")):
     """The test's sensor geometry: a points CSV, a geometry UFF (``wheels`` its wheel-centre nodes), or the
-    thesis's points (Tables 5.2.2, 5.3.3.1)."""
+    thesis's points (Tables 5.2.2, 5.3.3.1); ``names`` are what messages call the file and the wheel nodes."""
     from dataclasses import replace
 
     from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
@@ -159,8 +159,8 @@ def sensor_geometry(points=None, geometry=None, wheels=WHEEL_POINTS):
     geo = read_uff_geometry(geometry)
     missing = [w for w in wheels if w not in geo.point_ids]
     if missing:
-        raise InputError(f"geometry {geometry}: wheel node(s) {', '.join(missing)} not in the file "
-                         "(name the wheel centres)")  # fmt: skip
+        raise InputError(f"{names[0]} {geometry}: wheel node(s) {', '.join(missing)} not in the file "
+                         f"(name the wheel centres with {names[1]})")  # fmt: skip
     group = tuple("wheel" if p in wheels else "chassis" for p in geo.point_ids)
     return replace(geo, meta={**geo.meta, "group": group})
 
@@ -228,6 +228,21 @@ def update_sensors(base, measured, sensors):
         raise InputError(f"a measured shape point is not in the sensor geometry ({exc})") from None
     signs = [1.0 if parse_dof(lab)[1] > 0 else -1.0 for lab in measured.points]
     return type(lay)(tuple(measured.points), lay.xyz, lay.directions * [[s] for s in signs], lay.carriers)
+
+
+def parse_bounds(items, name: str = "bounds") -> dict:
+    """``["NAME=LO:HI", ...]`` -> ``{NAME: (lo, hi)}`` [SI]; ``name`` is what messages call the list."""
+    out = {}
+    for item in items:
+        key, sep, rng = str(item).partition("=")
+        lo, sep2, hi = rng.partition(":")
+        try:
+            if not (sep and sep2 and key.strip()):
+                raise ValueError
+            out[key.strip()] = (float(lo), float(hi))
+        except ValueError:
+            raise InputError(f"{name} {item}: expected NAME=LO:HI with numbers") from None
+    return out
 
 
 class UpdateRun(RunResult):
