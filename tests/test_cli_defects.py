@@ -114,7 +114,11 @@ def test_10_one_name_per_concept(cli, tmp_path):
     assert default(("plan",), "--sensor-count").type is int
     assert default(("plan",), "--targets").metavar == "LABELS"
     assert default(("update",), "--min-mac").default == default(("ema", "correlate"), "--min-mac").default
-    code, out, err = cli("plan", "--sensors", "9", "--json")  # the old spelling still works, with a note
+    import warnings
+
+    with warnings.catch_warnings():  # the note is a FutureWarning: shown whatever the run's filters
+        warnings.simplefilter("default", FutureWarning)
+        code, out, err = cli("plan", "--sensors", "9", "--json")  # the old spelling still works, with a note
     assert code == 0 and "--sensors is deprecated; use --sensor-count" in err and len(json.loads(out)["sensors"]) == 9
 
 
