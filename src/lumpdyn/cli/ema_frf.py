@@ -52,99 +52,9 @@ def register(ema_sub) -> None:
     p.set_defaults(func=run)
 
 
-def _read_time(paths, channels):
-    """One TimeData from every file, stacked channel by channel."""
-    from lumpdyn.ema.data import TimeData
-    from lumpdyn.ema.estimate import volts_to_si
-    from lumpdyn.ema.io.tabular import read_channel_table, read_time_csv
-    from lumpdyn.ema.io.uff import read_uff_time
-    import numpy as np
-
-    table = read_channel_table(channels) if channels else None
-    parts = []
-    for p in paths:
-        if p.suffix.lower() == ".csv":
-            t = read_time_csv(p, quantity="voltage" if table else "unknown")
-            parts.append(volts_to_si(t, table) if table else t)
-        else:
-            parts.append(read_uff_time(p))
-    first = parts[0]
-    for p, t in zip(paths[1:], parts[1:]):
-        if t.n_samples != first.n_samples or abs(t.sample_rate_hz - first.sample_rate_hz) > 1e-9 * first.sample_rate_hz:
-            raise InputError(f"{p}: {t.n_samples} samples at {t.sample_rate_hz:g} Hz, {paths[0]} has "
-                             f"{first.n_samples} at {first.sample_rate_hz:g} Hz (the files must match)")
-    if len(parts) == 1:
-        return first
-    return TimeData(np.vstack([t.signals for t in parts]), first.sample_rate_hz,
-                    sum((t.labels for t in parts), ()), sum((t.quantities for t in parts), ()), first.start_s,
-                    {"source": ", ".join(str(p) for p in paths)})
-
-
-def _references(data, option: str | None) -> list[str]:
-    """The reference labels: named ones checked to be single force channels, or every force channel."""
-    labels, quantities = list(data.labels), list(data.quantities)
-    if option is None:
-        refs = [s for s, q in zip(labels, quantities) if q == "force"]
-        if not refs:
-            raise InputError(f"no force channel among {', '.join(labels)}: no usable FRF reference (name a force "
-                             "channel with --reference, or give CSV quantities with --channels)")
-        return refs
-    refs = [t.strip() for t in option.split(",") if t.strip()]
-    if not refs:
-        raise InputError(f"--reference {option!r}: no channel named; give the force channel(s), e.g. 9+Z")
-    twice = sorted({r for r in refs if refs.count(r) > 1})
-    if twice:
-        raise InputError(f"--reference {option}: {', '.join(twice)} named twice (each force channel once)")
-    for r in refs:
-        hits = [i for i, s in enumerate(labels) if s == r]
-        forces = [i for i in hits if quantities[i] == "force"]
-        hits = forces if len(hits) > 1 and len(forces) == 1 else hits  # the driving point: force and motion
-        if len(hits) != 1:
-            where = f"is repeated (channels {', '.join(str(i + 1) for i in hits)})" if hits else "is not a channel"
-            raise InputError(f"--reference {r}: {where} of the time data ({', '.join(labels)})")
-        q = quantities[hits[0]]
-        if q not in ("force", "unknown", "voltage"):
-            raise InputError(f"--reference {r}: the channel is {q}, not a force; an FRF needs a force reference "
-                             "(this data holds no usable one)")
-    return refs
-
-
-def _unique_responses(data, refs) -> None:
-    """Refuse response channels that share a label: an FRF file holds one FRF per response and reference.
-
-    Channels are told apart by quantity as well as label: a force and an acceleration at one point and
-    direction (the driving point) are a reference and a response."""
-    from lumpdyn.ema.estimate import channel_rows
-
-    labels = list(data.labels)
-    ref_rows = set(channel_rows(data, refs, "reference", ("force",)))
-    responses = [i for i in range(len(labels)) if i not in ref_rows]
-    for r in dict.fromkeys(labels[i] for i in responses):
-        hits = [i + 1 for i in responses if labels[i] == r]
-        if len(hits) > 1:
-            raise InputError(f"response {r} is recorded twice (channels {', '.join(map(str, hits))} of "
-                             f"{', '.join(labels)}): an FRF file holds one FRF per response and reference; "
-                             "give the channels their own points (--channels for CSV)")
-
-
-def _segment_length(n_samples: int, averages: int | None, overlap: float) -> int | None:
-    """Samples per segment giving ``averages`` segments at ``overlap``, or None for the library default."""
-    if averages is None:
-        return None
-    n = int(n_samples / (1 + (averages - 1) * (1 - overlap)))
-    while n >= 8 and 1 + (n_samples - n) // max(1, int(round(n * (1 - overlap)))) < averages:
-        n -= 1  # the library rounds the step between segments: a few samples shorter may be needed
-    if n < 8:
-        raise InputError(f"--averages {averages}: segments of {n} samples are too short ({n_samples} samples)")
-    return n
-
-
 def run(args) -> int:
-    from lumpdyn.cli.ema import _made
-    from lumpdyn.ema.estimate import estimate_frf
-    from lumpdyn.ema.io.tabular import write_frf_csv
-    from lumpdyn.ema.io.uff import write_uff58
-    import numpy as np
+    from lumpdyn.workflows.ema import (check_unique_responses, frf_file, read_time_files, reference_channels,
+                                       run_estimate, segment_length)
 
     if not args.overlap < 100:
         raise InputError(f"--overlap {args.overlap:g}: must be below 100 %")
@@ -155,35 +65,29 @@ def run(args) -> int:
             raise InputError("--channels applies to CSV time files only (UFF files carry their units)")
     outs = Outputs(inputs=paths + ([args.channels] if args.channels else []))
     out = outs.file(args.out, "--out", OUT_SUFFIXES)
-    data = _read_time(paths, args.channels)
-    refs = _references(data, args.reference)
-    _unique_responses(data, refs)
+    data = read_time_files(paths, args.channels)
+    if args.reference is None and "force" not in data.quantities:
+        raise InputError(f"no force channel among {', '.join(data.labels)}: no usable FRF reference (name a force "
+                         "channel with --reference, or give CSV quantities with --channels)")  # fmt: skip
+    refs = reference_channels(data, args.reference, "--reference")
+    check_unique_responses(data, refs)
     overlap = args.overlap / 100.0
-    nperseg = _segment_length(data.n_samples, args.averages, overlap)
+    nperseg = segment_length(data.n_samples, args.averages, overlap, "--averages")
     with option_words(*WORDS):
-        frf = estimate_frf(data, refs, method=args.estimator, nperseg=nperseg, overlap=overlap,
-                           window="hann" if args.window == "hann" else "boxcar", kind=args.kind)
-    if int(frf.meta["n_averages"]) == 1:
+        run_ = run_estimate(data, refs, args.estimator, nperseg, overlap, args.window, args.kind)
+    frf, doc = run_.frf, {"out": str(out), **run_.to_dict(), "overlap_pct": args.overlap}
+    if doc["n_averages"] == 1:
         print("lumpdyn: warning: one average: the coherence of a single average is 1 by construction and tells "
               "nothing of noise or nonlinearity; average several segments (--averages N, N > 1)", file=sys.stderr)
-    if out.suffix.lower() == ".csv":
-        outs.add(out, _made(lambda p: write_frf_csv(p, frf), ".csv"))
-    else:
-        try:
-            outs.add(out, _made(lambda p: write_uff58(p, frf, id_line=f"lumpdyn {args.estimator}")))
-        except InputError as exc:
-            raise InputError(f"--out {out}: {exc}; write a .csv instead") from None
-    outs.commit()
-    f = frf.frequency_hz
-    doc = {"out": str(out), "estimator": args.estimator, "kind": frf.kind, "references": list(frf.references),
-           "outputs": list(frf.outputs), "sample_rate_hz": data.sample_rate_hz, "n_samples": data.n_samples,
-           "n_averages": int(frf.meta["n_averages"]), "segment_samples": int(frf.meta["nperseg"]),
-           "window": args.window, "overlap_pct": args.overlap, "line_spacing_hz": float(f[1] - f[0]),
-           "band_hz": [float(f[0]), float(f[-1])],
-           "coherence_mean": [float(np.mean(frf.coherence[o])) for o in range(frf.n_outputs)]}
+    try:
+        outs.add(out, frf_file(frf, "csv" if out.suffix.lower() == ".csv" else "uff", f"lumpdyn {args.estimator}"))
+    except InputError as exc:
+        raise InputError(f"--out {out}: {exc}; write a .csv instead") from None
+    doc["written"] = outs.commit()
     if args.json:
         print_json(doc)
         return 0
+    f = frf.frequency_hz
     print(f"{args.estimator} {frf.kind}: {frf.n_outputs} outputs x {frf.n_references} references "
           f"({', '.join(frf.references)}), {f.size} lines {f[0]:g}-{f[-1]:g} Hz at {doc['line_spacing_hz']:g} Hz, "
           f"{doc['n_averages']} averages of {doc['segment_samples']} samples ({args.window} window, "
