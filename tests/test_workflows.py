@@ -19,7 +19,8 @@ FULL = Setup(ModelSetup({"body": True, "arb": "both", "front": "gold", "rear": "
 def test_setup_written_is_read_back_equal_from_a_path_and_from_streams(tmp_path):
     path = tmp_path / "setup.toml"
     write_setup(FULL, path)
-    assert read_setup(path) == FULL
+    # a vehicle file named relative to the setup file is found beside it
+    assert read_setup(path) == FULL.with_model(vehicle=str(tmp_path / "car.toml"))
     text = io.StringIO()
     write_setup(FULL, text)
     assert text.getvalue() == path.read_text() == setup_text(FULL)
