@@ -31,6 +31,7 @@ from lumpdyn.ema.identification.lsfd import (
 )
 from lumpdyn.ema.identification.plscf import plscf
 from lumpdyn.ema.identification.confirm import select_confirmed
+from lumpdyn.ema.identification.decimate import with_decimation
 from lumpdyn.ema.identification.identify_notes import (  # noqa: F401 (re-exported: their home before)
     BEYOND_SCATTER,
     BEYOND_SHARE,
@@ -298,10 +299,16 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
     stacked = None if len(sets) == 1 else stack(sets)
     data = sets[0] if stacked is None else stacked.data
     tol = dict(DEFAULT_TOLERANCES, **(tolerances or {}))
-    diagram = _diagram(data, band_hz, max_order, orders, weighting, damping_range, tol)
+
+    def diagram_and_selection(lines):  # on every line, or every D-th of an oversampled band (decimate.py)
+        diagram = _diagram(lines, band_hz, max_order, orders, weighting, damping_range, tol)
+        return diagram, _select(lines, diagram, select, min_support, rig_frequencies_hz, rig_tolerance,
+                                select_tolerance, method, residuals, damping_range)
+
+    diagram, (sel, reported) = with_decimation(
+        data, band_hz, max_order if orders is None else orders, diagram_and_selection,
+        refine_poles=method == "confirmed", residuals=residuals, damping_max=damping_range[1])
     step(1)
-    sel, reported = _select(data, diagram, select, min_support, rig_frequencies_hz, rig_tolerance,
-                            select_tolerance, method, residuals, damping_range)
     step(1)
     band = diagram.poles.band_hz
     fit = None
