@@ -31,9 +31,12 @@ from lumpdyn.ema.identification.confirm import _noise_of
 from lumpdyn.ema.identification.nls import refine
 from lumpdyn.ema.identification.plscf import band_slice
 
-#: lines kept in the narrowest half-power bandwidth ``2 zeta f_n`` (the usual guidance for a
-#: frequency resolution that resolves a resonance: a few lines inside its half-power points)
-LINES_PER_BANDWIDTH = 4
+#: lines kept in the narrowest half-power bandwidth ``2 zeta f_n``: with two, a line lies within a
+#: quarter bandwidth of every peak, so the sampled top is within 1 dB of the true one
+#: (``1 / sqrt(1 + (1/2)^2)``) and both half-power points lie between lines; with one, a peak
+#: could fall to its half-power points between lines.  What the decimated lines give is only the
+#: start of the refinement on all lines (within its reach of three bandwidths)
+LINES_PER_BANDWIDTH = 2
 #: never fewer lines in the band than this (sets smaller than twice this are never decimated)
 MIN_LINES = 2000
 #: and at least this many lines per model order (the equations per unknown of each FRF)
