@@ -21,7 +21,16 @@ read, JSON out): what is left of sdypy-EMA's time / 20 after it is the time a 20
 for the identification, printed beside what it takes in the whole process (the median of the
 whole process less that of start-up + read), and beside the diagram's bare LAPACK work.
 
-    python benchmarks/bench_ema.py [--order 300] [--repeat 5] [--threads 1] [--whole-repeat 3]
+The whole in-process identification (``identify``: diagram, confirmed selection, NLS, shapes) is
+timed beside them on the same data, against the same sdypy-EMA figure.
+
+Many lines (``--many``, on by default, issue 17): the same eight modes on 9 outputs x 50,000 lines
+(0.5-70 Hz at 1.39 mHz, 1 % noise), written to a UFF 58 file and identified at order 100 by the
+whole ``ema identify`` process (start to JSON), ``--whole-repeat`` runs; the pole estimation runs
+on every D-th line there (:mod:`lumpdyn.ema.identification.decimate`), the refinement on all.
+sdypy-EMA's script at ``pol_order_high=50`` is timed beside it on the same file.
+
+    python benchmarks/bench_ema.py [--order 300] [--repeat 5] [--threads 1] [--whole-repeat 3] [--no-many]
 """
 
 from __future__ import annotations
@@ -44,6 +53,8 @@ from threadpoolctl import threadpool_limits
 
 from _timing import run_timed  # benchmarks/ is the script's folder
 
+from lumpdyn.ema.data import FRFData
+from lumpdyn.ema.identification.identify import identify
 from lumpdyn.ema.identification.plscf import plscf
 from lumpdyn.ema.identification.select import select_auto
 from lumpdyn.ema.identification.stabilization import stabilization
@@ -85,7 +96,9 @@ def main():
     ap.add_argument("--threads", type=int, default=1, help="BLAS threads for both")
     ap.add_argument("--noise", type=float, default=0.01)
     ap.add_argument("--whole-repeat", type=int, default=3, help="runs of each whole process (0: none)")
+    ap.add_argument("--no-many", dest="many", action="store_false", help="leave out the 9 x 50,000-line case")
     args = ap.parse_args()
+    print(f"load (uptime): {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     data, truth = car_like("full", noise=args.noise, seed=0)
     band = (float(data.frequency_hz[0]), float(data.frequency_hz[-1]))
     print(f"data: {data.n_outputs} outputs x {data.frequency_hz.size} lines, {band[0]:g}-{band[1]:g} Hz, "
@@ -112,9 +125,13 @@ def main():
             model.select_closest_poles(list(truth.frequency_hz))
         return model
 
+    def whole_identify():
+        return identify(data, max_order=args.order, blas_threads=args.threads)
+
     with threadpool_limits(args.threads):
         ours()  # warm-up (imports, caches)
         t_ours, all_ours, (diagram, sel) = timed(ours, args.repeat)
+        t_id, all_id, res_id = timed(whole_identify, args.repeat)
         if EMA is not None:
             t_theirs, all_theirs, model = timed(theirs, args.repeat_sdypy)
     print(f"\nlumpdyn  pLSCF + stabilization + automatic selection: median {t_ours:.3f} s "
@@ -122,7 +139,13 @@ def main():
           f"{diagram.counts()['s']} stable; eigen-solver fallbacks at "
           f"{len(diagram.poles.info['root_fallbacks'])} orders")
     fe1, ze1 = report("lumpdyn", sel.frequency_hz, sel.damping_ratio, truth)
+    print(f"\nlumpdyn  identify (diagram, confirmed selection, NLS, shapes): median {t_id:.3f} s "
+          f"(runs {', '.join(f'{t:.3f}' for t in all_id)})")
+    fe0, ze0 = errors(res_id.frequency_hz, res_id.damping_ratio, truth)
+    print(f"  {len(res_id)} modes, worst frequency error {100 * fe0.max():.4f} %, damping {100 * ze0.max():.2f} %")
     if EMA is None:
+        if args.many:
+            many(args, None)
         return
     print(f"\nsdypy-EMA get_poles + select_closest_poles: median {t_theirs:.3f} s "
           f"(runs {', '.join(f'{t:.3f}' for t in all_theirs)})")
@@ -133,7 +156,8 @@ def main():
         model.select_closest_poles(list(truth.frequency_hz), f_window=4)  # its best case, not timed
     fe3, ze3 = report("sdypy-EMA (f_window=4 Hz, untimed)", np.asarray(model.nat_freq),
                       np.asarray(model.nat_xi), truth)
-    print(f"\nspeed-up (sdypy-EMA / lumpdyn, medians): {t_theirs / t_ours:.1f}x")
+    print(f"\nspeed-up (sdypy-EMA / lumpdyn, medians): diagram + cluster selection {t_theirs / t_ours:.1f}x; "
+          f"whole identify (diagram, confirmed selection, shapes) {t_theirs / t_id:.1f}x (target 20x)")
     print(f"worst frequency error: lumpdyn {100 * fe1.max():.4f} %, sdypy-EMA {100 * fe2.max():.4g} % "
           f"(f_window=4: {100 * fe3.max():.4g} %)")
     print(f"worst damping error:   lumpdyn {100 * ze1.max():.2f} %, sdypy-EMA {100 * ze2.max():.4g} % "
@@ -141,6 +165,8 @@ def main():
     print(f"extra poles selected: lumpdyn {len(sel) - truth.frequency_hz.size}")
     if args.whole_repeat > 0:
         whole(data, truth, args)
+    if args.many:
+        many(args, EMA)
 
 
 READ_SCRIPT = """
@@ -209,7 +235,8 @@ def whole(data, truth, args):
     print(f"  lumpdyn start-up + read: median {statistics.median(t_read):.3f} s, fastest {min(t_read):.3f} s "
           "(the command's imports, the UFF read, JSON out; no identification)")
     print(f"  ratio sdypy-EMA / lumpdyn: medians {statistics.median(t_theirs) / statistics.median(t_ours):.1f}x, "
-          f"fastest {min(t_theirs) / min(t_ours):.1f}x")
+          f"fastest {min(t_theirs) / min(t_ours):.1f}x (issue 17 target 10x: "
+          f"{'reached' if statistics.median(t_theirs) >= 10 * statistics.median(t_ours) else 'NOT reached'})")
     budget = statistics.median(t_theirs) / 20
     t_id = statistics.median(t_ours) - statistics.median(t_read)
     print(f"\n20x budget, start to JSON: {budget:.3f} s; start-up + read alone take "
@@ -220,6 +247,58 @@ def whole(data, truth, args):
         t_la = timed(lambda: bare_denominators(args.order // 2, data.n_outputs), args.repeat)[0]
     print(f"the diagram's bare linear algebra alone (the {args.order // 2} orders' rank-k updates and LU solves, "
           f"no roots): {t_la:.3f} s")
+
+
+def many_lines(n_out=9, n_lines=50_000, noise=0.01, seed=0):
+    """The car-like modes on ``n_out`` outputs x ``n_lines`` lines over 0.5-70 Hz (a 10-output set,
+    its last output left out: ``car_like`` lays its points out in pairs)."""
+    d, truth = car_like("full", n_outputs=n_out + 1, df_hz=69.5 / (n_lines - 1), noise=noise, seed=seed)
+    data = FRFData(d.frequency_hz, d.frf[:n_out], d.outputs[:n_out], d.references, kind=d.kind)
+    return data, truth
+
+
+def many(args, EMA, order=100):
+    """The 9 x 50,000-line set, whole processes at order 100 (issue 17 target: under 5 s)."""
+    from lumpdyn.ema.identification.decimate import line_step
+    from lumpdyn.ema.io.uff import write_uff58
+
+    data, truth = many_lines()
+    env = dict(os.environ, OPENBLAS_NUM_THREADS=str(args.threads), OMP_NUM_THREADS=str(args.threads),
+               MKL_NUM_THREADS=str(args.threads))
+    repeat = max(args.whole_repeat, 1)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "many.uff")
+        write_uff58(path, data)
+        ours = [sys.executable, "-m", "lumpdyn.cli.main", "ema", "identify", path, "--order", str(order), "--json"]
+        theirs = [sys.executable, "-c", SDYPY_SCRIPT, path, str(order // 2), json.dumps(list(truth.frequency_hz))]
+        reading = [sys.executable, "-c", READ_SCRIPT, path]
+        t_ours, t_theirs, t_read = [], [], []
+        for _ in range(repeat):  # interleaved, so all see the same load
+            t0 = time.perf_counter()
+            res = json.loads(subprocess.run(ours, env=env, capture_output=True, text=True, check=True).stdout)
+            t_ours.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            subprocess.run(reading, env=env, capture_output=True, text=True, check=True)
+            t_read.append(time.perf_counter() - t0)
+            if EMA is not None:
+                t0 = time.perf_counter()
+                res2 = json.loads(subprocess.run(theirs, env=env, capture_output=True, text=True,
+                                                 check=True).stdout)
+                t_theirs.append(time.perf_counter() - t0)
+    f_ours = [m["frequency_hz"] for m in res["modes"]]
+    z_ours = [m["damping_ratio"] for m in res["modes"]]
+    fe, ze = errors(f_ours, z_ours, truth)
+    med = statistics.median(t_ours)
+    print(f"\nmany lines: {data.n_outputs} outputs x {data.frequency_hz.size} lines, order {order}, whole processes "
+          f"(load {os.getloadavg()[0]:.2f}); pole estimation on every {line_step(data, None, order)}th line:")
+    print(f"  lumpdyn ema identify : median {med:.3f} s (runs {', '.join(f'{t:.3f}' for t in t_ours)}); "
+          f"{len(f_ours)} modes of {truth.frequency_hz.size}, worst f error {100 * fe.max():.4f} %, "
+          f"damping {100 * ze.max():.2f} %; target under 5 s: {'reached' if med < 5 else 'NOT reached'}")
+    print(f"  lumpdyn start-up + read alone: median {statistics.median(t_read):.3f} s")
+    if t_theirs:
+        fe2, ze2 = errors(res2["frequency_hz"], res2["damping_ratio"], truth)
+        print(f"  sdypy-EMA script (pol_order_high={order // 2}): median {statistics.median(t_theirs):.3f} s "
+              f"(worst f error {100 * fe2.max():.4g} %, damping {100 * ze2.max():.4g} %)")
 
 
 def bare_denominators(n_orders, n_out, seed=0):
