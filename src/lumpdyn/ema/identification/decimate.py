@@ -66,8 +66,9 @@ def narrowest_peak_lines(frf: FRFData, idx, max_lines: int) -> float:
 
     The power sum is ``sum_o |H_o|^2 / mean(|H_o|^2)`` over the FRFs.  A peak is a line that is the
     largest between the nearest lines on either side where the power is below half its value
-    (its half-power points), both within ``max_lines`` lines; its width is the number of line
-    spacings between those two lines, less one.  ``inf`` when no peak is narrower than
+    (its half-power points), both within ``max_lines`` lines.  Each half-power point lies within
+    the line spacing before the line found, so the width is at least the spacings between those
+    two lines less two: that lower bound is returned.  ``inf`` when no peak is narrower than
     ``max_lines``.
     """
     h = frf.frf[:, :, idx]
@@ -103,7 +104,7 @@ def narrowest_peak_lines(frf: FRFData, idx, max_lines: int) -> float:
     highest = _range(hi_t, np.maximum, t - left, t + right + 1) <= p[t]
     if not highest.any():
         return np.inf
-    return float(np.min(left[highest] + right[highest] - 1))
+    return float(np.min(left[highest] + right[highest] - 2))
 
 
 def line_step(frf: FRFData, band_hz, max_order) -> int:
