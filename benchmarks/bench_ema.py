@@ -39,6 +39,7 @@ import argparse
 import contextlib
 import io
 import os
+import resource
 import json
 import platform
 import statistics
@@ -51,7 +52,7 @@ import warnings
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from _timing import run_timed  # benchmarks/ is the script's folder
+from _timing import run_timed_cpu  # benchmarks/ is the script's folder
 
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.identification.identify import identify
@@ -61,8 +62,13 @@ from lumpdyn.ema.identification.stabilization import stabilization
 from lumpdyn.ema.synthetic import car_like
 
 
-def timed(fn, repeat):
-    times, out = run_timed(fn, repeat)
+CPU = {}  # name: median process CPU time [s] of the in-process runs (less load-sensitive than the wall clock)
+
+
+def timed(fn, repeat, name=None):
+    times, cpu, out = run_timed_cpu(fn, repeat)
+    if name:
+        CPU[name] = statistics.median(cpu)
     return statistics.median(times), times, out
 
 
@@ -130,10 +136,10 @@ def main():
 
     with threadpool_limits(args.threads):
         ours()  # warm-up (imports, caches)
-        t_ours, all_ours, (diagram, sel) = timed(ours, args.repeat)
-        t_id, all_id, res_id = timed(whole_identify, args.repeat)
+        t_ours, all_ours, (diagram, sel) = timed(ours, args.repeat, "ours")
+        t_id, all_id, res_id = timed(whole_identify, args.repeat, "identify")
         if EMA is not None:
-            t_theirs, all_theirs, model = timed(theirs, args.repeat_sdypy)
+            t_theirs, all_theirs, model = timed(theirs, args.repeat_sdypy, "theirs")
     print(f"\nlumpdyn  pLSCF + stabilization + automatic selection: median {t_ours:.3f} s "
           f"(runs {', '.join(f'{t:.3f}' for t in all_ours)}); {len(diagram.poles)} poles, "
           f"{diagram.counts()['s']} stable; eigen-solver fallbacks at "
@@ -158,6 +164,9 @@ def main():
                       np.asarray(model.nat_xi), truth)
     print(f"\nspeed-up (sdypy-EMA / lumpdyn, medians): diagram + cluster selection {t_theirs / t_ours:.1f}x; "
           f"whole identify (diagram, confirmed selection, shapes) {t_theirs / t_id:.1f}x (target 20x)")
+    print(f"  by CPU time (medians, less load-sensitive): lumpdyn diagram + cluster selection {CPU['ours']:.3f} s, "
+          f"identify {CPU['identify']:.3f} s, sdypy-EMA {CPU['theirs']:.3f} s: {CPU['theirs'] / CPU['ours']:.1f}x and "
+          f"{CPU['theirs'] / CPU['identify']:.1f}x")
     print(f"worst frequency error: lumpdyn {100 * fe1.max():.4f} %, sdypy-EMA {100 * fe2.max():.4g} % "
           f"(f_window=4: {100 * fe3.max():.4g} %)")
     print(f"worst damping error:   lumpdyn {100 * ze1.max():.2f} %, sdypy-EMA {100 * ze2.max():.4g} % "
@@ -206,9 +215,12 @@ def whole(data, truth, args):
         ours = [sys.executable, "-m", "lumpdyn.cli.main", "ema", "identify", path, "--order", str(args.order), "--json"]
         theirs = [sys.executable, "-c", SDYPY_SCRIPT, path, str(args.order // 2), json.dumps(list(truth.frequency_hz))]
 
+        cpu = {}
+
         def run(cmd):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), _children_cpu()
             out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
+            cpu.setdefault(cmd[2], []).append(_children_cpu() - c0)
             return time.perf_counter() - t0, json.loads(out)
 
         floor = [sys.executable, "-c", "import numpy, json; print(json.dumps({}))"]
@@ -234,6 +246,9 @@ def whole(data, truth, args):
           "(the start-up every numpy process pays)")
     print(f"  lumpdyn start-up + read: median {statistics.median(t_read):.3f} s, fastest {min(t_read):.3f} s "
           "(the command's imports, the UFF read, JSON out; no identification)")
+    c1, c2 = statistics.median(cpu["lumpdyn.cli.main"]), statistics.median(cpu[SDYPY_SCRIPT])
+    print(f"  CPU time of the processes (user + system, less load-sensitive): lumpdyn median {c1:.3f} s, "
+          f"sdypy-EMA {c2:.3f} s, ratio {c2 / c1:.1f}x")
     print(f"  ratio sdypy-EMA / lumpdyn: medians {statistics.median(t_theirs) / statistics.median(t_ours):.1f}x, "
           f"fastest {min(t_theirs) / min(t_ours):.1f}x (issue 17 target 10x: "
           f"{'reached' if statistics.median(t_theirs) >= 10 * statistics.median(t_ours) else 'NOT reached'})")
@@ -247,6 +262,12 @@ def whole(data, truth, args):
         t_la = timed(lambda: bare_denominators(args.order // 2, data.n_outputs), args.repeat)[0]
     print(f"the diagram's bare linear algebra alone (the {args.order // 2} orders' rank-k updates and LU solves, "
           f"no roots): {t_la:.3f} s")
+
+
+def _children_cpu():
+    """User + system CPU seconds of the finished child processes so far."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def many_lines(n_out=9, n_lines=50_000, noise=0.01, seed=0):
@@ -272,11 +293,12 @@ def many(args, EMA, order=100):
         ours = [sys.executable, "-m", "lumpdyn.cli.main", "ema", "identify", path, "--order", str(order), "--json"]
         theirs = [sys.executable, "-c", SDYPY_SCRIPT, path, str(order // 2), json.dumps(list(truth.frequency_hz))]
         reading = [sys.executable, "-c", READ_SCRIPT, path]
-        t_ours, t_theirs, t_read = [], [], []
+        t_ours, t_theirs, t_read, c_ours = [], [], [], []
         for _ in range(repeat):  # interleaved, so all see the same load
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), _children_cpu()
             res = json.loads(subprocess.run(ours, env=env, capture_output=True, text=True, check=True).stdout)
             t_ours.append(time.perf_counter() - t0)
+            c_ours.append(_children_cpu() - c0)
             t0 = time.perf_counter()
             subprocess.run(reading, env=env, capture_output=True, text=True, check=True)
             t_read.append(time.perf_counter() - t0)
@@ -294,6 +316,8 @@ def many(args, EMA, order=100):
     print(f"  lumpdyn ema identify : median {med:.3f} s (runs {', '.join(f'{t:.3f}' for t in t_ours)}); "
           f"{len(f_ours)} modes of {truth.frequency_hz.size}, worst f error {100 * fe.max():.4f} %, "
           f"damping {100 * ze.max():.2f} %; target under 5 s: {'reached' if med < 5 else 'NOT reached'}")
+    print(f"  lumpdyn ema identify, CPU time of the process (user + system, less load-sensitive): median "
+          f"{statistics.median(c_ours):.3f} s")
     print(f"  lumpdyn start-up + read alone: median {statistics.median(t_read):.3f} s")
     if t_theirs:
         fe2, ze2 = errors(res2["frequency_hz"], res2["damping_ratio"], truth)
