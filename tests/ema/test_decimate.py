@@ -119,3 +119,15 @@ def test_a_non_uniform_set_is_decimated_on_its_own_lines():
     assert np.allclose(res.frequency_hz, truth.frequency_hz, rtol=1e-4)
     coarse = decimated(data, None, 3)
     assert isinstance(coarse, FRFData) and coarse.frequency_hz.size == -(-12000 // 3)
+
+
+def test_a_band_from_zero_hz_is_decimated_and_refined():
+    # lines from 0 Hz (as analysers write them): the fits leave the 0 Hz line out
+    f = 0.002 * np.arange(20001)
+    data, truth = synthetic_frf(f, [12.0, 31.0], [0.01, 0.004], np.array([[1.0, 0.5], [0.3, -1.0], [0.6, 0.8]]),
+                                noise=0.005, seed=4)
+    res = identify(data, band_hz=(0.0, 40.0), max_order=30)
+    assert res.diagram.poles.info["line_step"] > 1
+    assert len(res) == 2
+    assert np.allclose(res.frequency_hz, truth.frequency_hz, rtol=1e-5)
+    assert np.allclose(res.damping_ratio, truth.damping_ratio, rtol=0.02)

@@ -174,8 +174,8 @@ def with_decimation(frf: FRFData, band_hz, max_order, run, *, refine_poles: bool
     noise = _noise_of(coarse, sel.pole, band, residuals)
     if noise.noise_free:  # nothing to refine against: the diagram's poles are exact
         return diagram, (sel, extra)
-    f_all = frf.frequency_hz[band_slice(frf, band)]
-    f_coarse = coarse.frequency_hz[band_slice(coarse, band)]
+    f_all, f_coarse = (d.frequency_hz[band_slice(d, band)] for d in (frf, coarse))
+    f_all, f_coarse = f_all[f_all > 0], f_coarse[f_coarse > 0]  # the lines the fits use (nls._lines)
     weight = np.interp(f_all, f_coarse, noise.line_weight)
     try:
         lam = refine(frf, sel.pole, band, noise=noise.level, line_weight=weight,
