@@ -45,7 +45,8 @@ def test_step_keeps_the_lines_per_bandwidth_and_the_minimum():
     assert step == min(20001 // MIN_LINES, int((2 * zeta * fn / df) // LINES_PER_BANDWIDTH))
     coarse = decimated(data, None, step)
     assert coarse.frequency_hz[-1] == data.frequency_hz[-1]  # the band top (pLSCF's dt) is kept
-    assert np.allclose(np.diff(coarse.frequency_hz), step * df)
+    assert coarse.frequency_hz[0] == data.frequency_hz[0]  # and its first line
+    assert np.allclose(np.diff(coarse.frequency_hz)[1:], step * df)
     assert 2 * zeta * fn / (step * df) >= LINES_PER_BANDWIDTH
     assert coarse.meta["line_step"] == step
 
@@ -106,8 +107,8 @@ def test_noise_free_oversampled_set_keeps_the_exact_poles():
     res = identify(data, max_order=40)
     assert res.diagram.poles.info["line_step"] > 1
     assert len(res) == 2
-    assert np.allclose(res.frequency_hz, truth.frequency_hz, rtol=1e-6)
-    assert np.allclose(res.damping_ratio, truth.damping_ratio, rtol=1e-4)
+    # exact to the z-domain model's 1e-6 (relative, in the pole) on noise-free data, as on all lines
+    assert np.all(np.abs(res.poles - truth.poles) <= 1e-6 * np.abs(truth.poles))
 
 
 def test_a_non_uniform_set_is_decimated_on_its_own_lines():
@@ -118,7 +119,7 @@ def test_a_non_uniform_set_is_decimated_on_its_own_lines():
     assert len(res) == 2
     assert np.allclose(res.frequency_hz, truth.frequency_hz, rtol=1e-4)
     coarse = decimated(data, None, 3)
-    assert isinstance(coarse, FRFData) and coarse.frequency_hz.size == -(-12000 // 3)
+    assert isinstance(coarse, FRFData) and coarse.frequency_hz.size == -(-12000 // 3) + 1  # + the first line
 
 
 def test_a_band_from_zero_hz_is_decimated_and_refined():
@@ -131,3 +132,18 @@ def test_a_band_from_zero_hz_is_decimated_and_refined():
     assert len(res) == 2
     assert np.allclose(res.frequency_hz, truth.frequency_hz, rtol=1e-5)
     assert np.allclose(res.damping_ratio, truth.damping_ratio, rtol=0.02)
+
+
+def test_a_band_whose_ends_fall_between_lines():
+    # `ema identify --band 20 40` on lines that miss 20 and 40 Hz: the decimated lines must hold
+    # the band as the data do (it said "outside the data")
+    data, truth = car_like("light", noise=0.01, df_hz=0.002, n_outputs=4, seed=3)
+    band = (40.0011, 69.9991)
+    coarse = decimated(data, band, 5)
+    inside = coarse.frequency_hz[(coarse.frequency_hz >= band[0]) & (coarse.frequency_hz <= band[1])]
+    assert coarse.frequency_hz[0] < band[0] and coarse.frequency_hz[-1] > band[1]
+    assert inside[0] == data.frequency_hz[data.frequency_hz >= band[0]][0]
+    assert inside[-1] == data.frequency_hz[data.frequency_hz <= band[1]][-1]
+    res = identify(data, band_hz=band, max_order=40)
+    assert res.diagram.poles.info["line_step"] > 1
+    assert len(res) == 2 and np.allclose(res.frequency_hz, truth.frequency_hz, rtol=1e-5)

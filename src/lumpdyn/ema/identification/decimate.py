@@ -124,11 +124,15 @@ def line_step(frf: FRFData, band_hz, max_order) -> int:
 
 
 def decimated(frf: FRFData, band_hz, step: int) -> FRFData:
-    """Every ``step``-th line of the band, the top line kept (it fixes pLSCF's sampling time)."""
+    """Every ``step``-th line of the band counted down from its top line (which fixes pLSCF's
+    sampling time), its first line, and the lines just outside it (so that the band lies inside
+    the decimated data as it lies inside the data, its ends between lines included)."""
     idx = band_slice(frf, band_hz)
     if step <= 1:
         return frf
-    keep = idx[::-1][::step][::-1]
+    n = frf.frequency_hz.size
+    outside = [i for i in (idx[0] - 1, idx[-1] + 1) if 0 <= i < n]
+    keep = np.unique(np.r_[idx[::-1][::step], idx[0], np.array(outside, dtype=int)])
     coh = None if frf.coherence is None else frf.coherence[:, :, keep]
     meta = dict(frf.meta, line_step=int(step))
     return FRFData(frf.frequency_hz[keep], frf.frf[:, :, keep], frf.outputs, frf.references, kind=frf.kind,
