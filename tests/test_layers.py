@@ -19,7 +19,7 @@ ALLOWED = {
     "cli": {"fe", "springs", "vehicles", "studies", "ema", "updating", "report"},
 }
 #: modules at the package root every layer may use (stdlib-only helpers)
-SHARED = {"errors", "_files", "_progress", "_frozen", "_checks", "_lazy", "__init__", "__version__"}
+SHARED = {"errors", "_files", "_progress", "_frozen", "_checks", "_lazy", "_numbers", "__init__", "__version__"}
 #: violations known when this test was written, each to be removed when fixed (the test below fails
 #: if one is fixed and still listed, so the list can only shrink)
 KNOWN: dict = {}

@@ -65,6 +65,6 @@ def test_identified_body_modes_pair_with_the_model(tmp_path, capsys):
     pairs = {p["label"]: p for p in corr["pairs"]}
     for k, label in enumerate(model.labels[:3]):
         assert label in pairs, f"{label} not identified: {corr}"
-        assert pairs[label]["frequency_exp_hz"] == pytest.approx(model.frequencies_hz[k], rel=5e-3)
+        assert pairs[label]["frequency_measured_hz"] == pytest.approx(model.frequencies_hz[k], rel=5e-3)
         assert pairs[label]["mac"] > 0.98
     assert (tmp_path / "mac.png").read_bytes()[:4] == b"\x89PNG"

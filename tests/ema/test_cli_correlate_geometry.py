@@ -52,7 +52,7 @@ def test_geometry_uff_gives_the_same_correlation_as_the_same_points_in_csv(capsy
     mine = json.loads(out)
     assert mine["sensors"] == default["sensors"]
     np.testing.assert_allclose(mine["mac_matrix"], default["mac_matrix"], atol=1e-9)
-    assert [p["numerical_mode"] for p in mine["pairs"]] == [p["numerical_mode"] for p in default["pairs"]]
+    assert [p["model_mode"] for p in mine["pairs"]] == [p["model_mode"] for p in default["pairs"]]
 
 
 def test_geometry_in_other_units_is_scaled_to_metres(capsys, tmp_path, modes_json):

@@ -22,7 +22,7 @@ def test_sensors_give_the_identify_form_and_correlate_with_the_model(cli, tmp_pa
     path.write_text(json.dumps(obj))
     # a model result stands where a test result stands: ema correlate pairs it with itself
     cor = cli.json("ema", "correlate", path)
-    assert [p["numerical_mode"] for p in cor["pairs"]] == list(range(1, 8))
+    assert [p["model_mode"] for p in cor["pairs"]] == list(range(1, 8))
     assert all(p["mac"] > 0.999 and abs(p["frequency_error_pct"]) < 1e-6 for p in cor["pairs"])
     assert read_modes(path).shapes.shape == (12, 7)
 
@@ -106,5 +106,5 @@ def test_damped_sensors_give_complex_shapes_that_tend_to_the_real_ones(cli, tmp_
     path = tmp_path / "damped.json"
     path.write_text(json.dumps({"modes": weak}))
     cor = cli.json("ema", "correlate", path)
-    body = [p for p in cor["pairs"] if p["experimental_mode"] <= 3]
+    body = [p for p in cor["pairs"] if p["measured_mode"] <= 3]
     assert len(body) == 3 and all(p["mac"] > 0.999 and abs(p["frequency_error_pct"]) < 0.01 for p in body)

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
 
 from lumpdyn.cli.common import (Outputs, add_alias, figure_png, input_file, positive_float, positive_int, print_json,
                                 requires)
-from lumpdyn.errors import DataFileError, InputError
+from lumpdyn.errors import InputError
 
 
 #: default of --max-frequency-error [%] (as lumpdyn.ema.correlate.MAX_FREQUENCY_ERROR_PCT, not imported: help stays fast)
@@ -49,49 +47,12 @@ def register(ema_sub) -> None:
 
 
 def read_modes(path) -> tuple["np.ndarray", list[str], "np.ndarray"]:
-    """(frequencies [Hz], point labels, complex shapes (p, n)) from an identification JSON."""
-    import numpy as np
+    """(frequencies [Hz], point labels, complex shapes (p, n)) of a mode JSON: the library's one
+    reader (:func:`lumpdyn.fe.modeset.read_modes`), shapes at two points at least."""
+    from lumpdyn.fe.modeset import read_modes as read
 
-    p = Path(path)
-    try:
-        raw = p.read_bytes()  # UTF-8, with or without a byte-order mark, or UTF-16 with one (Windows shells)
-        data = json.loads(raw.decode("utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"))
-    except FileNotFoundError:
-        raise DataFileError(f"{p}: no such file") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise DataFileError(f"{p}: not valid JSON ({exc})") from None
-    modes = data.get("modes") if isinstance(data, dict) else None
-    if not isinstance(modes, list) or not modes:
-        raise DataFileError(f"{p}: no \"modes\" list with at least one mode")
-    labels = None
-    freqs, cols = [], []
-    for i, m in enumerate(modes):
-        try:
-            f = float(m["frequency_hz"])
-            shape = m["shape"]
-            if labels is None:
-                labels = list(shape)
-            if list(shape) != labels:
-                raise DataFileError(f"{p}: mode {i + 1} has other points than mode 1")
-            if not isinstance(shape, dict) or not shape:
-                raise DataFileError(f"{p}: mode {i + 1} has no shape points")
-            col = []
-            for k in labels:
-                v = shape[k]
-                if not (isinstance(v, list) and len(v) == 2 and all(_is_number(x) for x in v)):
-                    raise DataFileError(f"{p}: mode {i + 1} point {k!r} must be [re, im] numbers, got {v!r}")
-                col.append(complex(float(v[0]), float(v[1])))
-            cols.append(col)
-        except (KeyError, TypeError, ValueError):
-            raise DataFileError(f"{p}: mode {i + 1} needs frequency_hz and shape {{POINT: [re, im]}}") from None
-        if isinstance(m.get("frequency_hz"), bool) or not np.isfinite(f) or f <= 0:
-            raise DataFileError(f"{p}: mode {i + 1} has frequency {m.get('frequency_hz')!r}")
-        if not np.all(np.isfinite(col)) or max(abs(c) for c in col) > 1e150:
-            raise DataFileError(f"{p}: mode {i + 1} has a non-finite or overflowing shape value")
-        freqs.append(f)
-    if len(labels) < 2:  # the MAC of one-component vectors is 1 whatever the shapes
-        raise DataFileError(f"{p}: the shapes have one point ({labels[0]}); a MAC needs two points at least")
-    return np.array(freqs), labels, np.array(cols).T
+    m = read(path).require_shapes(2, name=str(path))
+    return m.frequency_hz, list(m.points), m.shapes
 
 
 def _grouped(geo, wheels, path):
@@ -104,10 +65,6 @@ def _grouped(geo, wheels, path):
                          "(name the wheel centres with --wheel-points)")
     group = tuple("wheel" if p in wheels else "chassis" for p in geo.point_ids)
     return replace(geo, meta={**geo.meta, "group": group})
-
-
-def _is_number(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
 def run(args) -> int:
@@ -147,9 +104,7 @@ def run(args) -> int:
         outs.add(png, figure_png(plot_mac(c, exp_labels=[f"{f:.3g} Hz" for f in f_exp],
                                           num_labels=[f"{lab} {f:.3g}" for lab, f in zip(vm.labels, vm.frequencies_hz)])))
     outs.commit()
-    out = c.to_dict()
-    for pair in out["pairs"]:
-        pair["label"] = vm.labels[pair["numerical_mode"] - 1]
+    out = c.to_dict(labels=vm.labels)
     if args.json:
         print_json({"config": built.config.to_dict(),
                     "sensors": {lab: int(n) for lab, n in zip(labels, carriers)}, **out})  # fmt: skip
@@ -158,8 +113,8 @@ def run(args) -> int:
           f"sensors carried by nodes {sorted(set(int(n) for n in carriers))}")  # fmt: skip
     print(f"{'exp':>4} {'f_exp [Hz]':>11} {'num':>4} {'label':<24} {'f_num [Hz]':>11} {'error':>8} {'MAC':>6}")
     for p in out["pairs"]:
-        print(f"{p['experimental_mode']:>4} {p['frequency_exp_hz']:11.4g} {p['numerical_mode']:>4} {p['label']:<24} "
-              f"{p['frequency_num_hz']:11.4g} {p['frequency_error_pct']:+7.1f}% {p['mac']:6.3f}"
+        print(f"{p['measured_mode']:>4} {p['frequency_measured_hz']:11.4g} {p['model_mode']:>4} {p['label']:<24} "
+              f"{p['frequency_model_hz']:11.4g} {p['frequency_error_pct']:+7.1f}% {p['mac']:6.3f}"
               + ("  frequency!" if p["frequency_mismatch"] else ""))  # fmt: skip
     if any(p["frequency_mismatch"] for p in out["pairs"]):
         print(f"frequency!: the frequencies of this pair differ by more than {args.max_frequency_error:g} % "

@@ -91,9 +91,11 @@ def run(args) -> int:
     print(f"target modes: {', '.join(f'{lab} {f:.3f} Hz' for lab, f in zip(labels, vm.frequencies_hz[idx]))}")
     print("shaker points, best first: normalised driving-point residue per mode (1 = the best chassis point; "
           f"below {res.to_dict()['weak_residue']:g} = near a node line)")  # fmt: skip
-    print(f"{'point':>6} {'score':>7}  " + " ".join(f"{lab[:14]:>14}" for lab in labels))
+    widths = [max(7, len(lab)) for lab in labels]  # full labels: a cut "front hop out-" hides which mode
+    print(f"{'point':>6} {'score':>7}  " + " ".join(f"{lab:>{w}}" for lab, w in zip(labels, widths)))
     for d in res.shaker_points:
-        print(f"{d['point']:>6} {d['score']:7.3f}  " + " ".join(f"{d['residues'][lab]:14.3f}" for lab in labels))
+        print(f"{d['point']:>6} {d['score']:7.3f}  "
+              + " ".join(f"{d['residues'][lab]:{w}.3f}" for lab, w in zip(labels, widths)))
         if d["weak_modes"]:
             print(f"{'':>6} weak: {', '.join(d['weak_modes'])}")
     print(f"{len(res.sensors)} sensors by effective independence: {', '.join(res.sensors)}; "

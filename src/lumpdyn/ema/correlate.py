@@ -59,6 +59,45 @@ def rigid_interpolate(node_xyz, node_shapes, sensor_xyz, directions, sensor_node
     return np.einsum("pc,pck->pk", D, u_p)
 
 
+#: the one pair format of correlation (``ema correlate``) and updating (``update``): key -> older
+#: names still read (:func:`read_pair`), from ``Correlation.to_dict`` before the formats were one
+PAIR_KEYS = {
+    "measured_mode": ("experimental_mode",),
+    "model_mode": ("numerical_mode",),
+    "frequency_measured_hz": ("frequency_exp_hz",),
+    "frequency_model_hz": ("frequency_num_hz",),
+}
+
+
+def pair_dict(measured: int, model: int, frequency_measured_hz: float, frequency_model_hz: float, mac,
+              label: str | None = None, **extra) -> dict:
+    """One measured-model pair in the shared format (modes counted from 1; ``frequency_error_pct``
+    ``100 (f_model - f_measured) / f_measured``; ``label`` the model mode's name, if known)."""
+    out = {"measured_mode": int(measured), "model_mode": int(model)}
+    if label is not None:
+        out["label"] = label
+    out.update(frequency_measured_hz=float(frequency_measured_hz), frequency_model_hz=float(frequency_model_hz),
+               frequency_error_pct=100.0 * (frequency_model_hz - frequency_measured_hz) / frequency_measured_hz,
+               mac=None if mac is None else float(mac))
+    out.update(extra)
+    return out
+
+
+def read_pair(d: dict) -> dict:
+    """A pair dict in the shared format, from either format (``measured_mode``/``frequency_measured_hz``
+    or the older ``experimental_mode``/``frequency_exp_hz``); InputError naming a missing key."""
+    out = dict(d)
+    for key, old in PAIR_KEYS.items():
+        if key not in out:
+            found = next((k for k in old if k in out), None)
+            if found is None:
+                raise InputError(f"mode pair {d!r}: no {key}")
+            out[key] = out.pop(found)
+        for k in old:
+            out.pop(k, None)
+    return out
+
+
 @dataclass(frozen=True)
 class ModePair:
     experimental: int  #: index of the experimental mode
@@ -87,18 +126,13 @@ class Correlation:
     unpaired_numerical: tuple
     max_frequency_error_pct: float = float("inf")
 
-    def to_dict(self) -> dict:
+    def to_dict(self, labels=None) -> dict:
+        """Pairs in the shared format (:func:`pair_dict`; ``labels`` names the numerical modes), the
+        MAC matrix and the unpaired modes (counted from 1)."""
         return {
             "pairs": [
-                {
-                    "experimental_mode": p.experimental + 1,
-                    "numerical_mode": p.numerical + 1,
-                    "frequency_exp_hz": p.frequency_exp_hz,
-                    "frequency_num_hz": p.frequency_num_hz,
-                    "frequency_error_pct": p.frequency_error_pct,
-                    "mac": p.mac,
-                    "frequency_mismatch": p.frequency_mismatch,
-                }
+                pair_dict(p.experimental + 1, p.numerical + 1, p.frequency_exp_hz, p.frequency_num_hz, p.mac,
+                          None if labels is None else labels[p.numerical], frequency_mismatch=p.frequency_mismatch)
                 for p in self.pairs
             ],
             "max_frequency_error_pct": self.max_frequency_error_pct,
@@ -106,6 +140,20 @@ class Correlation:
             "unpaired_experimental": [i + 1 for i in self.unpaired_experimental],
             "unpaired_numerical": [i + 1 for i in self.unpaired_numerical],
         }
+
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Correlation":
+        """The inverse of :meth:`to_dict` (older pair keys read too, :func:`read_pair`)."""
+        limit = float(d.get("max_frequency_error_pct", float("inf")))
+        pairs = []
+        for raw in d.get("pairs", []):
+            p = read_pair(raw)
+            pairs.append(ModePair(int(p["measured_mode"]) - 1, int(p["model_mode"]) - 1,
+                                  float(p["frequency_measured_hz"]), float(p["frequency_model_hz"]), float(p["mac"]),
+                                  limit))  # fmt: skip
+        return cls(np.asarray(d["mac_matrix"], float), tuple(pairs), tuple(i - 1 for i in d.get("unpaired_experimental", [])),
+                   tuple(j - 1 for j in d.get("unpaired_numerical", [])), limit)  # fmt: skip
 
 
 #: frequency difference [%] beyond which a MAC pair is flagged (the thesis's pairs differ by < 15 %)

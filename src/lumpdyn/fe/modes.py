@@ -1,4 +1,4 @@
-"""Mode tools: the modal assurance criterion and energy fractions.
+"""Mode tools: the modal assurance criterion, energy fractions, and poles to frequency and damping.
 
 Shapes are arrays with one column per mode (``(n_dof, n_modes)``); real or complex.
 """
@@ -17,6 +17,30 @@ def _as_columns(phi) -> np.ndarray:
     if a.ndim != 2:
         raise InputError(f"mode shapes must be a 1-D or 2-D array, got {a.ndim}-D")
     return a
+
+
+def pole_frequency_damping(poles):
+    """Natural frequency [Hz] and damping ratio [-] of continuous-time poles ``lambda`` [rad/s].
+
+    ``f_n = |lambda| / 2 pi`` and ``zeta = -Re(lambda) / |lambda|`` (0 for a zero pole, never -0):
+    the one place every solver, identifier and file reader turns poles into modal parameters.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        Frequencies [Hz] and damping ratios [-], of the shape of ``poles``.
+    """
+    lam = np.asarray(poles, dtype=complex)
+    wn = np.abs(lam)
+    return wn / (2 * np.pi), -lam.real / np.where(wn > 0, wn, 1.0) + 0.0
+
+
+def modal_poles(frequency_hz, damping_ratio):
+    """Poles ``-zeta w_n + i w_n sqrt(1 - zeta^2)`` [rad/s] (upper half plane) of natural frequencies
+    [Hz] and damping ratios [-]: the inverse of :func:`pole_frequency_damping` for ``zeta <= 1``."""
+    wn = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
+    z = np.asarray(damping_ratio, dtype=float)
+    return -z * wn + 1j * wn * np.sqrt(1 - z**2)
 
 
 def mac(phi_a, phi_b=None, mass=None) -> np.ndarray:

@@ -3,10 +3,8 @@ geometry's wireframe, and the model's shapes at the test's sensors."""
 
 from __future__ import annotations
 
-import json
 import warnings
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -50,6 +48,23 @@ class TestModes:
     labels: tuple = None
     reference: dict = None
 
+    def to_modes(self):
+        """The :class:`~lumpdyn.fe.modeset.ModeSet` of these modes (the one mode form)."""
+        from lumpdyn.fe.modeset import ModeSet
+
+        n = self.frequency_hz.size
+        extra = {}
+        for k in ("mpc", "mpd_deg"):
+            if k in self.extra and not all(np.isnan(v) for v in self.extra[k]):
+                extra[k] = [None if np.isnan(v) else float(v) for v in self.extra[k]]
+        if any(self.extra.get("flags", ())):
+            extra["flags"] = [[f for f in str(v).split(",") if f] for v in self.extra["flags"]]
+        if any(self.extra.get("description", ())):
+            extra["description"] = [v or None for v in self.extra["description"]]
+        return ModeSet(self.frequency_hz, self.labels or (None,) * n, self.outputs, self.shapes,
+                       source=self.notes[0] if self.notes and not self.result else "",
+                       reference=self.reference or None, damping_ratio=self.damping_ratio, extra=extra)
+
 
 def _num(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
@@ -66,21 +81,24 @@ def read_result_json(path) -> TestModes:
         m = read_modes(path)
     except DataFileError as exc:
         raise DataFileError(f"EMA test {exc}") from None
-    raw = json.loads(Path(path).read_text(encoding="utf-8"))
-    modes = raw["modes"]
-    extra = {"mpc": [], "mpd_deg": [], "flags": [], "description": []}
-    z = []
-    for mode in modes:
-        z.append(float(mode["damping_ratio"]) if _num(mode.get("damping_ratio")) else np.nan)
-        for k in ("mpc", "mpd_deg"):
-            extra[k].append(float(mode[k]) if _num(mode.get(k)) else np.nan)
-        extra["flags"].append(",".join(map(str, mode.get("flags", []) or [])))
-        extra["description"].append(str(mode.get("description", "")))
+    return from_modes(m, (str(path),))
+
+
+def from_modes(m, sources=()) -> TestModes:
+    """A :class:`TestModes` of a :class:`~lumpdyn.fe.modeset.ModeSet` (what :meth:`TestModes.to_modes` inverts)."""
+    n = len(m)
+    z = m.damping_ratio if m.damping_ratio is not None else np.full(n, np.nan)
+
+    def floats(key):
+        return [float(v) if _num(v) else np.nan for v in m.extra.get(key, [None] * n)]
+
+    extra = {"mpc": floats("mpc"), "mpd_deg": floats("mpd_deg"),
+             "flags": [",".join(map(str, v or [])) if not isinstance(v, str) else v for v in m.extra.get("flags", [None] * n)],
+             "description": [str(v) if v is not None else "" for v in m.extra.get("description", [None] * n)]}
     labels = m.labels if any(lab is not None for lab in m.labels) else None
-    ref = raw.get("reference") if isinstance(raw.get("reference"), dict) else {}
     notes = (m.source,) if m.source else ()
-    return TestModes((str(path),), m.frequency_hz, np.array(z), tuple(m.points), m.shapes, extra, labels=labels,
-                     reference=ref, notes=notes)  # fmt: skip
+    return TestModes(tuple(sources), m.frequency_hz, np.asarray(z, float), tuple(m.points), m.shapes, extra,
+                     labels=labels, reference=m.reference or {}, notes=notes)  # fmt: skip
 
 
 def identify_files(paths, options=None) -> TestModes:
@@ -186,5 +204,5 @@ def model_at_sensors(vm, test: TestModes, geo=None) -> np.ndarray:
     return SensorLayout(tuple(test.outputs), lay.xyz, dirs, lay.carriers).response(vm.system.model, vm.modes.shapes)
 
 
-__all__ = ["TestModes", "identify_files", "load", "model_at_sensors", "point_shapes", "read_result_json",
+__all__ = ["TestModes", "from_modes", "identify_files", "load", "model_at_sensors", "point_shapes", "read_result_json",
            "sensor_layout", "wireframe"]  # fmt: skip

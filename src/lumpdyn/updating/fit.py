@@ -50,10 +50,21 @@ class Pair:
     label: str = ""
 
     def to_dict(self) -> dict:
-        err = 100.0 * (self.frequency_model_hz - self.frequency_measured_hz) / self.frequency_measured_hz
-        return {"measured_mode": self.measured + 1, "model_mode": self.model + 1, "label": self.label,
-                "frequency_measured_hz": self.frequency_measured_hz, "frequency_model_hz": self.frequency_model_hz,
-                "frequency_error_pct": err, "mac": self.mac}  # fmt: skip
+        """The shared pair format of correlation and updating (:func:`lumpdyn.ema.correlate.pair_dict`)."""
+        from lumpdyn.ema.correlate import pair_dict
+
+        return pair_dict(self.measured + 1, self.model + 1, self.frequency_measured_hz, self.frequency_model_hz,
+                         self.mac, self.label)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Pair":
+        """The inverse of :meth:`to_dict`; the correlation's older keys read too."""
+        from lumpdyn.ema.correlate import read_pair
+
+        p = read_pair(d)
+        return cls(int(p["measured_mode"]) - 1, int(p["model_mode"]) - 1, float(p["frequency_measured_hz"]),
+                   float(p["frequency_model_hz"]), None if p.get("mac") is None else float(p["mac"]),
+                   str(p.get("label", "")))
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,8 @@
 """One form for model and test modes: shapes at sensor points, as ``lumpdyn ema identify`` writes them.
 
 ``{"modes": [{"frequency_hz", "damping_ratio", "label", "shape": {"POINT+Z": [re, im]}}]}``:
-:func:`model_modes` gives a model result in that form, :func:`read_modes` reads either kind
+:func:`model_modes` gives a model result in that form, :func:`read_modes` (the one reader,
+:func:`lumpdyn.fe.modeset.read_modes`, returning a :class:`~lumpdyn.fe.modeset.ModeSet`) reads either kind
 back (a test result from ``ema identify --json``, a model result from ``modal --sensors``, or a
 hand-written file such as the shipped Table 5.3.4.1 modes, which carry labels and no shapes).
 
@@ -21,13 +22,13 @@ Sensor sets (test geometry of Tables 5.2.2 and 5.3.3.1, brought onto the model b
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from lumpdyn.errors import DataFileError, InputError
+from lumpdyn.errors import InputError
+from lumpdyn.fe.modeset import ModeSet, read_modes  # noqa: F401 (the one mode-JSON reader, re-exported)
 
 SENSOR_SETS = {
     "test1": tuple(str(i) for i in range(1, 9)),
@@ -137,6 +138,11 @@ def _check_on_model(built, xyz, points) -> None:
                          f"outside the model, whose nodes span {size:.3g} m: coordinates are metres (not mm?)")
 
 
+def model_mode_set(vm, sensors: SensorLayout, damping_ratios=None) -> ModeSet:
+    """:func:`model_modes` as a :class:`~lumpdyn.fe.modeset.ModeSet` (its ``to_dict()`` is that dict)."""
+    return ModeSet.from_dict(model_modes(vm, sensors, damping_ratios))
+
+
 def model_modes(vm, sensors: SensorLayout, damping_ratios=None) -> dict:
     """Modes of a :class:`~lumpdyn.vehicles.dynamics.analysis.VehicleModes` in the shared mode form.
 
@@ -191,85 +197,10 @@ def _rows(frequencies_hz, damping_ratios, labels, phi, sensor_labels) -> list[di
     return modes
 
 
-@dataclass(frozen=True)
-class MeasuredModes:
-    """Modes read from a mode JSON file.
+#: modes read from a mode JSON file: the one mode form, :class:`lumpdyn.fe.modeset.ModeSet`
+#: (``frequency_hz``, ``labels``, ``points``, ``shapes``, ``frequency_std_hz``, ``source``, ``reference``,
+#: ``damping_ratio``, ``extra``)
+MeasuredModes = ModeSet
 
-    Attributes
-    ----------
-    frequency_hz : (n,)
-    labels : tuple of str or None, mode labels (``None`` where a mode has none)
-    points : tuple of str, DOF labels of the shapes (empty when the file has no shapes)
-    shapes : (p, n) complex, or None
-    frequency_std_hz : (n,) or None, per-mode frequency uncertainty when the file gives it
-    source : str
-    """
-
-    frequency_hz: np.ndarray
-    labels: tuple
-    points: tuple
-    shapes: np.ndarray | None
-    frequency_std_hz: np.ndarray | None
-    source: str = ""
-    reference: dict | None = None  #: the file's labelled thesis reference, if any (printed, never used)
-
-
-def read_modes(path) -> MeasuredModes:
-    """Read a mode JSON file (see the module docstring); bad content is one DataFileError line."""
-    p = Path(path)
-    try:
-        data = json.loads(p.read_text(encoding="utf-8-sig"))  # a BOM (Windows editors) is no error
-    except FileNotFoundError:
-        raise DataFileError(f"{p}: no such file") from None
-    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise DataFileError(f"{p}: not valid JSON ({exc})") from None
-    modes = data.get("modes") if isinstance(data, dict) else None
-    if not isinstance(modes, list) or not modes:
-        raise DataFileError(f"{p}: no \"modes\" list with at least one mode")
-    freqs, labels, stds, cols, points = [], [], [], [], None
-    for i, m in enumerate(modes):
-        if not isinstance(m, dict):
-            raise DataFileError(f"{p}: mode {i + 1} is not an object")
-        f = m.get("frequency_hz")
-        if not _is_number(f) or not np.isfinite(f) or f <= 0:
-            raise DataFileError(f"{p}: mode {i + 1} has frequency_hz {f!r}; need a positive number")
-        freqs.append(float(f))
-        lab = m.get("label")
-        labels.append(str(lab) if lab is not None else None)
-        s = m.get("frequency_std_hz")
-        if s is not None and (not _is_number(s) or not np.isfinite(s) or s <= 0):
-            raise DataFileError(f"{p}: mode {i + 1} has frequency_std_hz {s!r}; need a positive number")
-        stds.append(s)
-        shape = m.get("shape")
-        if shape is None:
-            cols.append(None)
-            continue
-        if not isinstance(shape, dict) or not shape:
-            raise DataFileError(f"{p}: mode {i + 1} shape must be {{POINT: [re, im]}}")
-        if points is None:
-            points = tuple(shape)
-        if tuple(shape) != points:
-            raise DataFileError(f"{p}: mode {i + 1} has other shape points than the first mode with a shape")
-        col = []
-        for k in points:
-            v = shape[k]
-            if not (isinstance(v, list) and len(v) == 2 and all(_is_number(x) and np.isfinite(x) for x in v)):
-                raise DataFileError(f"{p}: mode {i + 1} point {k!r} must be [re, im] numbers, got {v!r}")
-            col.append(complex(v[0], v[1]))
-        cols.append(col)
-    have = [c is not None for c in cols]
-    if any(have) and not all(have):
-        raise DataFileError(f"{p}: some modes have shapes and others not")
-    std = np.array(stds, float) if all(s is not None for s in stds) else None
-    shapes = np.array(cols).T if all(have) else None
-    ref = data.get("reference")
-    return MeasuredModes(np.array(freqs), tuple(labels), points or (), shapes, std, str(data.get("source", "")),
-                         ref if isinstance(ref, dict) else None)  # fmt: skip
-
-
-def _is_number(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool)
-
-
-__all__ = ["SENSOR_SETS", "MeasuredModes", "SensorLayout", "damped_model_modes", "layout", "model_modes", "place",
-           "read_modes"]
+__all__ = ["SENSOR_SETS", "MeasuredModes", "ModeSet", "SensorLayout", "damped_model_modes", "layout", "model_mode_set",
+           "model_modes", "place", "read_modes"]

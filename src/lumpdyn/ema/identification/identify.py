@@ -111,6 +111,12 @@ class IdentifiedModes:
     def __len__(self) -> int:
         return self.frequency_hz.size
 
+    def to_modes(self):
+        """The :class:`~lumpdyn.fe.modeset.ModeSet` of these modes; its ``to_dict()`` is :meth:`to_dict`."""
+        from lumpdyn.fe.modeset import ModeSet
+
+        return ModeSet.from_dict(self.to_dict())
+
     def automac(self) -> np.ndarray:
         """AutoMAC (n_modes, n_modes) of the complex shapes."""
         return automac(self.shapes)

@@ -36,6 +36,13 @@ class UFFModes:
     dofs: tuple
     meta: dict = field(default_factory=dict)
 
+    def to_modes(self):
+        """The :class:`~lumpdyn.fe.modeset.ModeSet` of these modes (shapes on ``dofs``)."""
+        from lumpdyn.fe.modeset import ModeSet
+
+        return ModeSet(self.frequency_hz, (), self.dofs, np.asarray(self.shapes, complex),
+                       source=str(self.meta.get("source", "")), damping_ratio=self.damping_ratio)
+
 
 def _realise(phi: np.ndarray) -> np.ndarray:
     """Rotate each complex column to its best real approximation (least imaginary energy)."""

@@ -76,6 +76,14 @@ class ModalResult:
         """(6n, k) shapes as DOF vectors in node-major order."""
         return self.shapes.reshape(-1, self.n_modes)
 
+    def to_modes(self, labels=None):
+        """The :class:`~lumpdyn.fe.modeset.ModeSet` of these modes: every node DOF (``"3+Z"``, ``"3+RX"``),
+        mass-normalised shapes, damping ratio 0."""
+        from lumpdyn.fe.modeset import ModeSet, node_dof_labels
+
+        return ModeSet(self.frequencies_hz, labels or (), node_dof_labels(self.node_ids), self.vector(),
+                       damping_ratio=np.zeros(self.n_modes))
+
 
 @dataclass(frozen=True)
 class ComplexModalResult:
@@ -102,4 +110,13 @@ class ComplexModalResult:
     @property
     def n_modes(self) -> int:
         return self.eigenvalues.size
+
+    def to_modes(self, labels=None):
+        """The :class:`~lumpdyn.fe.modeset.ModeSet` of these modes: every node DOF, complex shapes,
+        ``frequency_hz`` ``|lambda| / 2 pi`` and ``damping_ratio``; ``damped_frequency_hz`` in ``extra``."""
+        from lumpdyn.fe.modeset import ModeSet, node_dof_labels
+
+        return ModeSet(self.frequencies_hz, labels or (), node_dof_labels(self.node_ids),
+                       self.shapes.reshape(-1, self.n_modes), damping_ratio=self.damping_ratios,
+                       extra={"damped_frequency_hz": [float(v) for v in self.damped_frequencies_hz]})
 

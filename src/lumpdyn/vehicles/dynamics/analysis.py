@@ -48,6 +48,11 @@ class VehicleModes:
         """``[{"frequency_hz": f, "label": name}, ...]`` in mode order."""
         return [{"frequency_hz": float(f), "label": lab} for f, lab in zip(self.frequencies_hz, self.labels)]
 
+    def to_modes(self):
+        """The named modes as a :class:`~lumpdyn.fe.modeset.ModeSet` on every node DOF (at a test's
+        sensors: :func:`lumpdyn.updating.modes.model_mode_set`)."""
+        return self.modes.to_modes(self.labels)
+
     def reference(self) -> dict:
         """The matching thesis table (see :func:`~lumpdyn.vehicles.losi5ive.thesis_reference`)."""
         return thesis_reference(self.built)

@@ -1,0 +1,99 @@
+"""Numbers written rounded to their meaning: one helper for every writer (stdlib only).
+
+* :func:`file_float`: a float for a file (CSV, TOML, JSON text): the shortest text that reads back
+  as the value rounded to :data:`FILE_DIGITS` significant digits, so ``0.1 * 5.5`` is written
+  ``0.55`` and not ``0.55000000000000004`` (the 17th digit is arithmetic round-off, 1e-16
+  relative, far below anything a model or a test resolves);
+* :func:`number_text`: a number for a reader (tables, labels): ``digits`` significant digits in
+  plain notation from 1e-3 to 1e7 (``18280``, not ``1.828e+04``), exponent notation outside;
+* :func:`separating_decimals` / :func:`frequency_texts`: frequencies in a table with as many
+  decimals as it takes to tell every pair of modes apart (``27.501`` and ``27.502``, not ``27.5``
+  twice), never fewer than ``digits`` significant digits;
+* :func:`resolution_round`: values rounded to an estimator's resolution and clipped to their
+  range (Sobol' indices: ``-1.4e-07`` and ``4.7e-29`` are ``0``).
+"""
+
+from __future__ import annotations
+
+import math
+
+#: significant digits kept in files: round-off (1e-16 relative) goes, every meaningful digit stays
+FILE_DIGITS = 12
+#: values closer than this (relative) are the same number, not two modes to separate
+SAME_RTOL = 1e-9
+#: the most decimals :func:`separating_decimals` gives
+MAX_DECIMALS = 6
+
+
+def file_float(x) -> str:
+    """``x`` as the shortest text of its value rounded to :data:`FILE_DIGITS` significant digits.
+
+    Non-finite values are ``nan``, ``inf`` and ``-inf``; integers stay integers.
+    """
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, int):
+        return str(x)
+    v = float(x)
+    if not math.isfinite(v):
+        return "nan" if v != v else ("inf" if v > 0 else "-inf")
+    return repr(float(f"{v:.{FILE_DIGITS}g}"))
+
+
+def number_text(x, digits: int = 4) -> str:
+    """``x`` with ``digits`` significant digits; plain notation for 1e-3 <= |x| < 1e7, trailing zeros
+    dropped (``18280``, ``0.55``, ``1.5e-05``)."""
+    v = float(x)
+    if not math.isfinite(v):
+        return "nan" if v != v else ("inf" if v > 0 else "-inf")
+    if v == 0:
+        return "0"
+    a = abs(v)
+    if not (1e-3 <= a < 1e7):
+        mantissa, exp = f"{v:.{digits - 1}e}".split("e")
+        mantissa = mantissa.rstrip("0").rstrip(".") if "." in mantissa else mantissa
+        return f"{mantissa}e{int(exp):+03d}"
+    shift = digits - 1 - math.floor(math.log10(a))  # decimals of `digits` significant digits (< 0: tens...)
+    text = f"{v:.{shift}f}" if shift > 0 else f"{round(v, shift):.0f}"
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
+
+
+def separating_decimals(values, digits: int = 4, max_decimals: int = MAX_DECIMALS) -> int:
+    """Fewest decimals that show ``values`` with ``digits`` significant digits (at the largest) and
+    print every two values apart that differ by more than :data:`SAME_RTOL` (relative).
+
+    ``[27.387, 27.388, 27.501, 27.502]`` -> 3; ``[1.582, 2.088]`` with ``digits=4`` -> 3.
+    """
+    vals = [float(v) for v in values if v is not None and math.isfinite(float(v))]
+    if not vals:
+        return 0
+    top = max(abs(v) for v in vals)
+    d = 0 if top == 0 else max(0, digits - 1 - math.floor(math.log10(top)))
+    d = min(d, max_decimals)
+    ordered = sorted(vals)
+    pairs = [(a, b) for a, b in zip(ordered, ordered[1:]) if abs(b - a) > SAME_RTOL * max(abs(a), abs(b), 1e-300)]
+    while d < max_decimals and any(f"{a:.{d}f}" == f"{b:.{d}f}" for a, b in pairs):
+        d += 1
+    return d
+
+
+def frequency_texts(values, digits: int = 4) -> list:
+    """Frequencies [Hz] as texts with the decimals of :func:`separating_decimals` (None stays None)."""
+    d = separating_decimals(values, digits)
+    return [None if v is None else f"{float(v):.{d}f}" for v in values]
+
+
+def resolution_round(x, resolution: float, lo: float = -math.inf, hi: float = math.inf) -> float:
+    """``x`` clipped to ``[lo, hi]`` and rounded to a multiple of ``resolution`` (a power of ten),
+    so that estimator noise below the resolution reads as the exact bound it scatters about."""
+    v = min(max(float(x), lo), hi)
+    if not math.isfinite(v) or resolution <= 0:
+        return v
+    decimals = max(0, -math.floor(math.log10(resolution) + 1e-12))
+    out = round(round(v / resolution) * resolution, decimals)
+    return 0.0 if out == 0 else out
+
+
+__all__ = ["FILE_DIGITS", "file_float", "frequency_texts", "number_text", "resolution_round", "separating_decimals"]
