@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lumpdyn.fe.frfdata import FRF_KINDS, FRFData  # the one FRF class and kinds list, shared with lumpdyn.fe
-from lumpdyn.fe.kinds import TRANSMISSIBILITY
+from lumpdyn.fe.kinds import TRANSMISSIBILITY, kind_power
 from lumpdyn.errors import InputError
 
 
@@ -203,7 +203,7 @@ def convert_frf(frf: FRFData, kind: str) -> FRFData:
     """
     if kind not in FRF_KINDS:
         raise InputError(f"unknown FRF kind {kind!r}; expected one of {', '.join(FRF_KINDS)}")
-    n = FRF_KINDS.index(kind) - FRF_KINDS.index(frf.kind)
+    n = kind_power(kind) - kind_power(frf.kind)
     if n < 0 and np.any(frf.frequency_hz == 0):
         raise InputError(f"cannot convert {frf.kind} to {kind} on a 0 Hz line; drop it first")
     iw = 2j * np.pi * frf.frequency_hz

@@ -24,9 +24,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from lumpdyn.ema.data import FRF_KINDS, FRFData
+from lumpdyn.fe.kinds import kind_power
+from lumpdyn.fe.modes import modal_poles
 from lumpdyn.errors import InputError
 
-_POWER = {"receptance": 0, "mobility": 1, "accelerance": 2}
 
 
 @dataclass(frozen=True)
@@ -64,9 +65,7 @@ class ModalTruth:
 
 def pole_from_modal(frequency_hz, damping_ratio) -> np.ndarray:
     """Pole ``-zeta w_n + j w_n sqrt(1 - zeta^2)`` [rad/s] from natural frequency [Hz] and damping [-]."""
-    wn = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
-    z = np.asarray(damping_ratio, dtype=float)
-    return -z * wn + 1j * wn * np.sqrt(1 - z**2)
+    return modal_poles(frequency_hz, damping_ratio)
 
 
 def modal_frf(frequency_hz, poles, shapes, participation, kind="accelerance", lower=None, upper=None):
@@ -105,7 +104,7 @@ def modal_frf(frequency_hz, poles, shapes, participation, kind="accelerance", lo
         h = h + np.asarray(lower, dtype=float)[..., None] / jw**2
     if upper is not None:
         h = h + np.asarray(upper, dtype=float)[..., None]
-    return h * jw ** _POWER[kind]
+    return h * jw ** kind_power(kind)
 
 
 def synthetic_frf(frequency_hz, natural_hz, damping_ratio, shapes, participation=None, *,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from lumpdyn.fe.kinds import kind_power
 from lumpdyn.fe.frfdata import FRF_KINDS as KINDS  # the one list of FRF kinds
 from lumpdyn.fe.frfdata import FRFData, dof_label, frequency_lines
 from lumpdyn.errors import InputError
@@ -90,10 +91,9 @@ def frf(
     else:
         X = _modal(cond, w, Fa, n_modes, modal_damping)
     H = np.einsum("oa,fai->oif", Ro, X) + static[:, :, None]
-    if kind == "mobility":
-        H = H * (1j * w)
-    elif kind == "accelerance":
-        H = H * (-(w**2))
+    power = kind_power(kind)
+    if power:
+        H = H * (1j * w) ** power
     return FRFData(f, H, tuple(dof_label(n, d) for n, d in out_pairs),
                    tuple(dof_label(n, d) for n, d in in_pairs), kind=kind)
 

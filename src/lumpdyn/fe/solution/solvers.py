@@ -9,6 +9,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from lumpdyn.fe.modes import pole_frequency_damping
 from lumpdyn.errors import InputError, SolverError
 from lumpdyn.fe.solution.complex_modal import complex_eigen, zero_modes
 from lumpdyn.fe.solution.equilibrium import check_equilibrium
@@ -328,13 +329,13 @@ def solve_complex(model, n_modes: int | None = None, lumped: bool = False) -> Co
         idx = np.argmax(np.abs(u), axis=0)
         u = u / u[idx, np.arange(u.shape[1])]
     shapes = u.reshape(system.model.n_nodes, 6, -1)
-    wn = np.abs(lam)
+    fn, zeta = pole_frequency_damping(lam)
     return ComplexModalResult(
         node_ids=system.model.node_ids,
         eigenvalues=lam,
-        frequencies_hz=wn / TWO_PI,
+        frequencies_hz=fn,
         damped_frequencies_hz=lam.imag / TWO_PI,
-        damping_ratios=-lam.real / np.where(wn > 0, wn, 1.0) + 0.0,  # no -0
+        damping_ratios=zeta,
         shapes=shapes,
         n_zero=n_zero,
     )
