@@ -154,40 +154,14 @@ def read_sweep(directory) -> ResultTable:
     InputError
         No Parquet file, a file pyarrow cannot read, chunks with different columns.
     """
-    import pyarrow as pa
-    import pyarrow.parquet as pq
+    from lumpdyn.studies.store import read_manifest, results
 
-    d = Path(directory)
-    files = sorted(p for p in d.glob("*.parquet") if p.is_file())
-    if not files:
-        raise InputError(f"sweep folder {directory}: no *.parquet result files in it (a sweep's results "
-                         "folder holds manifest.json and chunk-*.parquet)")
-    chunks = []
-    for p in files:
-        try:
-            chunks.append(pq.read_table(p))
-        except (OSError, pa.ArrowException) as exc:
-            raise DataFileError(f"sweep folder {directory}: {p.relative_to(d)} is not a readable Parquet file ({exc})") from None
-    names = set(chunks[0].column_names)
-    for p, c in zip(files, chunks):
-        if set(c.column_names) != names:
-            raise DataFileError(f"sweep folder {directory}: the columns of {p.relative_to(d)} differ from "
-                                f"{files[0].relative_to(d)}'s")  # fmt: skip
-    table = pa.concat_tables([c.select(chunks[0].column_names) for c in chunks])
+    table = results(directory)  # the one Parquet reader of sweep results
     cols = {n: table.column(n).to_numpy(zero_copy_only=False) for n in table.column_names}
-    if "config_id" in cols:
-        ids = np.asarray(cols["config_id"])
-        _, first = np.unique(ids, return_index=True)
-        cols = {n: np.asarray(v)[first] for n, v in cols.items()}
-    manifest = {}
-    if (d / "manifest.json").is_file():
-        try:
-            manifest = json.loads((d / "manifest.json").read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise DataFileError(f"sweep folder {directory}: manifest.json is not readable JSON ({exc})") from None
+    manifest = read_manifest(directory)
     names = manifest.get("parameters") if isinstance(manifest, dict) else None
     meta = {k: manifest[k] for k in ("mode", "config", "n_configs") if isinstance(manifest, dict) and k in manifest}
-    return _split("sweep", cols, str(d), names if isinstance(names, list) else None, meta)
+    return _split("sweep", cols, str(Path(directory)), names if isinstance(names, list) else None, meta)
 
 
 _FIRST = ("s1", "first", "first_order")

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from lumpdyn._files import atomic_write_text, write_atomic
-from lumpdyn.errors import InputError
+from lumpdyn.errors import DataFileError, InputError
 
 MANIFEST = "manifest.json"
 CHUNK_RE = re.compile(r"^chunk-(\d{6})\.parquet$")
@@ -93,24 +93,59 @@ class ResultStore:
         return True
 
 
-def results(directory):
-    """Every chunk of ``directory`` as one :class:`pyarrow.Table`, sorted by ``config_id``.
+def results(directory, what: str = ""):
+    """The one reader of sweep results: every Parquet file of ``directory`` (``lumpdyn sweep`` writes
+    ``chunk-NNNNNN.parquet``; sub-folders are not searched) as one :class:`pyarrow.Table`, sorted by
+    ``config_id`` with each id once (a chunk written twice by a re-run task counts once).
+
+    ``what`` starts each message (default ``"sweep folder DIR"``).
 
     Raises
     ------
     InputError
-        When the folder holds no chunk.
+        When the folder holds no Parquet file.
+    DataFileError
+        A file pyarrow cannot read, or chunks with different columns.
     """
     import pyarrow as pa
     import pyarrow.compute as pc
     import pyarrow.parquet as pq
 
     d = Path(directory)
-    files = sorted(p for p in d.iterdir() if CHUNK_RE.match(p.name)) if d.is_dir() else []
+    what = what or f"sweep folder {directory}"
+    files = sorted(p for p in d.glob("*.parquet") if p.is_file()) if d.is_dir() else []
     if not files:
-        raise InputError(f"{d}: no sweep results (chunk-*.parquet) here")
-    table = pa.concat_tables([pq.read_table(p) for p in files])
-    return table.take(pc.sort_indices(table, [("config_id", "ascending")]))
+        raise InputError(f"{what}: no *.parquet result files in it (a sweep's results folder holds manifest.json "
+                         "and chunk-*.parquet)")
+    chunks = []
+    for p in files:
+        try:
+            chunks.append(pq.read_table(p))
+        except (OSError, pa.ArrowException) as exc:
+            raise DataFileError(f"{what}: {p.name} is not a readable Parquet file ({exc})") from None
+    names = chunks[0].column_names
+    for p, c in zip(files, chunks):
+        if set(c.column_names) != set(names):
+            raise DataFileError(f"{what}: the columns of {p.name} differ from {files[0].name}'s")
+    table = pa.concat_tables([c.select(names) for c in chunks])
+    if "config_id" not in names:
+        return table
+    table = table.take(pc.sort_indices(table, [("config_id", "ascending")]))
+    ids = table.column("config_id").to_numpy()
+    keep = np.flatnonzero(np.r_[True, ids[1:] != ids[:-1]]) if ids.size else np.zeros(0, int)
+    return table if keep.size == ids.size else table.take(pa.array(keep))
+
+
+def read_manifest(directory, what: str = "") -> dict:
+    """``DIR/manifest.json`` as a dict (``{}`` when there is none); DataFileError when unreadable."""
+    p = Path(directory) / MANIFEST
+    if not p.is_file():
+        return {}
+    try:
+        out = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise DataFileError(f"{what or f'sweep folder {directory}'}: {MANIFEST} is not readable JSON ({exc})") from None
+    return out if isinstance(out, dict) else {}
 
 
 def write_json(directory, name: str, obj: dict) -> Path:
@@ -120,4 +155,4 @@ def write_json(directory, name: str, obj: dict) -> Path:
     return path
 
 
-__all__ = ["ResultStore", "chunk_path", "results", "write_json"]
+__all__ = ["ResultStore", "chunk_path", "read_manifest", "results", "write_json"]
