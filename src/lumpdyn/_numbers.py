@@ -6,9 +6,9 @@
   relative, far below anything a model or a test resolves);
 * :func:`number_text`: a number for a reader (tables, labels): ``digits`` significant digits in
   plain notation from 1e-3 to 1e7 (``18280``, not ``1.828e+04``), exponent notation outside;
-* :func:`separating_decimals` / :func:`frequency_texts`: frequencies in a table with as many
-  decimals as it takes to tell every pair of modes apart (``27.501`` and ``27.502``, not ``27.5``
-  twice), never fewer than ``digits`` significant digits;
+* :func:`separating_decimals` / :func:`frequency_texts`: frequencies with as many decimals as it
+  takes to tell every pair of modes apart (``27.501`` and ``27.502``, not ``27.5`` twice), never
+  fewer than ``digits`` significant digits;
 * :func:`resolution_round`: values rounded to an estimator's resolution and clipped to their
   range (Sobol' indices: ``-1.4e-07`` and ``4.7e-29`` are ``0``).
 """
@@ -60,29 +60,31 @@ def number_text(x, digits: int = 4) -> str:
     return "0" if text in ("-0", "") else text
 
 
-def separating_decimals(values, digits: int = 4, max_decimals: int = MAX_DECIMALS) -> int:
-    """Fewest decimals that show ``values`` with ``digits`` significant digits (at the largest) and
-    print every two values apart that differ by more than :data:`SAME_RTOL` (relative).
-
-    ``[27.387, 27.388, 27.501, 27.502]`` -> 3; ``[1.582, 2.088]`` with ``digits=4`` -> 3.
-    """
-    vals = [float(v) for v in values if v is not None and math.isfinite(float(v))]
-    if not vals:
-        return 0
-    top = max(abs(v) for v in vals)
-    d = 0 if top == 0 else max(0, digits - 1 - math.floor(math.log10(top)))
-    d = min(d, max_decimals)
-    ordered = sorted(vals)
-    pairs = [(a, b) for a, b in zip(ordered, ordered[1:]) if abs(b - a) > SAME_RTOL * max(abs(a), abs(b), 1e-300)]
+def separating_decimals(values, max_decimals: int = MAX_DECIMALS) -> int:
+    """Fewest decimals that print every two of ``values`` apart that differ by more than
+    :data:`SAME_RTOL` (relative): ``[27.387, 27.388, 27.501, 27.502]`` -> 3, ``[1.5, 2.1]`` -> 0."""
+    vals = sorted(float(v) for v in values if v is not None and math.isfinite(float(v)))
+    pairs = [(a, b) for a, b in zip(vals, vals[1:]) if abs(b - a) > SAME_RTOL * max(abs(a), abs(b), 1e-300)]
+    d = 0
     while d < max_decimals and any(f"{a:.{d}f}" == f"{b:.{d}f}" for a, b in pairs):
         d += 1
     return d
 
 
 def frequency_texts(values, digits: int = 4) -> list:
-    """Frequencies [Hz] as texts with the decimals of :func:`separating_decimals` (None stays None)."""
-    d = separating_decimals(values, digits)
-    return [None if v is None else f"{float(v):.{d}f}" for v in values]
+    """Frequencies [Hz] as texts: each with ``digits`` significant digits at least, and every one with
+    the decimals that tell the closest modes apart (:func:`separating_decimals`): ``1.582``, ``27.387``,
+    ``27.388`` rather than ``1.582``, ``27.39``, ``27.39``.  None stays None."""
+    sep = separating_decimals(values)
+    out = []
+    for v in values:
+        if v is None or not math.isfinite(float(v)):
+            out.append(None if v is None else number_text(v))
+            continue
+        v = float(v)
+        own = 0 if v == 0 else digits - 1 - math.floor(math.log10(abs(v)))
+        out.append(f"{v:.{min(max(own, sep, 0), MAX_DECIMALS)}f}")
+    return out
 
 
 def resolution_round(x, resolution: float, lo: float = -math.inf, hi: float = math.inf) -> float:

@@ -101,8 +101,11 @@ def run(args) -> int:
         raise InputError(f"{args.result}: {exc}") if "shape point" in str(exc) or "rotational" in str(exc) else exc
     c, vm, carriers = link.correlation, link.modes, link.carriers
     if png:
-        outs.add(png, figure_png(plot_mac(c, exp_labels=[f"{f:.3g} Hz" for f in f_exp],
-                                          num_labels=[f"{lab} {f:.3g}" for lab, f in zip(vm.labels, vm.frequencies_hz)])))
+        from lumpdyn._numbers import frequency_texts  # enough figures to tell the hop pairs apart
+
+        outs.add(png, figure_png(plot_mac(c, exp_labels=[f"{f} Hz" for f in frequency_texts(f_exp, 3)],
+                                          num_labels=[f"{lab} {f}" for lab, f in
+                                                      zip(vm.labels, frequency_texts(vm.frequencies_hz, 3))])))
     outs.commit()
     out = c.to_dict(labels=vm.labels)
     if args.json:

@@ -159,7 +159,7 @@ def config_text(built, values: dict, rig_point=None, comment: str = "") -> str:
     if rig_point:
         lines.append(f'rig_point = "{rig_point}"')
     lines.append("[set]")
-    lines += [f"{_key(k)} = {float(v)!r}" for k, v in values.items()]
+    lines += [f"{_key(k)} = {_toml(float(v))}" for k, v in values.items()]
     return "\n".join(lines) + "\n"
 
 
@@ -167,7 +167,9 @@ def _toml(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (int, float)):
-        return repr(float(v))
+        from lumpdyn._numbers import file_float
+
+        return file_float(float(v))  # 0.55, not 0.55000000000000004
     return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 

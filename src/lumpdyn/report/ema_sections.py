@@ -8,7 +8,8 @@ import io
 import numpy as np
 
 from lumpdyn.report.ema_data import load, model_at_sensors, point_shapes, sensor_layout, wireframe
-from lumpdyn.report.html import Section
+from lumpdyn._numbers import frequency_texts
+from lumpdyn.report.html import Num, Section
 from lumpdyn.report.modeview import viewer
 
 __all__ = ["load", "sections"]
@@ -222,8 +223,9 @@ def _correlation(test, vm, pngs, geometry=None) -> Section:
     from lumpdyn.ema.correlate import correlate
 
     s = Section("Test against the model", "correlation")
-    exp_labels = [f"{k + 1}: {f:.3g} Hz" for k, f in enumerate(test.frequency_hz)]
-    num_labels = [f"{lab} {f:.3g} Hz" for lab, f in zip(vm.labels, vm.frequencies_hz)]
+    exp_labels = [f"{k + 1}: {f} Hz" for k, f in enumerate(frequency_texts(test.frequency_hz, 3))]
+    num_labels = [f"{lab} {f} Hz" for lab, f in zip(vm.labels, frequency_texts(vm.frequencies_hz, 3))]
+    fe_text, fn_text = frequency_texts(test.frequency_hz), frequency_texts(vm.frequencies_hz)
     c = None
     if test.shapes is not None:
         c = correlate(test.frequency_hz, test.shapes, vm.frequencies_hz, model_at_sensors(vm, test, geometry))
@@ -241,7 +243,8 @@ def _correlation(test, vm, pngs, geometry=None) -> Section:
     rows = []
     for i, j, m in pairs:
         fe, fn, z = test.frequency_hz[i], vm.frequencies_hz[j], test.damping_ratio[i]
-        row = [i + 1, fe, 100 * z if np.isfinite(z) else None, vm.labels[j], fn, f"{100 * (fn - fe) / fe:+.1f}", m]
+        row = [i + 1, Num(fe_text[i]), 100 * z if np.isfinite(z) else None, vm.labels[j], Num(fn_text[j]),
+               f"{100 * (fn - fe) / fe:+.1f}", m]
         if thesis:
             row += [thesis[i], f"{100 * (fn - thesis[i]) / thesis[i]:+.2f}"]
         rows.append(row)

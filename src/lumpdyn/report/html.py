@@ -21,6 +21,8 @@ from importlib import resources
 
 import numpy as np
 
+from lumpdyn._numbers import number_text
+
 
 @dataclass
 class Section:
@@ -48,8 +50,13 @@ def esc(text) -> str:
     return _html.escape(str(text), quote=True)
 
 
+class Num(str):
+    """A number already written as text (:func:`lumpdyn._numbers.frequency_texts`): a numeric cell."""
+
+
 def fmt(v, digits: int = 4) -> str:
-    """A table cell: numbers with ``digits`` significant digits, None as an empty cell."""
+    """A table cell: numbers with ``digits`` significant digits in plain notation from 1e-3 to 1e7
+    (:func:`lumpdyn._numbers.number_text`: ``18280``, not ``1.828e+04``), None as an empty cell."""
     if v is None:
         return ""
     if isinstance(v, (bool, np.bool_)):
@@ -57,7 +64,7 @@ def fmt(v, digits: int = 4) -> str:
     if isinstance(v, (int, np.integer)):
         return str(int(v))
     if isinstance(v, (float, np.floating)):
-        return "" if not np.isfinite(v) else f"{float(v):.{digits}g}"
+        return "" if not np.isfinite(v) else number_text(v, digits)
     return str(v)
 
 
@@ -66,7 +73,7 @@ def table(header, rows, caption: str = "") -> str:
     def cell(v, tag):
         if isinstance(v, tuple) and len(v) == 2 and v[0] == "raw":
             return f"<{tag}>{v[1]}</{tag}>"
-        num = isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+        num = isinstance(v, (int, float, np.integer, np.floating, Num)) and not isinstance(v, (bool, np.bool_))
         return f"<{tag}{' class=num' if num else ''}>{esc(fmt(v))}</{tag}>"
 
     cap = f"<caption>{esc(caption)}</caption>" if caption else ""

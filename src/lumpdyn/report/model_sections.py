@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from lumpdyn.report.html import Section, esc
+from lumpdyn._numbers import frequency_texts
+from lumpdyn.report.html import Num, Section, esc
 from lumpdyn.report.modeview import viewer
 from lumpdyn.vehicles.dynamics.analysis import analyse
 from lumpdyn.vehicles.geometry import BARYCENTRE, BODY

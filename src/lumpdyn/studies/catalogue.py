@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lumpdyn._numbers import file_float
 from lumpdyn.errors import InputError
 from lumpdyn.studies.tracking import TrackedModes, track
 from lumpdyn.vehicles import VehicleConfig, analyse, build
@@ -119,7 +120,7 @@ def frequency_column(label: str) -> str:
 def _csv_cell(v) -> str:
     if isinstance(v, str):
         return f'"{v}"' if ("," in v or '"' in v) else v
-    return repr(float(v))
+    return file_float(v)
 
 
 def mode_kind(label: str) -> str:

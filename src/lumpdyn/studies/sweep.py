@@ -129,8 +129,28 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
     return summary
 
 
+def sobol_resolution(samples: int) -> float:
+    """The resolution of Saltelli's Sobol' estimators on ``samples`` base samples: the power of ten
+    at or below a hundredth of their Monte-Carlo scatter ``1 / sqrt(samples)``.
+
+    An index nearer than this to 0 or 1 (``-1.4e-07``, ``4.7e-29``) is estimator noise about that
+    bound, not a measurement of it: indices are written clipped to [0, 1] and rounded to it.
+    """
+    import math
+
+    return 10.0 ** math.floor(math.log10(0.01 / math.sqrt(max(int(samples), 1))))
+
+
+def _index(v, resolution: float, hi=1.0) -> float:
+    """An index (in [0, 1]) or, ``hi=None``, a confidence half-width (>= 0), rounded to ``resolution``."""
+    from lumpdyn._numbers import resolution_round
+
+    return resolution_round(v, resolution, 0.0, float("inf") if hi is None else hi)
+
+
 def sobol_indices(prepared: Prepared, table) -> dict:
-    """First- and total-order Sobol' indices with confidence intervals per tracked frequency."""
+    """First- and total-order Sobol' indices with confidence intervals per tracked frequency, clipped
+    to [0, 1] and rounded to the estimators' resolution (:func:`sobol_resolution`)."""
     from SALib.analyze import sobol
 
     from lumpdyn.studies.fast import column_name
@@ -138,8 +158,9 @@ def sobol_indices(prepared: Prepared, table) -> dict:
     spec = prepared.spec
     nominal = dict(zip(spec.names, prepared.evaluator.nominal))
     problem = sobol_problem(spec, nominal)
+    res = sobol_resolution(spec.samples)
     out = {"samples": spec.samples, "n_configs": int(prepared.values.shape[0]), "seed": spec.seed,
-           "parameters": list(spec.names), "conf_level": 0.95, "modes": {}, "constant": []}  # fmt: skip
+           "parameters": list(spec.names), "conf_level": 0.95, "resolution": res, "modes": {}, "constant": []}  # fmt: skip
     zero = {"S1": np.zeros(len(spec.names)), "S1_conf": np.zeros(len(spec.names)),
             "ST": np.zeros(len(spec.names)), "ST_conf": np.zeros(len(spec.names))}  # fmt: skip
     for label in prepared.evaluator.labels:
@@ -150,10 +171,10 @@ def sobol_indices(prepared: Prepared, table) -> dict:
             Si = zero
         else:
             Si = sobol.analyze(problem, Y, calc_second_order=False, conf_level=0.95, seed=spec.seed)
-        out["modes"][col] = {name: {"first_order": float(Si["S1"][j]), "first_order_conf": float(Si["S1_conf"][j]),
-                                    "total_order": float(Si["ST"][j]), "total_order_conf": float(Si["ST_conf"][j])}
+        out["modes"][col] = {name: {"first_order": _index(Si["S1"][j], res), "first_order_conf": _index(Si["S1_conf"][j], res, None),
+                                    "total_order": _index(Si["ST"][j], res), "total_order_conf": _index(Si["ST_conf"][j], res, None)}
                              for j, name in enumerate(spec.names)}  # fmt: skip
     return out
 
 
-__all__ = ["Prepared", "prepare", "run_sweep", "sobol_indices"]
+__all__ = ["Prepared", "prepare", "run_sweep", "sobol_indices", "sobol_resolution"]
