@@ -60,3 +60,28 @@ def all_positive(error: type = InputError, **values) -> None:
         a = np.asarray(v, dtype=float)
         if not np.all(np.isfinite(a)) or np.any(a <= 0):
             raise error(f"{k} = {v!r} must be positive")
+
+
+def csv_layout_hint(text: str) -> str | None:
+    """Why a text that should be comma-separated with decimal points is not, in words, or None.
+
+    Spreadsheets in many locales save ``;``-separated values with decimal commas (``0,012;1,5``);
+    a tab-separated export is another.  Looks at the first non-comment lines only; meant for the
+    message of a CSV whose parse already failed (a hint, not a parser).
+    """
+    import re
+
+    lines = [ln for ln in text.removeprefix("\ufeff").splitlines() if ln.strip() and not ln.lstrip().startswith("#")][:6]
+    if not lines:
+        return None
+    head, body = lines[0], lines[1:]
+    decimal_comma = any(re.search(r"(?<![\d.])\d+,\d+(?![\d.])", ln) for ln in body)
+    fix = "lumpdyn reads comma-separated values with a decimal point: save the table as CSV with ',' between values and '.' in numbers"
+    for sep, name in ((";", "semicolons (';')"), ("\t", "tabs")):
+        if sep in head and head.count(sep) >= head.count(","):
+            dc = ", with decimal commas" if decimal_comma or (sep == ";" and any("," in ln for ln in body)) else ""
+            return f"the file is separated by {name}{dc}; {fix}"
+    n_head = head.count(",") + 1
+    if decimal_comma and any(ln.count(",") + 1 > n_head for ln in body):
+        return f"the rows have more values than the header: decimal commas (0,5 for 0.5)?; {fix}"
+    return None

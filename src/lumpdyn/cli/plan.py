@@ -45,7 +45,7 @@ def run(args) -> int:
     import numpy as np
 
     from lumpdyn.cli.update import WORDS, built_from_args
-    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
+    from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.updating.modes import SENSOR_SETS, place
     from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
     from lumpdyn.vehicles.dynamics.analysis import analyse
@@ -67,7 +67,9 @@ def run(args) -> int:
     model = vm.system.model
     thesis = thesis_points()
     if args.candidates:
-        geo = read_points_csv(args.candidates)
+        from lumpdyn.updating.planning import read_candidates
+
+        geo = read_candidates(args.candidates)  # read_points_csv, with the delimiter named when it is wrong
         cands = place(built, geo, list(geo.point_ids), frame=thesis)
         names = list(geo.point_ids)
     else:

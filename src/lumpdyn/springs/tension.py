@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lumpdyn._checks import finite_number
+from lumpdyn._checks import csv_layout_hint, finite_number
 from lumpdyn.errors import DataFileError, InputError
 
 KINDS = ("tension", "compression")
@@ -194,6 +194,28 @@ def _cell_float(cells: list, col: dict, name: str, where: str) -> float:
 
 def parse_readings(text: str, source: str = "<memory>", kind: str = "tension", springs_in_parallel: int = 1,
                    gravity_m_per_s2: float = 9.81) -> Readings:
+    """Parse a readings CSV (see module docstring) into :class:`Readings`.
+
+    Raises
+    ------
+    DataFileError
+        Missing or repeated columns, rows with more cells than the header, missing or
+        non-numeric values, no (or several) offset rows; a file separated by semicolons or tabs,
+        or written with decimal commas, is named as such (:func:`lumpdyn._checks.csv_layout_hint`).
+    InputError
+        Fewer than 3 loaded points and the other checks of :class:`Readings`.
+    """
+    try:
+        return _parse_readings(text, source, kind, springs_in_parallel, gravity_m_per_s2)
+    except DataFileError:
+        hint = csv_layout_hint(text)
+        if hint is None:
+            raise
+        raise DataFileError(f"{source}: {hint}") from None
+
+
+def _parse_readings(text: str, source: str, kind: str, springs_in_parallel: int,
+                    gravity_m_per_s2: float) -> Readings:
     """Parse a readings CSV (see module docstring) into :class:`Readings`.
 
     Raises

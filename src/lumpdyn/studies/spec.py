@@ -113,6 +113,14 @@ def _relative(v, where: str) -> float:
             return float(v.strip()[:-1]) / 100.0
         except ValueError:
             _fail(where, f"{v!r} is not a percentage")
+    if isinstance(v, str):
+        try:
+            x = float(v)
+        except ValueError:
+            x = None
+        if x is not None:  # a number in quotes: percent or fraction? the file must say
+            _fail(where, f'relative_std = "{v.strip()}" has no unit: write it as "{v.strip()} %" (percent) or as the '
+                         f"fraction {x / 100:g} without quotes")
     return _number(v, where)
 
 

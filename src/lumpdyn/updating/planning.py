@@ -149,5 +149,28 @@ def plan(points, phi_points, phi_reference, sensor_labels, phi_sensors, labels, 
                 mac(chosen, chosen))  # fmt: skip
 
 
-__all__ = ["DEFAULT_SHAKER_POINTS", "WEAK_RESIDUE", "Plan", "effective_independence", "plan", "select_modes",
+
+
+def read_candidates(path):
+    """Candidate shaker points from a points CSV (:func:`lumpdyn.ema.io.geometry.read_points_csv`);
+    a file separated by semicolons or tabs, or with decimal commas, is refused in those words."""
+    from pathlib import Path
+
+    from lumpdyn._checks import csv_layout_hint
+    from lumpdyn.ema.io.geometry import read_points_csv
+    from lumpdyn.errors import DataFileError
+
+    try:
+        return read_points_csv(path)
+    except DataFileError:
+        try:
+            hint = csv_layout_hint(Path(path).read_text(encoding="utf-8-sig", errors="replace"))
+        except OSError:
+            hint = None
+        if hint is None:
+            raise
+        raise DataFileError(f"{path}: {hint}") from None
+
+
+__all__ = ["DEFAULT_SHAKER_POINTS", "WEAK_RESIDUE", "Plan", "effective_independence", "plan", "read_candidates", "select_modes",
            "shaker_ranking"]  # fmt: skip
