@@ -1,9 +1,12 @@
 """Numbers written rounded to their meaning: one helper for every writer (stdlib only).
 
-* :func:`file_float`: a float for a file (CSV, TOML, JSON text): the shortest text that reads back
-  as the value rounded to :data:`FILE_DIGITS` significant digits, so ``0.1 * 5.5`` is written
-  ``0.55`` and not ``0.55000000000000004`` (the 17th digit is arithmetic round-off, 1e-16
-  relative, far below anything a model or a test resolves);
+* :func:`file_float`: a float for a file (CSV, TOML text): the shortest text that reads back as
+  exactly the same double (Python's ``repr``), so 0.55 is written ``0.55`` and not
+  ``0.55000000000000004`` as ``%.17g`` writes it, and nothing is lost;
+* :func:`computed_float`: a computed value for a file a person reads and edits (``updated.toml``):
+  :data:`COMPUTED_DIGITS` significant digits, so a fitted ``0.1 + 0.2`` is written ``0.3`` and not
+  ``0.30000000000000004`` (the last digits of a fit or a sum are round-off, 1e-16 relative, far
+  below anything a model or a test resolves; the frequencies it gives move by < 1e-11);
 * :func:`number_text`: a number for a reader (tables, labels): ``digits`` significant digits in
   plain notation from 1e-3 to 1e7 (``18280``, not ``1.828e+04``), exponent notation outside;
 * :func:`separating_decimals` / :func:`frequency_texts`: frequencies with as many decimals as it
@@ -17,8 +20,6 @@ from __future__ import annotations
 
 import math
 
-#: significant digits kept in files: round-off (1e-16 relative) goes, every meaningful digit stays
-FILE_DIGITS = 12
 #: values closer than this (relative) are the same number, not two modes to separate
 SAME_RTOL = 1e-9
 #: the most decimals :func:`separating_decimals` gives
@@ -26,7 +27,7 @@ MAX_DECIMALS = 6
 
 
 def file_float(x) -> str:
-    """``x`` as the shortest text of its value rounded to :data:`FILE_DIGITS` significant digits.
+    """``x`` as the shortest text that reads back as the same double (``float(text) == x``).
 
     Non-finite values are ``nan``, ``inf`` and ``-inf``; integers stay integers.
     """
@@ -37,7 +38,19 @@ def file_float(x) -> str:
     v = float(x)
     if not math.isfinite(v):
         return "nan" if v != v else ("inf" if v > 0 else "-inf")
-    return repr(float(f"{v:.{FILE_DIGITS}g}"))
+    return repr(v)
+
+
+#: significant digits of :func:`computed_float`
+COMPUTED_DIGITS = 12
+
+
+def computed_float(x, digits: int = COMPUTED_DIGITS) -> str:
+    """A computed value as the shortest text of it rounded to ``digits`` significant digits."""
+    v = float(x)
+    if not math.isfinite(v):
+        return file_float(v)
+    return repr(float(f"{v:.{digits}g}"))
 
 
 def number_text(x, digits: int = 4) -> str:
@@ -98,4 +111,4 @@ def resolution_round(x, resolution: float, lo: float = -math.inf, hi: float = ma
     return 0.0 if out == 0 else out
 
 
-__all__ = ["FILE_DIGITS", "file_float", "frequency_texts", "number_text", "resolution_round", "separating_decimals"]
+__all__ = ["COMPUTED_DIGITS", "computed_float", "file_float", "frequency_texts", "number_text", "resolution_round", "separating_decimals"]

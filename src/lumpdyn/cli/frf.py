@@ -218,7 +218,9 @@ def _write_road(path, ext, res, built, outs) -> None:
                 cols += [res.H[i, k].real, res.H[i, k].imag]
         head = (f"# kind: {TRANSMISSIBILITY}\n# response acceleration per road acceleration at the contact patch "
                 f"(dimensionless); inputs: {', '.join(f'{c} = {r}' for c, r in zip(res.inputs, refs))}\n")
-        body = "\n".join(",".join(f"{v:.17g}" for v in row) for row in np.column_stack(cols))
+        from lumpdyn._numbers import file_float  # 0.55, not %.17g's 0.55000000000000004
+
+        body = "\n".join(",".join(map(file_float, row)) for row in np.column_stack(cols).tolist())
         atomic_write_text(path, head + ",".join(names) + "\n" + body + "\n")
         return
     from lumpdyn.ema.io._uffio import node_dir, write_sets

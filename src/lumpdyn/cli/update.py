@@ -167,9 +167,9 @@ def _toml(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (int, float)):
-        from lumpdyn._numbers import file_float
+        from lumpdyn._numbers import computed_float
 
-        return file_float(float(v))  # 0.55, not 0.55000000000000004
+        return computed_float(float(v))  # a fitted 0.3, not 0.30000000000000004
     return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 

@@ -188,10 +188,13 @@ def modal_section(vm, damped=None) -> Section:
     if ref:
         head += [f"{ref['table']} [Hz]", "diff [%]", "thesis description"]
     rows = []
+    ftext = frequency_texts(vm.frequencies_hz)  # decimals enough to tell the hop pairs apart
+    if damped is not None:
+        dtext = frequency_texts(damped["frequency_hz"]), frequency_texts(damped["damped_frequency_hz"])
     for k, (f, lab) in enumerate(zip(vm.frequencies_hz, vm.labels)):
-        row = [k + 1, float(f), lab]
+        row = [k + 1, Num(ftext[k]), lab]
         if damped is not None:
-            row += [damped["frequency_hz"][k], damped["damped_frequency_hz"][k], 100 * damped["damping_ratio"][k]]
+            row += [Num(dtext[0][k]), Num(dtext[1][k]), 100 * damped["damping_ratio"][k]]
         if ref and k < len(ref["frequency_hz"]):
             f0 = ref["frequency_hz"][k]
             row += [f0, f"{100 * (f - f0) / f0:+.2f}", ref["description"][k]]

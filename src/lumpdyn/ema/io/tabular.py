@@ -277,7 +277,9 @@ def write_frf_csv(path, frf: FRFData) -> None:
                 names.append(f"coh({o}/{r})")
                 cols.append(frf.coherence[i, k])
     buf.write(",".join(names) + "\n")
-    np.savetxt(buf, np.column_stack(cols), delimiter=",", fmt="%.17g")
+    from lumpdyn._numbers import file_float  # 0.55, not %.17g's 0.55000000000000004
+
+    buf.write("".join(",".join(map(file_float, row)) + "\n" for row in np.column_stack(cols).tolist()))
     write_atomic(path, lambda f: f.write(buf.getvalue().encode()))
 
 

@@ -1,0 +1,130 @@
+"""Issue 18 defects 8, 11, 12, 17 and 18: one test each that fails on the code before the fix."""
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+# ------------------------------------------------------------------ defect 8: plan's headers
+def test_plan_headers_name_every_mode_in_full(cli):
+    code, out, err = cli("plan")
+    assert code == 0, err
+    head = next(line for line in out.splitlines() if line.lstrip().startswith("point"))
+    for label in ("front hop out-of-phase", "front hop in-phase", "rear hop out-of-phase", "rear hop in-phase"):
+        assert label in head
+    assert "out-  " not in head and not re.search(r"in-p\b", head)
+
+
+# ------------------------------------------------------------------ defect 11: numbers to their meaning
+def _figures(token: str) -> int:
+    """Significant figures of a number's text."""
+    return len(token.lower().split("e")[0].replace("-", "").replace(".", "").lstrip("0"))
+
+
+def test_file_floats_read_back_exactly_in_the_fewest_digits():
+    from lumpdyn._numbers import file_float
+
+    assert f"{0.55:.17g}" == "0.55000000000000004" and file_float(0.55) == "0.55"
+    for v in (1.581625987711666, 27.387459229625147, 18280.0, 1e-30, -4.2e7, 0.0047, 0.1 + 0.2):
+        assert float(file_float(v)) == v and len(file_float(v)) <= len(f"{v:.17g}") + 2  # exact, shortest
+
+
+def test_updated_toml_has_no_round_off_digits():
+    from lumpdyn.cli.update import config_text, read_config
+    from lumpdyn.vehicles.losi5ive import build
+
+    fitted = 0.1 + 0.2  # 0.30000000000000004: the round-off of a fit or a sum
+    text = config_text(build(), {"chassis_iyy_kg_m2": fitted})
+    assert "0.30000000000000004" not in text and "chassis_iyy_kg_m2 = 0.3" in text
+    assert not re.search(r"\d\.\d{14,}", text)
+
+
+@pytest.mark.parametrize("option", ["--input", "--road"])
+def test_frf_csv_writes_no_round_off_digits(tmp_path, cli, option):
+    out = tmp_path / "h.csv"
+    code, _, err = cli("frf", option, "9" if option == "--input" else "FL", "--out", out)
+    assert code == 0, err
+    text = out.read_text()
+    assert "0.55000000000000004" not in text and "\n0.55," in text
+    assert max(_figures(t) for t in re.findall(r"-?[\d.]+(?:e[-+]?\d+)?", text.split("\n", 2)[-1])) <= 17
+
+
+def test_report_tables_tell_the_hop_pairs_apart_and_write_no_exponent():
+    from lumpdyn.report.html import fmt
+    from lumpdyn.report.model_sections import modal_section
+    from lumpdyn.vehicles.dynamics.analysis import analyse
+    from lumpdyn.vehicles.losi5ive import build
+
+    assert fmt(18280.0) == "18280" and fmt(18283.7) == "18280" and fmt(0.55) == "0.55"
+    vm = analyse(build())
+    html = "".join(b for kind, b in modal_section(vm).blocks if kind == "html")
+    cells = re.findall(r"<td class=num>(\d+\.\d+)</td>", html)
+    shown = [c for c in cells if c.startswith("27.")]
+    hops = [f for f in vm.frequencies_hz if f > 20]
+    assert len(set(shown) & {f"{f:.3f}" for f in hops}) == 4  # four different numbers, not "27.5" twice
+    assert "1.582" in cells  # and still four figures on the body modes
+
+
+def test_frequency_texts_separate_every_pair():
+    from lumpdyn._numbers import frequency_texts
+
+    f = [1.5816, 2.0881, 4.0449, 27.38746, 27.38774, 27.50061, 27.50152]
+    t = frequency_texts(f)
+    assert len(set(t)) == len(f) and t[0] == "1.582" and t[3] == "27.387"
+
+
+def test_sobol_indices_are_clipped_and_rounded_to_the_estimators_resolution(tmp_path, cli):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[sweep]\nmode = "sobol"\nsamples = 32\nseed = 2\nchunk_size = 64\n'
+                    '[[sweep.parameter]]\nname = "spring_front_n_per_m"\nrange = [1500.0, 2500.0]\n'
+                    '[[sweep.parameter]]\nname = "wheel_mass_rear_kg"\ndistribution = "normal"\nrelative_std = "5 %"\n')
+    code, _, err = cli("sweep", spec, "--out", tmp_path / "out", "--json")
+    assert code == 0, err
+    sob = json.loads((tmp_path / "out" / "sobol.json").read_text())
+    res = sob["resolution"]
+    assert res == 10.0 ** np.floor(np.log10(0.01 / np.sqrt(32)))
+    values = [v for mode in sob["modes"].values() for p in mode.values() for v in p.values()]
+    assert values and all(v >= 0 and abs(v / res - round(v / res)) < 1e-6 for v in values)
+    assert all(p[k] <= 1 for mode in sob["modes"].values() for p in mode.values() for k in ("first_order", "total_order"))
+
+
+# ------------------------------------------------------------------ defect 12: the delimiter named
+SEMICOLON_READINGS = "load;weight_kg;reading_m\noffset;0;0,100\na;1;0,090\nb;2;0,080\nc;3;0,070\n"
+DECIMAL_COMMA_READINGS = "load,weight_kg,reading_m\noffset,0,0,100\na,1,0,090\nb,2,0,080\nc,3,0,070\n"
+
+
+@pytest.mark.parametrize("text, words", [(SEMICOLON_READINGS, "semicolons"), (DECIMAL_COMMA_READINGS, "decimal commas"),
+                                         (SEMICOLON_READINGS.replace(";", "\t"), "tabs")])
+def test_springs_fit_names_the_delimiter(tmp_path, cli, text, words):
+    p = tmp_path / "t.csv"
+    p.write_text(text)
+    code, out, err = cli("springs", "fit", p)
+    assert code == 2 and words in err and "comma-separated" in err and len(err.strip().splitlines()) == 1
+
+
+def test_springs_fit_reads_a_good_file_as_before(tmp_path, cli):
+    p = tmp_path / "t.csv"
+    p.write_text(SEMICOLON_READINGS.replace(",", ".").replace(";", ","))
+    code, out, err = cli("springs", "fit", p, "--json")
+    assert code == 0, err
+    assert json.loads(out)["tests"][0]["stiffness_n_per_m"] == pytest.approx(9.81 / 0.01)
+
+
+def test_plan_candidates_names_the_delimiter(tmp_path, cli):
+    p = tmp_path / "c.csv"
+    p.write_text("point;x_m;y_m;z_m\n9;0,12;0;0,05\n")
+    code, out, err = cli("plan", "--candidates", p)
+    assert code == 2 and "semicolons" in err and "decimal commas" in err
+
+
+def test_relative_std_without_a_unit_says_write_it_with_percent(tmp_path, cli):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[sweep]\nmode = "random"\nsamples = 4\n[[sweep.parameter]]\nname = "tyre_n_per_m"\n'
+                    'distribution = "normal"\nrelative_std = "3"\n')
+    code, out, err = cli("sweep", spec, "--out", tmp_path / "out")
+    assert code == 2 and 'write it as "3 %"' in err and not (tmp_path / "out").exists()
