@@ -162,19 +162,18 @@ def sweep_figure(study: Study, ax=None) -> Figure:
     if study.name == "dh":
         x, xlabel = 1e3 * study.value("dh_m"), "ring-nut barycentre height change dh [mm]"
         text = "Ring-nut preload: modes against dh (eq. 3.1.1-3.1.4; 0 = nut highest)"
-    else:  # four tyres, two pairs of nearly equal stiffness: evenly spaced, softest first
-        k = study.value("tyre_n_per_m")
-        x = np.argsort(np.argsort(k, kind="stable"), kind="stable").astype(float)
-        xlabel = "tyre of Table 3.1.6, vertical stiffness [N/m], softest first"
+    else:  # four tyres on a numeric stiffness axis; their names on the top axis at their stiffness
+        x = study.value("tyre_n_per_m")
+        xlabel = "tyre vertical stiffness [N/m] (Table 3.1.6)"
         text = "Tyres of Table 3.1.6: modes against tyre stiffness"
     for a, title, modes in panels:
         _plot_lines(a, x, study, rows, modes)
         a.set_title(title)
         a.set_xlabel(xlabel)
         if study.name == "tyres":
-            names = [p[0].replace(" with", "\nwith") + f"\n{kk:.0f} N/m" for p, kk in zip(study.points, k)]
-            a.set_xticks(x, labels=names, fontsize=7)
-            a.set_xlim(-0.4, len(x) - 0.6)
+            top = a.secondary_xaxis("top")
+            top.set_xticks(x, labels=[p[0] for p in study.points], fontsize=6.5, rotation=90)
+            top.tick_params(length=2, pad=1)
     if ax is None:
         fig.suptitle(_title(None, text, study))
     return fig

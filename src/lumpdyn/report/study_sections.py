@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from lumpdyn.report.html import Section
+from lumpdyn._numbers import number_text
+from lumpdyn.report.names import label, unit_of, words
 from lumpdyn.report.study_data import read_sobol, read_study, read_sweep
 
 MAX_POINTS = 400
@@ -38,7 +40,8 @@ def _groups(table, pname):
         rows = np.flatnonzero(inv.reshape(-1) == g)
         names = [f"{c} {v[rows[0]]}" for c, v in table.categories.items()
                  if np.unique(v[rows]).size == 1 and np.unique(v).size > 1]  # fmt: skip
-        label = ", ".join(names) or ", ".join(f"{c} = {table.parameters[c][rows[0]]:.4g}" for c in others)
+        label = ", ".join(names) or ", ".join(f"{words(c)} {number_text(table.parameters[c][rows[0]])}"
+                                               + (f" {unit_of(c)}" if unit_of(c) else "") for c in others)
         out.append((rows[np.argsort(table.parameters[pname][rows])], label))
     return out
 
@@ -85,7 +88,7 @@ def curves(table, pname) -> dict:
             mid = 0.5 * (edges[1:] + edges[:-1])
             panel.append({"x": mid, "y": med, "name": f"{lab}, median in bins", "mode": lab, "group": "median",
                           "color": color, "dash": "solid", "points": False, "text": None})  # fmt: skip
-    return {"x_title": pname, "panels": [p for p in panels if p["series"]], "grid": grid}
+    return {"x_title": label(pname), "panels": [p for p in panels if p["series"]], "grid": grid}
 
 
 def plotly_curves(spec: dict, title: str) -> dict:
@@ -166,7 +169,7 @@ def _curve_figures(section, table, pngs, prefix: str) -> None:
         if np.unique(values[np.isfinite(values)]).size < 2:
             continue
         spec = curves(table, pname)
-        title = f"{table.name}: tracked frequencies against {pname}"
+        title = f"{table.name}: tracked frequencies against {words(pname)}"
         n_shown = min(table.n_rows, MAX_POINTS)
         section.figure(plotly_curves(spec, title), f"{title} ({table.source}); "
                        + ("one line per mode and held value of the other parameters (dash style)" if spec["grid"]
@@ -194,7 +197,7 @@ def sobol_figure(indices: dict) -> dict:
         for order, axis in (("S1", "x"), ("ST", "x2")):
             y = [float(indices[o][order][j]) for o in outputs]
             err = [float(indices[o][f"{order}_conf"][j]) for o in outputs]
-            data.append({"type": "bar", "x": outputs, "y": y, "name": p, "legendgroup": p, "showlegend": order == "S1",
+            data.append({"type": "bar", "x": outputs, "y": y, "name": label(p), "legendgroup": p, "showlegend": order == "S1",
                          "marker": {"color": PALETTE[j % len(PALETTE)]}, "xaxis": axis, "yaxis": axis.replace("x", "y"),
                          "error_y": {"type": "data", "array": err, "visible": True}})  # fmt: skip
     layout = {"barmode": "group", "height": 430, "margin": {"l": 60, "r": 10, "t": 40, "b": 110},
@@ -221,7 +224,7 @@ def png_sobol(indices: dict) -> bytes:
         for j, p in enumerate(params):
             y = [indices[o][order][j] for o in outputs]
             e = np.nan_to_num([indices[o][f"{order}_conf"][j] for o in outputs])
-            ax.bar(x + (j - (len(params) - 1) / 2) * w, y, w, yerr=e, capsize=2, label=p,
+            ax.bar(x + (j - (len(params) - 1) / 2) * w, y, w, yerr=e, capsize=2, label=label(p),
                    color=PALETTE[j % len(PALETTE)])  # fmt: skip
         ax.set_xticks(x, outputs, rotation=30, ha="right", fontsize=7)
         ax.set_ylabel({"S1": "first-order index S1", "ST": "total-order index ST"}[order])
@@ -239,7 +242,7 @@ def sweep_section(directory, pngs=None) -> Section:
     table = read_sweep(directory)
     meta = table.meta or {}
     s.note(f"{table.source}: {table.n_rows} configurations" + (f" ({meta['mode']} sweep)" if "mode" in meta else "")
-           + f", parameters {', '.join(table.parameters)}, {len(table.frequencies)} tracked modes"
+           + f", parameters {', '.join(label(p) for p in table.parameters)}, {len(table.frequencies)} tracked modes"
            + (", damped" if table.damping else "") + ".")  # fmt: skip
     if isinstance(meta.get("config"), dict):
         s.note("Base configuration: " + ", ".join(f"{k} {v}" for k, v in meta["config"].items()) + ".")
@@ -251,7 +254,7 @@ def sweep_section(directory, pngs=None) -> Section:
     if sobol.is_file():
         idx = read_sobol(sobol, list(table.parameters))
         s.figure(sobol_figure(idx), f"Sobol indices of each tracked frequency ({sobol})")
-        rows = [(o, p, r["S1"][j], r["S1_conf"][j], r["ST"][j], r["ST_conf"][j])
+        rows = [(o, label(p), r["S1"][j], r["S1_conf"][j], r["ST"][j], r["ST_conf"][j])
                 for o, r in idx.items() for j, p in enumerate(r["parameters"])]  # fmt: skip
         s.table(("output", "parameter", "S1", "S1 conf", "ST", "ST conf"), rows, "Sobol indices")
         if pngs is not None:

@@ -68,14 +68,33 @@ def edge_groups(model) -> list[dict]:
     return list(groups.values())
 
 
+#: how the undeformed model is drawn under a mode: thin, light grey, dotted (the mode is coloured, solid)
+UNDEFORMED = {"color": "0.55", "lw": 0.8, "ls": ":"}
+
+
 def _draw(ax, model, xyz: np.ndarray, alpha: float, grey: bool) -> None:
     for g in edge_groups(model):
         style = {"color": g["color"], "lw": g["width"], "ls": "--" if g["dash"] else "-"}
         if grey:
-            style.update(color="0.6", lw=0.7)
+            style.update(UNDEFORMED)
         for a, b in g["rows"]:
             p = xyz[[a, b]]
             ax.plot(p[:, 0], p[:, 1], p[:, 2], alpha=alpha, **style)
+
+
+def legend(ax, model, undeformed: bool = False, masses: bool = False) -> None:
+    """A colour legend of the drawn groups (arms, hubs, struts, springs...), beside the 3-D axes."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=g["color"], lw=max(g["width"], 1.2), ls="--" if g["dash"] else "-", label=g["name"])
+               for g in edge_groups(model)]  # fmt: skip
+    if undeformed:
+        handles.append(Line2D([], [], label="undeformed", **{**UNDEFORMED, "lw": 1.2}))
+    if masses:
+        handles.append(Line2D([], [], color="0.15", marker="o", ls="", label="lumped masses (area ~ mass^2/3)"))
+    if len(ax.figure.axes) == 1:  # the figure is this picture alone: make room for the legend on the right
+        ax.figure.subplots_adjust(left=0.06, right=0.74)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.0, 0.95), fontsize=8, frameon=False)
 
 
 def equal_axes(ax, xyz: np.ndarray, pad: float = 0.02) -> None:
@@ -85,14 +104,22 @@ def equal_axes(ax, xyz: np.ndarray, pad: float = 0.02) -> None:
     axes (the car's height); here every axis gets the same absolute pad, and the box aspect
     equals the limit spans, so one metre has one length along x, y and z.
     """
+    from matplotlib.ticker import MaxNLocator
+
     xyz = np.asarray(xyz, float)
     lo, hi = xyz.min(axis=0) - pad, xyz.max(axis=0) + pad
     for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi):
         setter(a, b)
-    ax.set_box_aspect(tuple(hi - lo))
+    span = hi - lo
+    ax.set_box_aspect(tuple(span))
+    # ticks in proportion to each axis's drawn length: a flat box (sensors near one plane) gets two or
+    # three z ticks, not six piled on each other
+    for axis, s in zip((ax.xaxis, ax.yaxis, ax.zaxis), span):
+        axis.set_major_locator(MaxNLocator(nbins=int(np.clip(round(6 * s / span.max()), 1, 6)), min_n_ticks=2))
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
+    ax.zaxis.set_rotate_label(False)  # upright "z [m]", not matplotlib's sideways "[m] z"
+    ax.set_zlabel("z [m]", rotation=0, labelpad=6)
 
 
 def _masses(ax, model, xyz: np.ndarray) -> None:
@@ -126,6 +153,7 @@ def model_figure(model, title: str = "", ax=None) -> Figure:
     xyz = model.geo[:, 1:4]
     _draw(ax, model, xyz, 1.0, grey=False)
     _frame(ax, xyz)
+    legend(ax, model)
     ax.set_title(title or model.name)
     return fig
 
@@ -157,7 +185,8 @@ def drawn_shape(vm, k: int, shapes=None) -> np.ndarray:
 
 
 def mode_figure(vm, k: int, amplitude: float | None = None, ax=None) -> Figure:
-    """Undeformed (grey) and deformed (coloured) wireframe of mode ``k`` (0-based), equal axes.
+    """Undeformed (grey, dotted) and deformed (coloured, solid) wireframe of mode ``k`` (0-based), equal
+    axes, with a colour legend of the groups.
 
     Parameters
     ----------
@@ -179,10 +208,11 @@ def mode_figure(vm, k: int, amplitude: float | None = None, ax=None) -> Figure:
     amp = AMPLITUDE_SHARE * vm.built.data.length if amplitude is None else float(amplitude)
     moved = xyz + amp * u
     fig, ax = _axes3d(ax)
-    _draw(ax, model, xyz, 0.6, grey=True)
+    _draw(ax, model, xyz, 0.8, grey=True)
     _draw(ax, model, moved, 1.0, grey=False)
     _masses(ax, model, moved)
     _frame(ax, np.vstack([xyz, moved]))
+    legend(ax, model, undeformed=True, masses=True)
     f = vm.frequencies_hz[k]
     ax.set_title(f"{vm.built.config.key}  mode {k + 1}: {f:.3f} Hz  {vm.labels[k]}")
     return fig
