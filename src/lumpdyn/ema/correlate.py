@@ -205,31 +205,50 @@ def correlate(f_exp, phi_exp, f_num, phi_num, min_mac: float = 0.3,
     )
 
 
+def mac_figure(M, exp_labels=None, num_labels=None, ax=None, experimental: str = "experimental mode",
+               numerical: str = "numerical mode"):
+    """A MAC matrix (n_exp, n_num) as a matplotlib Figure, drawn on ``ax`` if given.
+
+    Cells are as tall as they are wide whatever the number of modes, and the colour bar spans 0-1
+    at a readable height even for one mode (it is its own axes, not a share of a one-row image).
+    """
+    M = np.atleast_2d(np.asarray(M, float))
+    n_e, n_n = M.shape
+    if ax is None:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        width = 3.2 + 0.7 * n_n
+        fig = Figure(figsize=(width, 2.4 + 0.5 * max(n_e, 3)))
+        FigureCanvasAgg(fig)
+        grid = fig.add_gridspec(1, 2, width_ratios=(width - 1.6, 0.15))  # a colour bar 0.15 in wide
+        ax, cax = fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])
+    else:
+        fig, cax = ax.figure, None
+    im = ax.imshow(M, vmin=0, vmax=1, cmap="viridis", aspect="auto")
+    for i in range(n_e):
+        for j in range(n_n):
+            ax.text(j, i, f"{M[i, j]:.2f}", ha="center", va="center", color="w" if M[i, j] < 0.6 else "k", fontsize=8)
+    ax.set_xticks(range(n_n), num_labels or [str(j + 1) for j in range(n_n)], rotation=45, ha="right", fontsize=7)
+    ax.set_yticks(range(n_e), exp_labels or [str(i + 1) for i in range(n_e)], fontsize=7)
+    ax.set_xlabel(numerical)
+    ax.set_ylabel(experimental)
+    bar = fig.colorbar(im, cax=cax, ax=None if cax is not None else ax, label="MAC")
+    bar.set_ticks([0, 0.2, 0.4, 0.6, 0.8, 1.0])
+    if cax is not None:
+        fig.tight_layout()
+    return fig
+
+
 def plot_mac(correlation: Correlation, path=None, exp_labels=None, num_labels=None, ax=None):
-    """The MAC matrix as a matplotlib Figure (drawn on ``ax`` if given; PNG written atomically to ``path``).
+    """The MAC matrix as a matplotlib Figure (:func:`mac_figure`; drawn on ``ax`` if given; PNG written
+    atomically to ``path``).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    M = correlation.mac
-    if ax is None:
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(2.5 + 0.7 * M.shape[1], 2.6 + 0.5 * M.shape[0]))
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
-    im = ax.imshow(M, vmin=0, vmax=1, cmap="viridis")
-    for i in range(M.shape[0]):
-        for j in range(M.shape[1]):
-            ax.text(j, i, f"{M[i, j]:.2f}", ha="center", va="center", color="w" if M[i, j] < 0.6 else "k", fontsize=8)
-    ax.set_xticks(range(M.shape[1]), num_labels or [str(j + 1) for j in range(M.shape[1])], rotation=45, ha="right")
-    ax.set_yticks(range(M.shape[0]), exp_labels or [str(i + 1) for i in range(M.shape[0])])
-    ax.set_xlabel("numerical mode")
-    ax.set_ylabel("experimental mode")
-    fig.colorbar(im, ax=ax, label="MAC")
-    fig.tight_layout()
+    fig = mac_figure(correlation.mac, exp_labels, num_labels, ax)
     if path is not None:
         from lumpdyn._files import write_atomic
 

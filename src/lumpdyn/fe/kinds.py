@@ -18,3 +18,7 @@ def kind_power(kind: str) -> int:
         return FRF_KINDS.index(kind)
     except ValueError:
         raise ValueError(f"unknown FRF kind {kind!r}; expected one of {', '.join(FRF_KINDS)}") from None
+
+
+#: SI unit of each kind's values (transmissibility: a ratio)
+KIND_UNITS = {"receptance": "m/N", "mobility": "m/s/N", "accelerance": "m/s^2/N", TRANSMISSIBILITY: "-"}

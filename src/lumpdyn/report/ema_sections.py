@@ -86,24 +86,38 @@ def frf_figure(result, frf) -> dict:
 
 
 def png_frf(result, frf) -> bytes:
+    """The PNG of :func:`frf_synthesis_figure`."""
+    return _png(frf_synthesis_figure(result, frf))
+
+
+def frf_synthesis_figure(result, frf):
+    """Measured against synthesized |FRF|, one panel per output (first reference), with axis units."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
+
+    from lumpdyn.fe.kinds import KIND_UNITS
 
     f, h, hs = _band(result, frf)
     n = h.shape[0]
     nrow = -(-n // 2)
-    fig = Figure(figsize=(10, 2.2 * nrow + 0.6))
+    fig = Figure(figsize=(10, 2.2 * nrow + 0.9))
     FigureCanvasAgg(fig)
+    unit = KIND_UNITS.get(frf.kind, "")
     for i in range(n):
         ax = fig.add_subplot(nrow, 2, i + 1)
         ax.semilogy(f, np.abs(h[i, 0]), color="0.3", lw=0.8, label="measured")
         ax.semilogy(f, np.abs(hs[i, 0]), "--", color="tab:red", lw=1.0, label="synthesized")
         ax.set_title(f"{frf.outputs[i]} / {frf.references[0]}", fontsize=8)
-        ax.tick_params(labelsize=7)
+        ax.tick_params(which="both", labelsize=7)  # minor labels too (a narrow log range labels them)
+        if i >= n - 2:
+            ax.set_xlabel("frequency [Hz]", fontsize=8)
+        if i % 2 == 0:
+            ax.set_ylabel(f"|H| {frf.kind} [{unit}]", fontsize=8)
         if i == 0:
             ax.legend(fontsize=7)
+    fig.suptitle("Measured and synthesized FRFs (modal model of the identified modes), first reference", fontsize=9)
     fig.tight_layout()
-    return _png(fig)
+    return fig
 
 
 def mac_figure(mac, exp_labels, num_labels) -> dict:
@@ -117,24 +131,19 @@ def mac_figure(mac, exp_labels, num_labels) -> dict:
 
 
 def png_mac(mac, exp_labels, num_labels) -> bytes:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    """The MAC matrix PNG (:func:`lumpdyn.ema.correlate.mac_figure`, the one MAC picture)."""
+    from lumpdyn.ema.correlate import mac_figure as mac_picture
 
-    fig = Figure(figsize=(2.5 + 0.7 * mac.shape[1], 2.6 + 0.5 * mac.shape[0]))
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(111)
-    im = ax.imshow(mac, vmin=0, vmax=1, cmap="viridis")
-    for (i, j), v in np.ndenumerate(mac):
-        ax.text(j, i, f"{v:.2f}", ha="center", va="center", color="w" if v < 0.6 else "k", fontsize=8)
-    ax.set_xticks(range(mac.shape[1]), num_labels, rotation=45, ha="right", fontsize=7)
-    ax.set_yticks(range(mac.shape[0]), exp_labels, fontsize=7)
-    fig.colorbar(im, ax=ax, label="MAC")
-    fig.tight_layout()
-    return _png(fig)
+    return _png(mac_picture(mac, exp_labels, num_labels, experimental="identified mode", numerical="model mode"))
 
 
 def png_shape(xyz, edges, u, title) -> bytes:
-    """One identified shape on the test geometry (real part, equal axes)."""
+    """The PNG of :func:`shape_figure`."""
+    return _png(shape_figure(xyz, edges, u, title))
+
+
+def shape_figure(xyz, edges, u, title):
+    """One identified shape on the test geometry (real part, equal axes, undeformed dotted)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -145,14 +154,16 @@ def png_shape(xyz, edges, u, title) -> bytes:
     fig = Figure(figsize=(7, 4.5))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d")
-    for pts, style in ((xyz, {"color": "0.6", "lw": 0.8}), (moved, {"color": "tab:blue", "lw": 1.6})):
-        for a, b in edges:
-            ax.plot(*pts[[a, b]].T, **style)
+    for pts, style, name in ((xyz, {"color": "0.55", "lw": 0.8, "ls": ":"}, "test geometry, undeformed"),
+                             (moved, {"color": "tab:blue", "lw": 1.6}, "identified shape (real part)")):
+        for n, (a, b) in enumerate(edges):
+            ax.plot(*pts[[a, b]].T, **style, label=name if n == 0 else None)
     ax.scatter(*moved.T, color="k", s=12)
     equal_axes(ax, np.vstack([xyz, moved]))
     ax.view_init(elev=22, azim=-125)
     ax.set_title(title, fontsize=9)
-    return _png(fig)
+    ax.legend(loc="upper left", fontsize=7, frameon=False)
+    return fig
 
 
 def sections(test, vm, pngs=None, geometry=None) -> list:
