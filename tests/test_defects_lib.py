@@ -128,3 +128,97 @@ def test_relative_std_without_a_unit_says_write_it_with_percent(tmp_path, cli):
                     'distribution = "normal"\nrelative_std = "3"\n')
     code, out, err = cli("sweep", spec, "--out", tmp_path / "out")
     assert code == 2 and 'write it as "3 %"' in err and not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------------------ defect 17: figures
+@pytest.fixture(scope="module")
+def nominal_modes():
+    from lumpdyn.vehicles.dynamics.analysis import analyse
+    from lumpdyn.vehicles.losi5ive import build
+
+    return analyse(build())
+
+
+def test_mode_shape_figure_has_a_colour_legend_a_distinct_undeformed_model_and_an_upright_z_label(nominal_modes):
+    from lumpdyn.vehicles.dynamics.plot import mode_figure
+
+    fig = mode_figure(nominal_modes, 2)
+    ax = fig.axes[0]
+    names = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"arms", "hubs", "springs", "undeformed"} <= set(names)
+    styles = {(line.get_linestyle(), line.get_color()) for line in ax.get_lines()}
+    undeformed = [s for s in styles if s[0] == ":"]
+    assert undeformed and all(s[1] == "0.55" for s in undeformed)  # dotted grey, never the mode's own style
+    assert ax.zaxis.get_rotate_label("z [m]") is False and ax.zaxis.label.get_rotation() == 0
+    fig.canvas.draw()  # the legend stays inside the picture as the CLI writes it (no bbox_inches)
+    box = ax.get_legend().get_window_extent()
+    assert box.x1 <= fig.bbox.x1 + 1 and box.x0 >= 0
+
+
+def test_identified_shape_figure_does_not_pile_z_ticks():
+    from lumpdyn.report.ema_sections import shape_figure
+
+    xyz = np.array([[0.3, 0.2, 0.0], [0.3, -0.2, 0.0], [-0.3, -0.2, 0.01], [-0.3, 0.2, 0.0]])  # flat: sensors in a plane
+    u = np.array([[0, 0, 1.0], [0, 0, 1.0], [0, 0, -1.0], [0, 0, -1.0]])
+    fig = shape_figure(xyz, np.array([[0, 1], [1, 2], [2, 3], [3, 0]]), u, "mode 1")
+    ax = fig.axes[0]
+    fig.canvas.draw()
+    lo, hi = ax.get_zlim()
+    shown = [t for t in ax.get_zticks() if lo - 1e-12 <= t <= hi + 1e-12]
+    assert 2 <= len(shown) <= 3
+    assert ax.zaxis.label.get_rotation() == 0
+
+
+def test_frf_synthesis_figure_has_axis_labels_with_units():
+    from lumpdyn.ema.identification.identify import identify
+    from lumpdyn.ema.synthetic import car_like
+    from lumpdyn.report.ema_sections import frf_synthesis_figure
+
+    frf, _ = car_like("body", noise=0.005, seed=1)
+    fig = frf_synthesis_figure(identify(frf), frf)
+    xlabels = {a.get_xlabel() for a in fig.axes} - {""}
+    ylabels = {a.get_ylabel() for a in fig.axes} - {""}
+    assert xlabels == {"frequency [Hz]"} and ylabels == {"|H| accelerance [m/s^2/N]"}
+
+
+def test_tyre_study_has_a_numeric_stiffness_axis():
+    from lumpdyn.report.study_figures import sweep_figure
+    from lumpdyn.studies.catalogue import tyre_study
+
+    study = tyre_study()
+    fig = sweep_figure(study)
+    ax = fig.axes[0]
+    k = study.value("tyre_n_per_m")
+    x = np.concatenate([line.get_xdata() for line in ax.get_lines() if len(line.get_xdata())])
+    assert set(np.round(x, 6)) == set(np.round(k, 6))  # the points sit at their stiffness, not at ranks 0..3
+    assert "[N/m]" in ax.get_xlabel()
+    assert all(t.get_text() == "" or t.get_text().replace(".", "").replace("−", "").isdigit()
+               for t in ax.get_xticklabels())
+
+
+def test_sweep_and_study_axes_name_parameters_in_words_and_units():
+    from lumpdyn.report.names import label
+    from lumpdyn.report.study_data import ResultTable
+    from lumpdyn.report.study_sections import curves
+
+    assert label("spring_front_n_per_m") == "front spring rate [N/m]"
+    assert label("chassis_iyy_kg_m2") == "chassis pitch inertia about its barycentre [kg m^2]"
+    assert label("geometry.wheelbase_m") == "geometry wheelbase [m]"
+    n = 6
+    table = ResultTable("sweep", {"spring_front_n_per_m": np.repeat([1500.0, 2000.0, 2500.0], 2),
+                                  "tyre_n_per_m": np.tile([12000.0, 18280.0], 3)}, {},
+                        {"bounce+pitch": np.linspace(1.4, 1.7, n)}, {}, "x")
+    spec = curves(table, "spring_front_n_per_m")
+    assert spec["x_title"] == "front spring rate [N/m]"
+    groups = {s["group"] for p in spec["panels"] for s in p["series"]}
+    assert groups == {"tyre vertical stiffness 12000 N/m", "tyre vertical stiffness 18280 N/m"}
+
+
+def test_mac_colour_bar_keeps_its_height_with_one_mode():
+    from lumpdyn.ema.correlate import mac_figure
+
+    fig = mac_figure(np.array([[0.01, 0.99, 0.2]]), ["1: 25.6 Hz"], ["a", "b", "c"])
+    fig.canvas.draw()
+    image, bar = fig.axes[0], fig.axes[1]
+    assert bar.get_position().height >= 0.5 and bar.get_position().height >= 0.9 * image.get_position().height
+    assert bar.get_ylim() == (0.0, 1.0)
