@@ -222,3 +222,35 @@ def test_mac_colour_bar_keeps_its_height_with_one_mode():
     image, bar = fig.axes[0], fig.axes[1]
     assert bar.get_position().height >= 0.5 and bar.get_position().height >= 0.9 * image.get_position().height
     assert bar.get_ylim() == (0.0, 1.0)
+
+
+# ------------------------------------------------------------------ defect 18: README and docs
+def _docs():
+    return [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+
+
+def test_readme_command_table_shows_no_deprecated_option():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    rows = [line for line in text.splitlines() if line.startswith("| `lumpdyn ")]
+    assert any("`lumpdyn modal " in r and "--png DIR" in r for r in rows)
+    for old in ("--plot", "--stabilization", "--mac-plot", "--uff55"):  # the renamed options (README conventions)
+        assert not [r for r in rows if old in r], old
+
+
+def test_readme_and_docs_cite_no_path_a_clone_lacks():
+    for path in _docs():
+        text = path.read_text(encoding="utf-8")
+        for bad in ("shared/seed", "shared/data/external"):
+            assert bad not in text, f"{path.name} cites {bad}"
+        for ref in re.findall(r"`((?:tests|src|benchmarks|docs|examples)/[^`*]+?)`", text):
+            if not any(ch in ref for ch in "*{<"):
+                assert (ROOT / ref.split(" ")[0].rstrip(":,")).exists(), f"{path.name}: {ref} is not in the repository"
+
+
+def test_readme_sweep_commands_read_as_alternatives():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = re.search(r"\n([^\n]*)\n\n```\n(lumpdyn sweep spec\.toml[^`]*)```", text)
+    assert block, "the sweep command block"
+    intro, lines = block.group(1), block.group(2).strip().splitlines()
+    assert "alternative" in intro and "not a step" in intro
+    assert all(re.search(r"# (either|or)\b", line) for line in lines)
