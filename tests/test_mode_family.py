@@ -128,7 +128,7 @@ def test_one_reader_keeps_both_former_readers_rules(tmp_path):
             read_modes(bad)
     one = tmp_path / "one.json"
     one.write_text(json.dumps({"modes": [{"frequency_hz": 2.0, "shape": {"1+Z": [1.0, 0.0]}}]}))
-    with pytest.raises(DataFileError, match="a MAC needs 2 points"):
+    with pytest.raises(DataFileError, match="one point .* a MAC needs two points"):
         read_modes(one).require_shapes(2, name=str(one))
 
 

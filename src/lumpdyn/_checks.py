@@ -82,6 +82,7 @@ def csv_layout_hint(text: str) -> str | None:
             dc = ", with decimal commas" if decimal_comma or (sep == ";" and any("," in ln for ln in body)) else ""
             return f"the file is separated by {name}{dc}; {fix}"
     n_head = head.count(",") + 1
-    if decimal_comma and any(ln.count(",") + 1 > n_head for ln in body):
+    points = any(re.search(r"\d\.\d", ln) for ln in body)  # a file with decimal points has no decimal commas
+    if decimal_comma and not points and any(ln.count(",") + 1 > n_head for ln in body):
         return f"the rows have more values than the header: decimal commas (0,5 for 0.5)?; {fix}"
     return None

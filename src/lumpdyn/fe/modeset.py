@@ -196,8 +196,8 @@ class ModeSet:
         if self.shapes is None:
             raise DataFileError(f"{where}the modes have no shapes (\"shape\": {{POINT: [re, im]}} per mode)")
         if len(self.points) < min_points:
-            raise DataFileError(f"{where}the shapes have {len(self.points)} point(s) ({', '.join(self.points)}); "
-                                f"a MAC needs {min_points} points at least")
+            raise DataFileError(f"{where}the shapes have {_points(len(self.points))} ({', '.join(self.points)}); "
+                                f"a MAC needs {_points(min_points)} at least")
         return self
 
     def write(self, target) -> None:
@@ -255,6 +255,12 @@ def node_dof_labels(node_ids) -> tuple:
     from lumpdyn.fe.frfdata import dof_label
 
     return tuple(dof_label(int(n), d) for n in np.asarray(node_ids).ravel() for d in range(1, 7))
+
+
+def _points(n: int) -> str:
+    """``"one point"``, ``"two points"``, ``"12 points"``."""
+    word = {0: "no", 1: "one", 2: "two", 3: "three"}.get(n, str(n))
+    return f"{word} point" + ("" if n == 1 else "s")
 
 
 def _is_number(x) -> bool:
