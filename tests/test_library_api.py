@@ -20,7 +20,7 @@ def test_ema_exports_its_public_api():
 
 
 def test_model_correlates_with_its_own_modes_from_python():
-    from lumpdyn.cli.ema_correlate import read_modes
+    from lumpdyn.fe.modeset import read_modes
     from lumpdyn.ema import thesis_points
     from lumpdyn.updating.correlation import correlate_with_model
     from lumpdyn.vehicles.config import VehicleConfig
@@ -32,7 +32,8 @@ def test_model_correlates_with_its_own_modes_from_python():
     path = Path(__file__).parent / "_self_modes.json"
     try:
         path.write_text(json.dumps({"modes": json.loads(p.stdout)["modes"]}))
-        f, labels, phi = read_modes(path)
+        m = read_modes(path)
+        f, labels, phi = m.frequency_hz, list(m.points), m.shapes
     finally:
         path.unlink(missing_ok=True)
     link = correlate_with_model(build(VehicleConfig()), f, labels, phi, thesis_points())

@@ -46,15 +46,6 @@ def register(ema_sub) -> None:
     p.set_defaults(func=run)
 
 
-def read_modes(path) -> tuple["np.ndarray", list[str], "np.ndarray"]:
-    """(frequencies [Hz], point labels, complex shapes (p, n)) of a mode JSON: the library's one
-    reader (:func:`lumpdyn.fe.modeset.read_modes`), shapes at two points at least."""
-    from lumpdyn.fe.modeset import read_modes as read
-
-    m = read(path).require_shapes(2, name=str(path))
-    return m.frequency_hz, list(m.points), m.shapes
-
-
 def _grouped(geo, wheels, path):
     """``geo`` with a ``group`` per point: ``wheel`` for the four wheel nodes, ``chassis`` for the others."""
     from dataclasses import replace
@@ -86,7 +77,10 @@ def run(args) -> int:
         input_file(args.geometry, "--geometry", (".uff", ".unv"))
     outs = Outputs()
     png = outs.file(args.png, "--png", (".png",)) if args.png else None
-    f_exp, labels, phi_exp = read_modes(args.result)
+    from lumpdyn.fe.modeset import read_modes  # the one mode-JSON reader
+
+    measured = read_modes(args.result).require_shapes(2, name=str(args.result))
+    f_exp, labels, phi_exp = measured.frequency_hz, list(measured.points), measured.shapes
     wheels = [t.strip() for t in args.wheel_points.split(",") if t.strip()]
     requires(args, "--wheel-points", "--geometry", given=args.wheel_points != WHEEL_POINTS)
     if len(wheels) != 4 or len(set(wheels)) != 4:
