@@ -10,6 +10,7 @@ import numpy as np
 from lumpdyn.ema.io._uffio import explaining, node_dir, noted, read_sets, write_sets
 from lumpdyn.ema.io.geometry import dof_label
 from lumpdyn.errors import DataFileError, InputError
+from lumpdyn.fe.modes import pole_frequency_damping
 
 
 @dataclass(frozen=True)
@@ -144,9 +145,9 @@ def _read_modes(path, skipped: Counter) -> UFFModes:
             f.append(float(d["freq"]))
             z.append(float(d.get("modal_damp_vis", 0.0)))
         else:
-            lam = complex(d["eig"])
-            f.append(abs(lam) / (2 * np.pi))
-            z.append(-lam.real / abs(lam))
+            fn, zeta = pole_frequency_damping(complex(d["eig"]))
+            f.append(float(fn))
+            z.append(float(zeta))
         cols.append(np.column_stack([d[f"r{c + 1}"] for c in range(ncomp)]).ravel())
     dofs = tuple(dof_label(n, c + 1) for n in nodes for c in range(ncomp))
     return UFFModes(np.array(f), np.array(z), np.array(cols).T, dofs, {"source": str(path)})
