@@ -147,3 +147,33 @@ def test_correlation_and_updating_write_one_pair_format():
     old = {"experimental_mode": 2, "numerical_mode": 3, "frequency_exp_hz": 2.0, "frequency_num_hz": 2.2, "mac": 0.9}
     assert Pair.from_dict(old) == Pair(1, 2, 2.0, 2.2, 0.9, "")
     assert read_pair(old)["measured_mode"] == 2
+
+
+def test_one_pole_conversion_and_one_kind_power():
+    from lumpdyn.fe.kinds import KIND_UNITS, kind_power
+    from lumpdyn.fe.modes import modal_poles, pole_frequency_damping
+
+    f, z = np.array([1.6, 27.4, 60.0]), np.array([0.006, 0.02, 0.44])
+    lam = modal_poles(f, z)
+    assert np.all(lam.imag > 0) and np.allclose(lam.imag, 2 * np.pi * f * np.sqrt(1 - z**2))
+    back_f, back_z = pole_frequency_damping(lam)
+    assert np.allclose(back_f, f, rtol=1e-14) and np.allclose(back_z, z, rtol=1e-13)
+    assert pole_frequency_damping(0j)[1] == 0.0 and not np.signbit(pole_frequency_damping(2j)[1])
+    assert [kind_power(k) for k in ("receptance", "mobility", "accelerance")] == [0, 1, 2]
+    with pytest.raises(ValueError, match="unknown FRF kind"):
+        kind_power("inertance")
+    assert KIND_UNITS["accelerance"] == "m/s^2/N"
+
+
+def test_model_frf_kinds_differ_by_powers_of_i_omega():
+    from lumpdyn.ema.data import convert_frf
+    from lumpdyn.fe import frf
+    from lumpdyn.vehicles.losi5ive import build
+
+    model = build().model
+    f = np.linspace(1.0, 40.0, 40)
+    node = int(model.node_ids[0])
+    rec = frf(model, f, [(node, 3)], [(node, 3)], kind="receptance")
+    acc = frf(model, f, [(node, 3)], [(node, 3)], kind="accelerance")
+    assert np.allclose(acc.frf, (2j * np.pi * f) ** 2 * rec.frf, rtol=1e-12)
+    assert np.allclose(convert_frf(rec, "accelerance").frf, acc.frf, rtol=1e-12)
