@@ -272,7 +272,9 @@ def _toml(v) -> str:
     if isinstance(v, int):
         return str(v)
     if isinstance(v, float):
-        return repr(v)
+        from lumpdyn._numbers import computed_float
+
+        return computed_float(v)  # a fitted 0.3, not 0.30000000000000004
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml(x) for x in v) + "]"
     return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'

@@ -63,7 +63,9 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
 
     if band is not None and not band[0] < band[1]:
         raise InputError(f"band {band[0]:g} {band[1]:g}: need LO < HI")
-    geo = read_points_csv(candidates) if candidates else None  # read before the model is built
+    from lumpdyn.updating.planning import read_candidates
+
+    geo = read_candidates(candidates) if candidates else None  # read before the model is built; a wrong delimiter named
     built = setup.model.build()
     vm = analyse(built)
     wanted = list(targets) if targets else [lab for lab in vm.labels if "torsion" not in lab]

@@ -181,9 +181,11 @@ def plan_text(run) -> str:
     say(f"target modes: {', '.join(f'{lab} {f:.3f} Hz' for lab, f in zip(labels, freqs))}")
     say("shaker points, best first: normalised driving-point residue per mode (1 = the best chassis point; "
           f"below {res.to_dict()['weak_residue']:g} = near a node line)")  # fmt: skip
-    say(f"{'point':>6} {'score':>7}  " + " ".join(f"{lab[:14]:>14}" for lab in labels))
+    widths = [max(7, len(lab)) for lab in labels]  # full labels: a cut "front hop out-" hides which mode
+    say(f"{'point':>6} {'score':>7}  " + " ".join(f"{lab:>{w}}" for lab, w in zip(labels, widths)))
     for d in res.shaker_points:
-        say(f"{d['point']:>6} {d['score']:7.3f}  " + " ".join(f"{d['residues'][lab]:14.3f}" for lab in labels))
+        say(f"{d['point']:>6} {d['score']:7.3f}  "
+            + " ".join(f"{d['residues'][lab]:{w}.3f}" for lab, w in zip(labels, widths)))
         if d["weak_modes"]:
             say(f"{'':>6} weak: {', '.join(d['weak_modes'])}")
     say(f"{len(res.sensors)} sensors by effective independence: {', '.join(res.sensors)}; "
