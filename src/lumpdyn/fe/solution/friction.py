@@ -1,0 +1,288 @@
+"""Dry (Coulomb) friction by equivalent linearisation: the describing function.
+
+A friction element acts on one relative displacement ``u = w . x`` of the model (``w`` a row of
+the independent DOFs ``x``).  It is a Jenkins element: a stick spring ``k_s`` in series with a
+Coulomb slider of slip force ``F_f``.  While the force it must carry stays below ``F_f``
+(amplitude ``X <= x_y = F_f / k_s``) it sticks and acts as the spring ``k_s``; beyond, it slips
+and dissipates ``4 F_f (X - x_y)`` per cycle (the area of its elastic-perfectly-plastic loop).
+With ``k_s = inf`` it is a pure Coulomb slider: rigid while it sticks, and slipping with no
+stiffness at all.
+
+For a harmonic relative motion ``u = X cos(theta)`` the first harmonic of the element's force is
+``(k_eq + i h_eq) X`` (Caughey 1960, bilinear hysteresis with a flat plastic branch):
+
+    beta = arccos(1 - 2 x_y / X)                      (0 < beta < pi while it slips)
+    k_eq = (k_s / pi) (beta - sin(2 beta) / 2)
+    h_eq = 4 F_f (X - x_y) / (pi X^2)                  (= c_eq omega)
+
+so the equivalent viscous coefficient is ``c_eq = h_eq / omega``, which is
+``4 F_f / (pi omega X)`` for the pure slider.  ``k_eq`` falls from ``k_s`` (stick) to 0 and
+``h_eq`` rises from 0, peaks at ``X = 2 x_y`` and falls as ``1/X``: the element goes from a stiff
+link at small amplitude to nothing at large amplitude, and its damping peaks in between.
+
+Two solves use it (numpy/scipy only, any model):
+
+* :func:`modes_at_amplitude`: the modes of the equivalent linear system when a mode vibrates at
+  a given amplitude (measured on ``reference`` rows: the largest ``|r . phi|``), by fixed-point
+  iteration on the element amplitudes.  Friction enters as hysteretic stiffness, frequency
+  independent; viscous damping ``C`` at the mode's own frequency.  Frequency and damping ratio
+  are read from the pole ``p = i sqrt(lambda)`` as an EMA would (``|p|``, ``-Re p / |p|``).
+* :func:`forced_response`: the steady response to a harmonic force of given amplitude at each
+  frequency, the same iteration on the element amplitudes.
+
+The single-DOF oscillator with a Coulomb slider, forced by ``F0 cos(omega t)``, has the
+describing-function amplitude ``X = (F0/k) sqrt(1 - (4 F_f / (pi F0))^2) / |1 - r^2|``
+(``r = omega / omega_n``, valid for ``F0 > 4 F_f / pi``); tests/fe/test_friction.py checks it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from lumpdyn.errors import InputError, SolverError
+
+#: relative change of the element amplitudes at which the fixed point is accepted
+TOL = 1e-9
+MAX_ITER = 400
+
+
+@dataclass(frozen=True)
+class FrictionElement:
+    """One Jenkins element on the relative displacement ``row @ x`` [m].
+
+    Attributes
+    ----------
+    name : str
+    row : (n,) array  relative displacement per unit of each independent DOF [-]
+    slip_force_n : float  Coulomb force [N] (0: no friction)
+    stick_stiffness_n_per_m : float  stiffness while it sticks [N/m] (``inf``: rigid)
+    """
+
+    name: str
+    row: np.ndarray
+    slip_force_n: float
+    stick_stiffness_n_per_m: float = np.inf
+
+
+def describing_function(amplitude_m, slip_force_n: float, stick_stiffness_n_per_m: float = np.inf):
+    """``(k_eq, h_eq)`` of a Jenkins element at relative amplitude ``X`` [N/m] (see the module).
+
+    ``h_eq = c_eq omega``.  At ``X <= x_y`` the element sticks: ``(k_s, 0)``; with ``k_s = inf``
+    that is ``(inf, 0)`` for ``X = 0``.
+    """
+    X = np.abs(np.asarray(amplitude_m, float))
+    F, ks = float(slip_force_n), float(stick_stiffness_n_per_m)
+    if F < 0 or not np.isfinite(F):
+        raise InputError(f"friction force {slip_force_n!r} N must be a finite number >= 0")
+    if not ks > 0:
+        raise InputError(f"stick stiffness {stick_stiffness_n_per_m!r} N/m must be positive")
+    if F == 0:
+        return np.zeros_like(X), np.zeros_like(X)
+    xy = F / ks
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slip = X > xy
+        ratio = np.where(slip, xy / np.where(X > 0, X, 1.0), 1.0)
+        beta = np.arccos(np.clip(1.0 - 2.0 * ratio, -1.0, 1.0))
+        k_slip = (ks / np.pi) * (beta - 0.5 * np.sin(2.0 * beta)) if np.isfinite(ks) else np.zeros_like(X)
+        h_slip = 4.0 * F * (X - xy) / (np.pi * np.where(X > 0, X, 1.0) ** 2)
+    k = np.where(slip, k_slip, ks)
+    h = np.where(slip, h_slip, 0.0)
+    return k, h
+
+
+def equivalent_matrices(elements, amplitudes_m) -> tuple[np.ndarray, np.ndarray]:
+    """``(K_eq, H_eq)``: sums of ``k_eq w w^T`` and ``h_eq w w^T`` over the elements."""
+    n = len(elements[0].row) if elements else 0
+    K = np.zeros((n, n))
+    H = np.zeros((n, n))
+    for el, X in zip(elements, amplitudes_m):
+        k, h = describing_function(X, el.slip_force_n, el.stick_stiffness_n_per_m)
+        w = np.asarray(el.row, float)
+        K += float(k) * np.outer(w, w)
+        H += float(h) * np.outer(w, w)
+    return K, H
+
+
+@dataclass(frozen=True)
+class AmplitudeMode:
+    """One mode of the equivalent linear system at one amplitude."""
+
+    amplitude_m: float  #: reference amplitude asked for [m]
+    frequency_hz: float  #: |p| / 2 pi
+    damping_ratio: float  #: -Re p / |p|
+    element_amplitudes_m: np.ndarray  #: relative amplitude of each element [m]
+    sticking: tuple  #: per element: True while it sticks
+    shape: np.ndarray  #: complex shape on the independent DOFs, scaled to the amplitude
+    iterations: int
+
+
+def _poles(K, M):
+    lam, V = sla.eig(K, M)
+    ok = np.isfinite(lam)
+    lam, V = lam[ok], V[:, ok]
+    p = 1j * np.sqrt(lam.astype(complex))
+    p = np.where(p.real > 0, -p, p)  # the stable root
+    order = np.argsort(np.abs(p))
+    return p[order], V[:, order]
+
+
+def _mac(a, b) -> float:
+    return float(abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real))
+
+
+def _scaled(phi, reference, amplitude):
+    r = np.abs(reference @ phi)
+    top = float(r.max())
+    if top <= 0:
+        raise SolverError("the mode does not move the reference rows: its amplitude is not defined")
+    return phi * (amplitude / top)
+
+
+def _check(elements, amplitude):
+    if not elements:
+        raise InputError("no friction elements given")
+    if not (np.isfinite(amplitude) and amplitude > 0):
+        raise InputError(f"amplitude {amplitude!r} m must be a positive number")
+
+
+def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_shapes, start_amplitudes=None,
+                       relax: float = 0.5) -> list[AmplitudeMode]:  # fmt: skip
+    """The modes of the equivalent linear system, each vibrating at ``amplitude_m``.
+
+    Parameters
+    ----------
+    K, M, C : (n, n) dense stiffness, mass (positive definite) and viscous damping
+    elements : sequence of FrictionElement (rows of length n)
+    reference : (r, n) rows whose largest ``|r . phi|`` is the mode's amplitude [m]
+    amplitude_m : float
+    start_shapes : (n, m) shapes of the m modes to follow (e.g. from the previous amplitude)
+    start_amplitudes : (m, n_el) element amplitudes to start from (default: the shapes' own)
+    relax : float in (0, 1]  geometric relaxation of the amplitude update
+
+    Returns
+    -------
+    list of AmplitudeMode, one per start shape (the mode closest to it by MAC)
+
+    Raises
+    ------
+    SolverError
+        The iteration did not settle.
+    """
+    _check(elements, amplitude_m)
+    W = np.array([np.asarray(e.row, float) for e in elements])
+    reference = np.atleast_2d(np.asarray(reference, float))
+    start_shapes = np.asarray(start_shapes)
+    out = []
+    for j in range(start_shapes.shape[1]):
+        phi = _scaled(start_shapes[:, j], reference, amplitude_m)
+        X = np.abs(W @ phi) if start_amplitudes is None else np.asarray(start_amplitudes[j], float)
+        X = np.maximum(X, 1e-300)
+        w_mode = None
+        for it in range(1, MAX_ITER + 1):
+            Keq, H = equivalent_matrices(elements, X)
+            finite = np.isfinite(Keq).all()
+            if not finite:
+                raise SolverError("a rigid (k_s = inf) element sticks: give it a finite stick stiffness")
+            wd = 0.0 if w_mode is None else w_mode
+            p, V = _poles(K + Keq + 1j * (H + wd * C), M)
+            macs = [_mac(V[:, i], phi) for i in range(V.shape[1])]
+            i = int(np.argmax(macs))
+            w_new = abs(p[i])
+            phi_new = _scaled(V[:, i], reference, amplitude_m)
+            X_new = np.maximum(np.abs(W @ phi_new), 1e-300)
+            change = float(np.max(np.abs(np.log(X_new / X))))
+            if w_mode is not None and np.any(C):
+                change = max(change, abs(w_new - w_mode) / w_new)
+            X = X * (X_new / X) ** relax
+            phi, w_mode = phi_new, w_new
+            if change < TOL:
+                break
+        else:
+            raise SolverError(f"friction: mode {j + 1} did not settle at amplitude {amplitude_m:g} m "
+                              f"(last change {change:.2g})")  # fmt: skip
+        pi = p[i]
+        sticking = tuple(bool(x <= e.slip_force_n / e.stick_stiffness_n_per_m) for x, e in zip(X, elements))
+        out.append(AmplitudeMode(float(amplitude_m), float(abs(pi) / (2 * np.pi)), float(-pi.real / abs(pi)),
+                                 X.copy(), sticking, phi, it))  # fmt: skip
+    return out
+
+
+def amplitude_sweep(K, M, C, elements, reference, amplitudes_m, n_modes: int) -> list[list[AmplitudeMode]]:
+    """:func:`modes_at_amplitude` over ascending amplitudes, each mode followed by MAC.
+
+    The first amplitude starts from the sticking system's lowest ``n_modes`` modes.
+
+    Returns
+    -------
+    list (one per amplitude) of lists (one per mode) of AmplitudeMode
+    """
+    amps = np.asarray(amplitudes_m, float)
+    if amps.ndim != 1 or amps.size == 0 or np.any(np.diff(amps) <= 0):
+        raise InputError("amplitudes must be a non-empty ascending list")
+    stick = [e.stick_stiffness_n_per_m if e.slip_force_n > 0 else 0.0 for e in elements]
+    K0 = K + sum(k * np.outer(e.row, e.row) for k, e in zip(stick, elements))
+    _, V = _poles(K0 + 0j, M)
+    shapes = V[:, :n_modes]
+    start = None
+    result = []
+    for a in amps:
+        modes = modes_at_amplitude(K, M, C, elements, reference, a, shapes, start)
+        result.append(modes)
+        shapes = np.column_stack([m.shape for m in modes])
+        start = [m.element_amplitudes_m for m in modes]
+    return result
+
+
+@dataclass(frozen=True)
+class ForcedResponse:
+    """Steady response of the equivalent linear system to a harmonic force."""
+
+    frequency_hz: np.ndarray  #: (nf,)
+    response: np.ndarray  #: (nf, n) complex amplitudes of the independent DOFs [m]
+    element_amplitudes_m: np.ndarray  #: (nf, n_el)
+
+
+def forced_response(K, M, C, elements, force, frequencies_hz, relax: float = 0.5) -> ForcedResponse:
+    """The describing-function steady response ``x`` to ``force cos(omega t)`` at each frequency.
+
+    Solves ``(K + K_eq - omega^2 M + i (H_eq + omega C)) x = force`` with ``K_eq, H_eq`` at the
+    element amplitudes ``|w . x|``, by fixed-point iteration (continued from one frequency to
+    the next).  A pure slider (``k_s = inf``) that the force cannot make slip (``F0 <= 4 F_f / pi``
+    for one DOF) is returned at zero relative amplitude.
+
+    Raises
+    ------
+    SolverError
+        The iteration did not settle at some frequency.
+    """
+    f = np.asarray(force, complex)
+    freqs = np.asarray(frequencies_hz, float)
+    if not elements:
+        raise InputError("no friction elements given")
+    W = np.array([np.asarray(e.row, float) for e in elements])
+    X = None
+    resp, amps = [], []
+    for fr in freqs:
+        w = 2 * np.pi * fr
+        if X is None:
+            x = np.linalg.solve(K - w * w * M + 1j * w * C, f)
+            X = np.maximum(np.abs(W @ x), 1e-12)
+        for _ in range(MAX_ITER):
+            Keq, H = equivalent_matrices(elements, X)
+            Keq = np.where(np.isfinite(Keq), Keq, 0.0)
+            x = np.linalg.solve(K + Keq - w * w * M + 1j * (H + w * C), f)
+            X_new = np.maximum(np.abs(W @ x), 1e-300)
+            change = float(np.max(np.abs(np.log(X_new / X))))
+            X = X * (X_new / X) ** relax
+            if change < TOL:
+                break
+            if np.all(X < 1e-250):  # a pure slider that never slips
+                break
+        else:
+            raise SolverError(f"friction: the forced response did not settle at {fr:g} Hz")
+        resp.append(x)
+        amps.append(X.copy())
+    return ForcedResponse(freqs, np.array(resp), np.array(amps))
