@@ -12,6 +12,8 @@ from lumpdyn.vehicles.spring_rates import SOURCES
 ARB_CHOICES = ("none", "front", "rear", "both")
 STRUT_CHOICES = ("decomposed", "axial")
 RIDE_HEIGHT_CHOICES = ("measured", "nominal")
+#: ``thesis``: the thesis's model as built (chapter-4 tables); ``physical``: vehicles.physical
+MODEL_CHOICES = ("thesis", "physical")
 
 
 def _lower(value):
@@ -44,6 +46,9 @@ class VehicleConfig:
     stiffness_source : {"nominal", "theoretic", "fe", "measured"}
         Which spring stiffness to use: the catalogue's (Table 3.1.7) or one computed by the
         spring work (:mod:`lumpdyn.vehicles.spring_rates`).
+    model : {"thesis", "physical"}
+        The thesis's model, or the physical one (:mod:`lumpdyn.vehicles.physical`: axial struts,
+        held bars, double wishbones, tyre contact, preload; ``strut`` is then ``"axial"``).
     """
 
     body: bool = False
@@ -55,6 +60,7 @@ class VehicleConfig:
     ride_height: str = "measured"
     strut: str = "decomposed"
     stiffness_source: str = "nominal"
+    model: str = "thesis"
 
     def validated(self, data: VehicleData) -> VehicleConfig:
         """This configuration checked against ``data``: choices lower-cased, tyre name resolved.
@@ -74,6 +80,9 @@ class VehicleConfig:
             raise InputError(f"unknown ride height {self.ride_height!r}; use one of {', '.join(RIDE_HEIGHT_CHOICES)}")
         if source not in SOURCES:
             raise InputError(f"unknown stiffness source {self.stiffness_source!r}; use one of {', '.join(SOURCES)}")
+        model = _lower(self.model)
+        if model not in MODEL_CHOICES:
+            raise InputError(f"unknown model {self.model!r}; use one of {', '.join(MODEL_CHOICES)}")
         front, rear = str(self.front).lower(), str(self.rear).lower()
         data.spring_rate("front", front, source)
         data.spring_rate("rear", rear, source)
@@ -82,7 +91,7 @@ class VehicleConfig:
         if not math.isfinite(dh):
             raise InputError(f"dh = {self.dh_m!r} is not a finite number of metres")
         return replace(self, arb=arb, strut=strut, ride_height=ride_height, stiffness_source=source, front=front,
-                       rear=rear, tyre=tyre, dh_m=dh, body=bool(self.body))  # fmt: skip
+                       rear=rear, tyre=tyre, dh_m=dh, body=bool(self.body), model=model)  # fmt: skip
 
     @property
     def key(self) -> str:
@@ -99,6 +108,7 @@ class VehicleConfig:
             and self.ride_height == "measured"
             and self.strut == "decomposed"
             and self.stiffness_source == "nominal"
+            and self.model == "thesis"
         )
 
     def with_(self, **changes) -> VehicleConfig:

@@ -177,9 +177,16 @@ def _groups(data: VehicleData, cfg: VehicleConfig, t: RowBuilder) -> dict:
     return groups
 
 
+groups_of = _groups  #: the node groups of a configuration's tables (used by vehicles.physical)
+
+
 def build_at(cfg: VehicleConfig, data: VehicleData | None = None) -> BuiltVehicle:
     """Build ``cfg`` at its ``dh_m`` (no ride-height search); ``cfg`` must be validated."""
     data = data or load()
+    if cfg.model == "physical":  # the physical model (vehicles.physical, docs/vehicle.md)
+        from lumpdyn.vehicles.physical import build_physical
+
+        return build_physical(cfg, data)
     t, angles, nuts = structure(data, cfg)
     values = parameter_values(data, cfg)
     # the massless "rigid" rods and links (E = data.rigid) are exact rigid links: docs/vehicle.md

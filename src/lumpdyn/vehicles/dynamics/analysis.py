@@ -14,8 +14,12 @@ from lumpdyn.vehicles.losi5ive import BuiltVehicle, build, thesis_reference
 
 
 def default_mode_count(built: BuiltVehicle) -> int:
-    """All sprung-mass, wheel-hop and bar modes: 3 + 4 + one per anti-roll bar (7 to 9)."""
-    return 7 + sum(1 for axle in ("front", "rear") if built.groups[f"{axle}_bar"])
+    """All sprung-mass, wheel-hop and bar modes: 3 + 4 + one per anti-roll bar (7 to 9), and the
+    car's modes on its tyres where they hold it (physical model: 3 more)."""
+    n = 7 + sum(1 for axle in ("front", "rear") if built.groups[f"{axle}_bar"])
+    # a model whose tyres hold the car (physical): its fore-aft, lateral and yaw modes on them
+    held = {int(b[1]) for b in built.model.bcs if int(b[0]) == built.groups["chassis"][0]}
+    return n + len({1, 2, 6} - held)
 
 
 @dataclass(frozen=True)

@@ -222,6 +222,9 @@ def label_modes(system, built, modes: ModalResult) -> list[str]:
     x_front = float(model.coords(g["FL"][0])[0])
     x_rear = float(model.coords(g["RL"][0])[0])
     uz, rx, ry = (_dof(modes, ref, d) for d in (3, 4, 5))
+    ux, uy, rz = (_dof(modes, ref, d) for d in (1, 2, 6))
+    jzz = sum(r[4] + r[1] * float(np.sum((model.coords(int(r[0])) - model.coords(ref))[:2] ** 2))
+              for r in model.mss if int(r[0]) in set(g["sprung"]))  # fmt: skip
     wheel_uz = {c: _dof(modes, g[c][0], 3) for c in ("FL", "FR", "RL", "RR")}
     wheels = {"front": g["FL"] + g["FR"], "rear": g["RL"] + g["RR"]}
     vertical = {axle: vertical_share(modes, nodes) for axle, nodes in wheels.items()}
@@ -233,6 +236,10 @@ def label_modes(system, built, modes: ModalResult) -> list[str]:
         axle = top.split()[0]
         if top == "sprung":
             motion = SprungMotion(float(uz[k]), float(rx[k]), float(ry[k]))
+            eh = mass * (ux[k] ** 2 + uy[k] ** 2) + jzz * rz[k] ** 2
+            if eh > 4 * max(mass * uz[k] ** 2, jxx * rx[k] ** 2, jyy * ry[k] ** 2):
+                out.append(OTHER)  # fore-aft, lateral or yaw on the tyres (a model whose tyres hold the car)
+                continue
             out.append(sprung_label(motion, mass, jxx, jyy, float(model.coords(ref)[0]), x_front, x_rear))
         elif top.endswith("bar"):
             out.append(f"{axle} ARB torsion" if opposite[axle][k] > OPPOSITE_SHARE else OTHER)
