@@ -114,7 +114,7 @@ def test_sdof_amplitude_sweep_locked_to_free():
     f = np.array([s[0].frequency_hz for s in sweep])
     z = np.array([s[0].damping_ratio for s in sweep])
     locked, free = np.sqrt((k + ks) / m) / (2 * np.pi), np.sqrt(k / m) / (2 * np.pi)
-    assert f[0] == pytest.approx(locked, rel=1e-9) and z[0] == 0
+    assert f[0] == pytest.approx(locked, rel=1e-7) and z[0] == 0
     assert f[-1] == pytest.approx(free, rel=1e-3)
     assert np.all(np.diff(f) <= 1e-9 * f[0])
     i = int(np.argmax(z))
@@ -124,5 +124,5 @@ def test_sdof_amplitude_sweep_locked_to_free():
         ke, h = describing_function(a, Ff, ks)
         p = 1j * np.sqrt((k + ke + 1j * h) / m + 0j)
         p = -p if p.real > 0 else p
-        assert s[0].frequency_hz == pytest.approx(abs(p) / (2 * np.pi), rel=1e-9)
-        assert s[0].damping_ratio == pytest.approx(-p.real / abs(p), rel=1e-9, abs=1e-12)
+        assert s[0].frequency_hz == pytest.approx(abs(p) / (2 * np.pi), rel=1e-7)
+        assert s[0].damping_ratio == pytest.approx(-p.real / abs(p), rel=1e-6, abs=1e-9)

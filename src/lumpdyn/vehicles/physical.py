@@ -53,6 +53,7 @@ class PhysicalData:
 
     lateral_to_vertical: float
     longitudinal_to_vertical: float
+    tyre_friction: float
     slip_force_n: float
     stick_stiffness_n_per_m: float
     preload: bool
@@ -103,6 +104,7 @@ def load_physical(path: str | None = None) -> PhysicalData:
     return PhysicalData(
         lateral_to_vertical=_num(tc, "lateral_to_vertical", "tyre_contact"),
         longitudinal_to_vertical=_num(tc, "longitudinal_to_vertical", "tyre_contact"),
+        tyre_friction=_num(tc, "friction_coefficient", "tyre_contact"),
         slip_force_n=_num(fr, "slip_force_n", "friction", positive=False),
         stick_stiffness_n_per_m=_num(fr, "stick_stiffness_n_per_m", "friction"),
         preload=bool(pre.get("enabled", True)),

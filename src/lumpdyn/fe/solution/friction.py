@@ -23,7 +23,7 @@ link at small amplitude to nothing at large amplitude, and its damping peaks in 
 Two solves use it (numpy/scipy only, any model):
 
 * :func:`modes_at_amplitude`: the modes of the equivalent linear system when a mode vibrates at
-  a given amplitude (measured on ``reference`` rows: the largest ``|r . phi|``), by fixed-point
+  a given amplitude (measured on ``reference`` rows: the RMS of ``|r . phi|``), by fixed-point
   iteration on the element amplitudes.  Friction enters as hysteretic stiffness, frequency
   independent; viscous damping ``C`` at the mode's own frequency.  Frequency and damping ratio
   are read from the pole ``p = i sqrt(lambda)`` as an EMA would (``|p|``, ``-Re p / |p|``).
@@ -45,8 +45,8 @@ import scipy.linalg as sla
 from lumpdyn.errors import InputError, SolverError
 
 #: relative change of the element amplitudes at which the fixed point is accepted
-TOL = 1e-9
-MAX_ITER = 400
+TOL = 1e-8
+MAX_ITER = 3000
 
 
 @dataclass(frozen=True)
@@ -134,11 +134,19 @@ def _mac(a, b) -> float:
 
 
 def _scaled(phi, reference, amplitude):
+    """``phi`` scaled so that the RMS of ``|r . phi|`` over the reference rows is ``amplitude``
+    (a smooth norm: the largest row would make the amplitude kink where two rows swap)."""
     r = np.abs(reference @ phi)
-    top = float(r.max())
+    top = float(np.sqrt(np.mean(r**2)))
     if top <= 0:
         raise SolverError("the mode does not move the reference rows: its amplitude is not defined")
     return phi * (amplitude / top)
+
+
+def _change(X, X_new, yield_m) -> float:
+    """Largest relative change of the element amplitudes; an element far below its stick limit
+    ``x_y`` counts relative to ``x_y`` (its describing function does not depend on it there)."""
+    return float(np.max(np.abs(X_new - X) / np.maximum(np.maximum(X, X_new), yield_m)))
 
 
 def _check(elements, amplitude):
@@ -149,18 +157,21 @@ def _check(elements, amplitude):
 
 
 def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_shapes, start_amplitudes=None,
-                       relax: float = 0.5) -> list[AmplitudeMode]:  # fmt: skip
+                       relax: float = 0.5, start_frequencies_hz=None) -> list[AmplitudeMode]:  # fmt: skip
     """The modes of the equivalent linear system, each vibrating at ``amplitude_m``.
 
     Parameters
     ----------
     K, M, C : (n, n) dense stiffness, mass (positive definite) and viscous damping
     elements : sequence of FrictionElement (rows of length n)
-    reference : (r, n) rows whose largest ``|r . phi|`` is the mode's amplitude [m]
+    reference : (r, n) rows; the RMS of ``|r . phi|`` over them is the mode's amplitude [m]
     amplitude_m : float
     start_shapes : (n, m) shapes of the m modes to follow (e.g. from the previous amplitude)
     start_amplitudes : (m, n_el) element amplitudes to start from (default: the shapes' own)
     relax : float in (0, 1]  geometric relaxation of the amplitude update
+    start_frequencies_hz : (m,) frequencies the modes had at the start (continuation): the mode is
+        then the pole scoring best on ``MAC - 0.5 |ln(f / f_start)|`` (shapes of heavily damped
+        modes alike, a mode would otherwise be taken for its neighbour)
 
     Returns
     -------
@@ -176,48 +187,82 @@ def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_s
     reference = np.atleast_2d(np.asarray(reference, float))
     start_shapes = np.asarray(start_shapes)
     out = []
+    yield_m = np.array([e.slip_force_n / e.stick_stiffness_n_per_m for e in elements])
+    damped = bool(np.any(C))
     for j in range(start_shapes.shape[1]):
-        phi = _scaled(start_shapes[:, j], reference, amplitude_m)
-        X = np.abs(W @ phi) if start_amplitudes is None else np.asarray(start_amplitudes[j], float)
+        target = _scaled(start_shapes[:, j], reference, amplitude_m)  # the mode closest to its start shape
+        f_start = None if start_frequencies_hz is None else 2 * np.pi * float(start_frequencies_hz[j])
+        X = np.abs(W @ target) if start_amplitudes is None else np.asarray(start_amplitudes[j], float)
         X = np.maximum(X, 1e-300)
-        w_mode = None
-        for it in range(1, MAX_ITER + 1):
-            Keq, H = equivalent_matrices(elements, X)
-            finite = np.isfinite(Keq).all()
-            if not finite:
+        state = {}
+
+        def evaluate(z):
+            """Element amplitudes (and frequency) the equivalent system gives back, from ``z``."""
+            z = np.clip(z, -690.0, 10.0)  # amplitudes from 1e-300 to 2e4 m: keeps a wild trial step finite
+            Xz = np.exp(z[: len(elements)])
+            Keq, H = equivalent_matrices(elements, Xz)
+            if not np.isfinite(Keq).all():
                 raise SolverError("a rigid (k_s = inf) element sticks: give it a finite stick stiffness")
-            wd = 0.0 if w_mode is None else w_mode
+            wd = float(np.exp(z[-1])) if damped else 0.0
             p, V = _poles(K + Keq + 1j * (H + wd * C), M)
-            macs = [_mac(V[:, i], phi) for i in range(V.shape[1])]
-            i = int(np.argmax(macs))
-            w_new = abs(p[i])
-            phi_new = _scaled(V[:, i], reference, amplitude_m)
-            X_new = np.maximum(np.abs(W @ phi_new), 1e-300)
-            change = float(np.max(np.abs(np.log(X_new / X))))
-            if w_mode is not None and np.any(C):
-                change = max(change, abs(w_new - w_mode) / w_new)
-            X = X * (X_new / X) ** relax
-            phi, w_mode = phi_new, w_new
+            score = np.array([_mac(V[:, k], target) for k in range(V.shape[1])])
+            if f_start is not None:
+                score = score - 0.5 * np.abs(np.log(np.abs(p) / f_start))
+            i = int(np.argmax(score))
+            phi = _scaled(V[:, i], reference, amplitude_m)
+            state.update(p=p[i], phi=phi)
+            out = np.log(np.maximum(np.abs(W @ phi), 1e-300))
+            return np.append(out, np.log(abs(p[i]))) if damped else out
+
+        p0, _ = _poles(K + 0j, M)
+        z = np.log(X)
+        if damped:
+            z = np.append(z, np.log(f_start) if f_start is not None else np.log(abs(p0[0])))
+            z[-1] = evaluate(z)[-1]
+        it, ok = 0, False
+        for it in range(1, 201):  # relaxed fixed point first (contracting in most of the range)
+            z_new = evaluate(z)
+            change = _change(np.exp(z[: len(elements)]), np.exp(z_new[: len(elements)]), yield_m)
+            if damped:
+                change = max(change, abs(np.expm1(z_new[-1] - z[-1])))
+            z = z + relax * (z_new - z)
             if change < TOL:
+                ok = True
                 break
-        else:
-            raise SolverError(f"friction: mode {j + 1} did not settle at amplitude {amplitude_m:g} m "
-                              f"(last change {change:.2g})")  # fmt: skip
-        pi = p[i]
-        sticking = tuple(bool(x <= e.slip_force_n / e.stick_stiffness_n_per_m) for x, e in zip(X, elements))
+        if not ok:  # a fold or an expanding map: solve g(z) = z by Powell's hybrid method
+            from scipy.optimize import root
+
+            try:
+                sol = root(lambda v: evaluate(v) - v, z, method="hybr", options={"xtol": 1e-11})
+                z = sol.x
+                res = evaluate(z) - z
+                it += int(sol.nfev)
+            except (ValueError, np.linalg.LinAlgError, sla.LinAlgError):
+                res = np.array([np.inf])
+            ok = bool(np.all(np.isfinite(res)) and np.max(np.abs(res)) < 1e-6)
+            if not ok:
+                raise SolverError(f"friction: mode {j + 1} did not settle at amplitude {amplitude_m:g} m "
+                                  f"(residual {np.max(np.abs(res)):.2g})")  # fmt: skip
+        evaluate(z)
+        X = np.exp(z[: len(elements)])
+        pi = state["p"]
+        sticking = tuple(bool(x <= y) for x, y in zip(X, yield_m))
         out.append(AmplitudeMode(float(amplitude_m), float(abs(pi) / (2 * np.pi)), float(-pi.real / abs(pi)),
-                                 X.copy(), sticking, phi, it))  # fmt: skip
+                                 X.copy(), sticking, state["phi"], it))  # fmt: skip
     return out
 
 
 def amplitude_sweep(K, M, C, elements, reference, amplitudes_m, n_modes: int) -> list[list[AmplitudeMode]]:
-    """:func:`modes_at_amplitude` over ascending amplitudes, each mode followed by MAC.
+    """:func:`modes_at_amplitude` over ascending amplitudes, each mode followed on its own.
 
-    The first amplitude starts from the sticking system's lowest ``n_modes`` modes.
+    The first amplitude starts from the sticking system's lowest ``n_modes`` modes; each step
+    starts from the previous amplitude's shape, element amplitudes and frequency, and a step that
+    does not settle is taken again in 2, 4, ... 128 smaller steps.  A mode that still cannot be
+    followed (two heavily damped modes crossing) is ``None`` from there on.
 
     Returns
     -------
-    list (one per amplitude) of lists (one per mode) of AmplitudeMode
+    list (one per amplitude) of lists (one per mode) of AmplitudeMode or None
     """
     amps = np.asarray(amplitudes_m, float)
     if amps.ndim != 1 or amps.size == 0 or np.any(np.diff(amps) <= 0):
@@ -225,14 +270,27 @@ def amplitude_sweep(K, M, C, elements, reference, amplitudes_m, n_modes: int) ->
     stick = [e.stick_stiffness_n_per_m if e.slip_force_n > 0 else 0.0 for e in elements]
     K0 = K + sum(k * np.outer(e.row, e.row) for k, e in zip(stick, elements))
     _, V = _poles(K0 + 0j, M)
-    shapes = V[:, :n_modes]
-    start = None
-    result = []
-    for a in amps:
-        modes = modes_at_amplitude(K, M, C, elements, reference, a, shapes, start)
-        result.append(modes)
-        shapes = np.column_stack([m.shape for m in modes])
-        start = [m.element_amplitudes_m for m in modes]
+    result = [[None] * n_modes for _ in amps]
+    for j in range(n_modes):
+        shape, start, freq, done = V[:, [j]], None, None, None
+        for ia, a in enumerate(amps):
+            md = None
+            for level in range(8):
+                steps = [a] if done is None else list(np.geomspace(done, a, 2**level + 1)[1:])
+                sh, st, sf = shape, start, freq
+                try:
+                    for b in steps:
+                        md = modes_at_amplitude(K, M, C, elements, reference, b, sh, st, start_frequencies_hz=sf)[0]
+                        sh, st, sf = np.column_stack([md.shape]), [md.element_amplitudes_m], [md.frequency_hz]
+                    break
+                except SolverError:
+                    md = None
+                    if done is None:
+                        raise
+            if md is None:
+                break
+            result[ia][j] = md
+            shape, start, freq, done = np.column_stack([md.shape]), [md.element_amplitudes_m], [md.frequency_hz], a
     return result
 
 

@@ -1,0 +1,221 @@
+"""Suspension and tyre friction of the car, by describing function (:mod:`lumpdyn.fe.solution.friction`).
+
+Friction elements of a built vehicle:
+
+* one per strut, on its axial relative displacement ``e . (u_bottom - u_top)``: slip force
+  ``F_f`` (``physical.toml [friction]``, the shaft O-rings, piston, hinge pins and ball cups
+  referred to the strut axis) and stick stiffness ``k_s``;
+* with the physical model's tyre contact, one per contact spring (longitudinal and lateral): the
+  spring itself is the stick stiffness and the tyre slides at ``mu W`` (``W`` its static load).
+  The model's contact springs are taken out of ``K`` and carried by these elements instead.
+
+:func:`friction_sweep` follows the car's modes from the stuck suspension (small amplitude) to the
+free one (large amplitude), parametrised by the struts' RMS axial amplitude; :func:`modes_at_force` finds, for each mode, the amplitude a harmonic
+force of given size drives it to at resonance (one mode at a time), and the mode there.
+
+The amplitude of a mode is the RMS over the four chassis corners (the strut tops) of their
+vertical displacement amplitudes [m]: the bounce amplitude in bounce.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lumpdyn.errors import InputError, SolverError
+from lumpdyn.fe.solution.friction import FrictionElement, amplitude_sweep, modes_at_amplitude
+from lumpdyn.vehicles.geometry import BARYCENTRE, CORNERS, corner_nodes
+from lumpdyn.vehicles.physical import CONTACT_ON_WHEEL, load_physical, static_forces
+
+#: names of the chassis motions (dominant kinetic energy at the barycentre)
+MOTIONS = ("fore-aft", "lateral", "bounce", "roll", "pitch", "yaw")
+
+
+@dataclass(frozen=True)
+class CarFriction:
+    """The dense system of a built vehicle without its friction-carrying springs, and its elements."""
+
+    K: np.ndarray
+    M: np.ndarray
+    C: np.ndarray
+    elements: tuple
+    reference: np.ndarray  #: (4, n) chassis-corner uz rows
+    system: object
+    built: object
+
+
+def _row(system, node: int, dof: int) -> np.ndarray:
+    m = system.model
+    T = system.constraints.T
+    return np.asarray(T[m.dof_index(node, dof), :].todense()).ravel()
+
+
+def car_friction(built, slip_force_n: float | None = None, stick_stiffness_n_per_m: float | None = None,
+                 tyre_friction: float | None = None) -> CarFriction:  # fmt: skip
+    """Friction elements of ``built`` (see the module) and its system without the contact springs.
+
+    Parameters
+    ----------
+    built : BuiltVehicle
+    slip_force_n : float, optional  strut friction [N] (default ``physical.toml``)
+    stick_stiffness_n_per_m : float, optional  strut stick stiffness (default ``physical.toml``)
+    tyre_friction : float or bool, optional  tyre-plate friction coefficient mu (``True``: the
+        value of ``physical.toml``); used only where the model has contact springs.  Default
+        ``None``: the contact springs stay linear (the tyres do not slide).
+
+    Raises
+    ------
+    InputError
+        A negative force, a non-positive stiffness or friction coefficient.
+    """
+    from lumpdyn.fe import build_system
+
+    p = load_physical()
+    F = p.slip_force_n if slip_force_n is None else float(slip_force_n)
+    ks = p.stick_stiffness_n_per_m if stick_stiffness_n_per_m is None else float(stick_stiffness_n_per_m)
+    mu = p.tyre_friction if tyre_friction is True else (None if tyre_friction in (None, False) else float(tyre_friction))
+    if not (np.isfinite(F) and F >= 0):
+        raise InputError(f"friction force {slip_force_n!r} N must be a finite number >= 0")
+    if not ks > 0:
+        raise InputError(f"stick stiffness {stick_stiffness_n_per_m!r} N/m must be positive")
+    if mu is not None and not mu > 0:
+        raise InputError(f"tyre friction coefficient {tyre_friction!r} must be positive")
+    system = build_system(built.model)
+    K = system.K.toarray()
+    M = system.M.toarray()
+    C = system.C.toarray()
+    if np.any(np.diag(M) <= 0):
+        raise SolverError("friction: the model has massless independent DOFs; the describing-function solve needs "
+                          "a mass on each")  # fmt: skip
+    m = built.model
+    xyz = {int(r[0]): np.array(r[1:4]) for r in m.geo}
+    elements = []
+    for corner in CORNERS:
+        n = corner_nodes(corner)
+        e = xyz[n["strut_bottom"]] - xyz[n["strut_top"]]
+        e = e / np.linalg.norm(e)
+        w = sum(e[d - 1] * (_row(system, n["strut_bottom"], d) - _row(system, n["strut_top"], d)) for d in (1, 2, 3))
+        elements.append(FrictionElement(f"{corner} strut", w, F, ks))
+    contact = [r for r in m.els if int(r[0]) % 100 == CONTACT_ON_WHEEL and int(r[1]) in (1, 2)]
+    if contact and mu is not None:
+        loads = static_forces(m, built.data, built.values)
+        for r in contact:
+            node, dof, k = int(r[0]), int(r[1]), float(r[4])
+            corner = next(c for c in CORNERS if corner_nodes(c)["wheel"] - 1 + CONTACT_ON_WHEEL == node)
+            w = _row(system, node, dof)
+            K = K - k * np.outer(w, w)
+            elements.append(FrictionElement(f"{corner} tyre {'x' if dof == 1 else 'y'}", w, mu * loads[corner][1], k))
+    reference = np.array([_row(system, corner_nodes(c)["strut_top"], 3) for c in CORNERS])
+    return CarFriction(K, M, C, tuple(elements), reference, system, built)
+
+
+def motion_name(cf: CarFriction, shape) -> str:
+    """The chassis motion (:data:`MOTIONS`) with the most kinetic energy at the barycentre."""
+    m = cf.built.model
+    row = [_row(cf.system, BARYCENTRE, d) for d in range(1, 7)]
+    u = np.abs(np.array([r @ shape for r in row])) ** 2
+    mass = m.mss[[int(r[0]) == BARYCENTRE for r in m.mss]][0]
+    weights = np.array([mass[1], mass[1], mass[1], mass[2], mass[3], mass[4]])
+    return MOTIONS[int(np.argmax(weights * u))]
+
+
+@dataclass(frozen=True)
+class SweepPoint:
+    """One mode at one amplitude."""
+
+    amplitude_m: float  #: chassis amplitude: RMS over the four corners of their vertical amplitude [m]
+    strut_amplitude_m: float  #: RMS over the four struts of their axial relative amplitude [m]
+    frequency_hz: float
+    damping_ratio: float
+    motion: str
+    sticking: tuple  #: element names that stick
+
+    def to_dict(self) -> dict:
+        return {"amplitude_m": self.amplitude_m, "strut_amplitude_m": self.strut_amplitude_m,
+                "frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio, "motion": self.motion,
+                "sticking": list(self.sticking)}  # fmt: skip
+
+
+def _control(cf: CarFriction) -> np.ndarray:
+    """The strut elements' rows: the sweep is parametrised by their RMS amplitude (smooth and
+    monotone along the path, where the chassis amplitude can turn back near the stick limit)."""
+    return np.array([e.row for e in cf.elements if e.name.endswith("strut")])
+
+
+def _point(cf: CarFriction, md) -> SweepPoint:
+    stuck = tuple(e.name for e, s in zip(cf.elements, md.sticking) if s)
+    chassis = float(np.sqrt(np.mean(np.abs(cf.reference @ md.shape) ** 2)))
+    return SweepPoint(chassis, md.amplitude_m, md.frequency_hz, md.damping_ratio, motion_name(cf, md.shape), stuck)
+
+
+def friction_sweep(cf: CarFriction, strut_amplitudes_m, n_modes: int = 3) -> list[list[SweepPoint]]:
+    """The lowest ``n_modes`` modes of the stuck car followed over ascending strut amplitudes [m].
+
+    Returns
+    -------
+    list (one per mode) of lists (one per amplitude) of SweepPoint; a mode that could not be
+    followed further (two heavily damped modes crossing) has fewer points
+    """
+    sweep = amplitude_sweep(cf.K, cf.M, cf.C, list(cf.elements), _control(cf), strut_amplitudes_m, n_modes)
+    return [[_point(cf, per[j]) for per in sweep if per[j] is not None] for j in range(n_modes)]
+
+
+def _response_ratio(cf, md, force_row, force_n):
+    """The mode's response to the force at resonance over its own amplitude (1 when consistent):
+    ``|phi^T f| F / (|mu| Im lambda)`` with ``mu = phi^T M phi`` and ``K_c phi = lambda M phi``."""
+    phi = md.shape
+    p = 2 * np.pi * md.frequency_hz * (-md.damping_ratio + 1j * np.sqrt(max(1 - md.damping_ratio**2, 0.0)))
+    lam = -(p**2)
+    mu = phi @ cf.M @ phi
+    return abs(phi @ force_row) * force_n / (abs(mu) * abs(lam.imag))
+
+
+def chassis_point_row(cf: CarFriction, xyz) -> np.ndarray:
+    """Vertical displacement of a point of the (rigid) chassis plate at ``xyz`` [m]: a row of ``x``."""
+    g = cf.built.model.coords(BARYCENTRE)
+    uz, rx, ry = (_row(cf.system, BARYCENTRE, d) for d in (3, 4, 5))
+    return uz + (xyz[1] - g[1]) * rx - (xyz[0] - g[0]) * ry
+
+
+def modes_at_force(cf: CarFriction, force_node, force_n: float, n_modes: int = 3,
+                   amplitudes_m=None) -> list[SweepPoint]:  # fmt: skip
+    """Each mode at the amplitude a vertical harmonic force of ``force_n`` at ``force_node`` drives
+    it to at resonance, with only that mode responding (``|x| = |phi phi^T f| / (|mu| Im lambda)``).
+    ``force_node`` is a node id, or the (3,) coordinates of a point of the chassis plate [m].
+    A mode the force does not excite stays at the grid's smallest amplitude.
+
+    The strut amplitude is found on a grid (default 1e-8 .. 0.05 m, 100 points) and refined by
+    interpolation in log amplitude where the response ratio crosses 1 (the largest crossing).
+
+    Raises
+    ------
+    InputError
+        A force that is not positive.
+    """
+    if not (np.isfinite(force_n) and force_n > 0):
+        raise InputError(f"force {force_n!r} N must be a positive number")
+    amps = np.geomspace(1e-8, 0.05, 100) if amplitudes_m is None else np.asarray(amplitudes_m, float)
+    frow = chassis_point_row(cf, force_node) if np.ndim(force_node) else _row(cf.system, int(force_node), 3)
+    control = _control(cf)
+    sweep = amplitude_sweep(cf.K, cf.M, cf.C, list(cf.elements), control, amps, n_modes)
+    out = []
+    for j in range(n_modes):
+        path = [per[j] for per in sweep if per[j] is not None]
+        amps_j = amps[: len(path)]
+        ratio = np.array([_response_ratio(cf, md, frow, force_n) for md in path])
+        cross = np.flatnonzero((ratio[:-1] - 1) * (ratio[1:] - 1) <= 0)
+        if not cross.size:  # not excited (or beyond the grid): its end of the grid
+            k = 0 if ratio[0] < 1 else len(path) - 1
+            out.append(_point(cf, path[k]))
+            continue
+        k = int(cross[-1])
+        a0, a1 = np.log(amps_j[k]), np.log(amps_j[k + 1])
+        r0, r1 = np.log(ratio[k]), np.log(ratio[k + 1])
+        t = float(np.clip(r0 / (r0 - r1), 0.0, 1.0)) if r0 != r1 else 0.0
+        a = float(np.exp(a0 + t * (a1 - a0)))
+        prev = path[k]
+        md = modes_at_amplitude(cf.K, cf.M, cf.C, list(cf.elements), control, a, np.column_stack([prev.shape]),
+                                [prev.element_amplitudes_m], start_frequencies_hz=[prev.frequency_hz])[0]  # fmt: skip
+        out.append(_point(cf, md))
+    return out
