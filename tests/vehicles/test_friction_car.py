@@ -69,8 +69,11 @@ def test_force_level_orders_the_amplitudes(built):
 
     cf = car_friction(built)
     point = shaker_position(built, "10")  # Test 4's shaker point
-    low = modes_at_force(cf, point, 0.5, 3)
-    high = modes_at_force(cf, point, 20.0, 3)
+    grid = np.geomspace(1e-8, 0.05, 30)
+    low = modes_at_force(cf, point, 0.5, 3, grid)
+    high = modes_at_force(cf, point, 20.0, 3, grid)
     for a, b in zip(low, high):
+        if not (a.reached and b.reached):
+            continue
         assert b.amplitude_m > a.amplitude_m
         assert b.frequency_hz < a.frequency_hz

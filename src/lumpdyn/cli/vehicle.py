@@ -62,6 +62,9 @@ def register(subparsers) -> None:
                    help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
                    "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
     add_damping_option(p)
+    from lumpdyn.cli.modal_friction import add_friction_options
+
+    add_friction_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_modal)
 
@@ -152,6 +155,10 @@ def run_modal(args) -> int:
         raise InputError("--damping changes the damped analysis only; add --damped")
     if args.damped:
         return _run_damped(args, built, damping)
+    if args.friction is not None:  # describing-function modes (cli/modal_friction.py)
+        from lumpdyn.cli.modal_friction import run_friction
+
+        return run_friction(args, built)
     vm = analyse(built, args.modes)
     plots = _write_plots(vm, args.plot) if args.plot else []
     cfg = built.config

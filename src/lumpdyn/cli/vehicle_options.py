@@ -58,6 +58,9 @@ def add_model_options(p, data=None) -> None:
                         "(static sag under gravity); default none (--dh applies)")  # fmt: skip
     p.add_argument("--strut", default="decomposed", type=str.lower, metavar="{" + ",".join(STRUT) + "}",
                    help="strut stiffness along the strut, or decomposed as eq. 3.2.7-3.2.9 (default)")  # fmt: skip
+    p.add_argument("--model", default="thesis", type=str.lower, metavar="{thesis,physical}",
+                   help="the thesis's model (default: chapter-4 tables) or the physical one (axial struts, held "
+                   "bars, double wishbones, tyre contact, preload; docs/vehicle.md)")  # fmt: skip
 
 
 def add_damping_option(p) -> None:
@@ -99,4 +102,5 @@ def config_from_args(args):
         ride_height=args.ride_height or "measured",
         strut=args.strut,
         stiffness_source=getattr(args, "stiffness", "nominal"),
+        model=getattr(args, "model", "thesis"),
     )

@@ -19,7 +19,7 @@ vertical displacement amplitudes [m]: the bounce amplitude in bounce.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -130,11 +130,12 @@ class SweepPoint:
     damping_ratio: float
     motion: str
     sticking: tuple  #: element names that stick
+    reached: bool = True  #: False where a search ended at the end of the mode's followed path
 
     def to_dict(self) -> dict:
         return {"amplitude_m": self.amplitude_m, "strut_amplitude_m": self.strut_amplitude_m,
                 "frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio, "motion": self.motion,
-                "sticking": list(self.sticking)}  # fmt: skip
+                "sticking": list(self.sticking), "reached": self.reached}  # fmt: skip
 
 
 def _control(cf: CarFriction) -> np.ndarray:
@@ -178,15 +179,36 @@ def chassis_point_row(cf: CarFriction, xyz) -> np.ndarray:
     return uz + (xyz[1] - g[1]) * rx - (xyz[0] - g[0]) * ry
 
 
-def modes_at_force(cf: CarFriction, force_node, force_n: float, n_modes: int = 3,
-                   amplitudes_m=None) -> list[SweepPoint]:  # fmt: skip
+def _crossing(cf, path, amps, values, target):
+    """The mode of ``path`` where ``values`` (one per point) crosses ``target`` (log interpolation of
+    the strut amplitude, then solved there); the path's end when it does not cross."""
+    v = np.log(np.maximum(np.asarray(values, float), 1e-300)) - np.log(target)
+    cross = np.flatnonzero(v[:-1] * v[1:] <= 0)
+    if not cross.size:  # the target lies beyond one end of the path: that end, flagged
+        return replace(_point(cf, path[0] if abs(v[0]) < abs(v[-1]) else path[-1]), reached=False)
+    k = int(cross[-1])
+    t = float(np.clip(v[k] / (v[k] - v[k + 1]), 0.0, 1.0)) if v[k] != v[k + 1] else 0.0
+    a = float(np.exp(np.log(amps[k]) + t * (np.log(amps[k + 1]) - np.log(amps[k]))))
+    prev = path[k]
+    md = modes_at_amplitude(cf.K, cf.M, cf.C, list(cf.elements), _control(cf), a, np.column_stack([prev.shape]),
+                            [prev.element_amplitudes_m], start_frequencies_hz=[prev.frequency_hz])[0]  # fmt: skip
+    return _point(cf, md)
+
+
+def _paths(cf, amps, n_modes):
+    sweep = amplitude_sweep(cf.K, cf.M, cf.C, list(cf.elements), _control(cf), amps, n_modes)
+    return [[per[j] for per in sweep if per[j] is not None] for j in range(n_modes)]
+
+
+#: strut amplitude grid of the searches [m]
+GRID = np.geomspace(1e-8, 0.05, 100)
+
+
+def modes_at_force(cf: CarFriction, force_node, force_n: float, n_modes: int = 3, grid=None) -> list[SweepPoint]:
     """Each mode at the amplitude a vertical harmonic force of ``force_n`` at ``force_node`` drives
     it to at resonance, with only that mode responding (``|x| = |phi phi^T f| / (|mu| Im lambda)``).
     ``force_node`` is a node id, or the (3,) coordinates of a point of the chassis plate [m].
-    A mode the force does not excite stays at the grid's smallest amplitude.
-
-    The strut amplitude is found on a grid (default 1e-8 .. 0.05 m, 100 points) and refined by
-    interpolation in log amplitude where the response ratio crosses 1 (the largest crossing).
+    A mode the force does not excite stays stuck (the grid's smallest amplitude).
 
     Raises
     ------
@@ -195,27 +217,29 @@ def modes_at_force(cf: CarFriction, force_node, force_n: float, n_modes: int = 3
     """
     if not (np.isfinite(force_n) and force_n > 0):
         raise InputError(f"force {force_n!r} N must be a positive number")
-    amps = np.geomspace(1e-8, 0.05, 100) if amplitudes_m is None else np.asarray(amplitudes_m, float)
     frow = chassis_point_row(cf, force_node) if np.ndim(force_node) else _row(cf.system, int(force_node), 3)
-    control = _control(cf)
-    sweep = amplitude_sweep(cf.K, cf.M, cf.C, list(cf.elements), control, amps, n_modes)
+    grid = GRID if grid is None else np.asarray(grid, float)
     out = []
-    for j in range(n_modes):
-        path = [per[j] for per in sweep if per[j] is not None]
-        amps_j = amps[: len(path)]
-        ratio = np.array([_response_ratio(cf, md, frow, force_n) for md in path])
-        cross = np.flatnonzero((ratio[:-1] - 1) * (ratio[1:] - 1) <= 0)
-        if not cross.size:  # not excited (or beyond the grid): its end of the grid
-            k = 0 if ratio[0] < 1 else len(path) - 1
-            out.append(_point(cf, path[k]))
-            continue
-        k = int(cross[-1])
-        a0, a1 = np.log(amps_j[k]), np.log(amps_j[k + 1])
-        r0, r1 = np.log(ratio[k]), np.log(ratio[k + 1])
-        t = float(np.clip(r0 / (r0 - r1), 0.0, 1.0)) if r0 != r1 else 0.0
-        a = float(np.exp(a0 + t * (a1 - a0)))
-        prev = path[k]
-        md = modes_at_amplitude(cf.K, cf.M, cf.C, list(cf.elements), control, a, np.column_stack([prev.shape]),
-                                [prev.element_amplitudes_m], start_frequencies_hz=[prev.frequency_hz])[0]  # fmt: skip
-        out.append(_point(cf, md))
+    for path in _paths(cf, grid, n_modes):
+        ratio = [_response_ratio(cf, md, frow, force_n) for md in path]
+        out.append(_crossing(cf, path, grid, ratio, 1.0))
+    return out
+
+
+def modes_at_chassis_amplitude(cf: CarFriction, amplitude_m: float, n_modes: int = 3, grid=None) -> list[SweepPoint]:
+    """Each mode where its chassis amplitude (RMS of the four corners' vertical amplitudes) is
+    ``amplitude_m`` [m].
+
+    Raises
+    ------
+    InputError
+        An amplitude that is not positive.
+    """
+    if not (np.isfinite(amplitude_m) and amplitude_m > 0):
+        raise InputError(f"amplitude {amplitude_m!r} m must be a positive number")
+    grid = GRID if grid is None else np.asarray(grid, float)
+    out = []
+    for path in _paths(cf, grid, n_modes):
+        chassis = [float(np.sqrt(np.mean(np.abs(cf.reference @ md.shape) ** 2))) for md in path]
+        out.append(_crossing(cf, path, grid, chassis, amplitude_m))
     return out
