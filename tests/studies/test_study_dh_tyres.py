@@ -11,6 +11,7 @@ import pytest
 from lumpdyn.cli.main import main
 from lumpdyn.errors import InputError
 from lumpdyn.studies.catalogue import dh_range, dh_study, dh_values, tyre_study
+from lumpdyn.vehicles.physical import ring_nut_reach
 from lumpdyn.vehicles import analyse, build
 from lumpdyn.vehicles.data import load
 
@@ -24,9 +25,12 @@ def test_the_dh_range_is_the_ring_nut_and_the_arm():
     data = load()
     lo, hi = dh_range(data)
     assert lo == 0.0  # the nut in its highest position: it can only be screwed down
-    assert hi == min(data.corners[a].pivot_to_wheel for a in ("front", "rear"))
+    # the ring nut's reach on the hardware, below the low arm's length (the old limit, 188 mm,
+    # where the hop fell to 6.6 Hz: issue 19)
+    arm = min(data.corners[a].pivot_to_wheel for a in ("front", "rear"))
+    assert hi == ring_nut_reach(data) < 0.5 * arm
     with pytest.raises(InputError):  # the arm's length itself cannot be built
-        build(dh_m=hi)
+        build(dh_m=arm)
     v = dh_values(data, steps=8)
     assert v.size == 8 and v[0] == 0.0 and v[-1] < hi
     build(dh_m=float(v[-1]))  # the last one can

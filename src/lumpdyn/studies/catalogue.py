@@ -253,12 +253,17 @@ def dh_range(data=None) -> tuple[float, float]:
     """Ring-nut barycentre height changes the car can take [m]: ``(low, high)``.
 
     ``low`` = 0, the nut in its highest position (the measured condition of section 3.1: the nut
-    can only be screwed down, which raises the car); ``high`` = the shorter low arm's pivot-to-wheel
-    length ``d`` (Table 5.3.1.3), which eq. 3.1.2 cannot exceed (the arm would stand vertical;
-    ``high`` itself is excluded).
+    can only be screwed down, which raises the car); ``high`` = what the ring nut can reach on the
+    hardware (:func:`lumpdyn.vehicles.physical.ring_nut_reach`: the thread length, ``physical.toml
+    [ring_nut]``, turned into a car height by the strut's motion ratio), and never more than the
+    shorter low arm's pivot-to-wheel length ``d`` (Table 5.3.1.3), which eq. 3.1.2 cannot exceed
+    (``high`` itself is excluded).
     """
+    from lumpdyn.vehicles.physical import ring_nut_reach
+
     data = data or load()
-    return 0.0, float(min(data.corners[a].pivot_to_wheel for a in ("front", "rear")))
+    arm = float(min(data.corners[a].pivot_to_wheel for a in ("front", "rear")))
+    return 0.0, min(arm, ring_nut_reach(data))
 
 
 def dh_values(data=None, steps: int = DH_STEPS, low: float | None = None, high: float | None = None) -> np.ndarray:
@@ -280,8 +285,8 @@ def dh_values(data=None, steps: int = DH_STEPS, low: float | None = None, high: 
     if not (np.isfinite(a) and np.isfinite(b)) or a >= b:
         raise InputError(f"dh range [{a:g}, {b:g}) m is empty")
     if high is not None and b >= hi:  # a given high end is built itself
-        raise InputError(f"dh range [{a:g}, {b:g}] m: the high end {b:g} m cannot be reached: the low arm allows "
-                         f"dh < {hi:g} m (eq. 3.1.2)")
+        raise InputError(f"dh range [{a:g}, {b:g}] m: the high end {b:g} m cannot be reached: the ring nut and "
+                         f"the low arm allow dh < {hi:g} m (physical.toml [ring_nut], eq. 3.1.2)")
     if high is None:
         return np.linspace(a, b, int(steps) + 1)[:-1]  # the arm's limit itself cannot be built
     return np.linspace(a, b, int(steps))

@@ -182,6 +182,26 @@ def swing_arm_scrub_ratio(data: VehicleData, axle: str) -> float:
     return float(abs((z_p - a[2]) / (data.track / 2 - a[1])))
 
 
+def ring_nut_reach(data: VehicleData, pdata: PhysicalData | None = None) -> float:
+    """The largest dh the ring nut can give [m]: ``min over axles of s d / (n_z c)``.
+
+    Screwing the nut down by ``s`` along the strut (at most the thread length, ``physical.toml
+    [ring_nut]``) lengthens the strut at the same spring force by ``s``; the strut's end B then
+    drops by ``s / n_z`` relative to the chassis, the arm turns by ``s / (n_z c)`` and the wheel by
+    ``d`` times that: the car rises by ``s d / (n_z c)`` (``n_z = |dz| / dr``, Table 3.1.4; ``c``,
+    ``d`` of Table 5.3.1.3).  One dh serves both axles, so the shorter reach limits it.
+    """
+    from lumpdyn.vehicles.geometry import strut_angles
+
+    pdata = pdata or load_physical()
+    out = []
+    for axle in ("front", "rear"):
+        c = data.corners[axle]
+        ang = strut_angles(c.strut_top, c.strut_bottom)
+        out.append(pdata.ring_nut_thread_m * c.pivot_to_wheel / (abs(ang.dz) / ang.dr * c.pivot_to_spring))
+    return float(min(out))
+
+
 def _xyz(t) -> dict:
     return {int(r[0]): np.array(r[1:4], float) for r in t.geo}
 
