@@ -351,9 +351,9 @@ def build_physical(cfg, data: VehicleData | None = None, *, preload: bool | None
         for axle in ("front", "rear"):
             values[f"spring_{axle}_n_per_m"] = 4.0 * pd.rigid.young_modulus_pa * math.pi * AXIAL_DIAMETER_RATIO**2 / 4 * 0.2
 
-    def tables():
+    def tables(with_contact=contact):
         t, angles, nuts = structure(pd, cfg)
-        if contact:
+        if with_contact:
             _add_contact(t, pd, pdata, values)
         return t, angles, nuts
 
@@ -361,7 +361,9 @@ def build_physical(cfg, data: VehicleData | None = None, *, preload: bool | None
     t, angles, nuts = tables()
     model, cells = t.to_model(values, name=name, rigid_modulus=pd.rigid.young_modulus_pa)
     if preload and not locked:
-        first = model
+        # the weight as the struts carry it: the car settles with its tyres free to slide (with the
+        # contact springs the scrub would carry part of it, an artefact of a linear static solve)
+        first, _ = tables(False)[0].to_model(values, name=name, rigid_modulus=pd.rigid.young_modulus_pa)
         t, angles, nuts = tables()
         _, factors = _fold_preload(t, first, pd, values)
         model, cells = t.to_model(values, name=name, rigid_modulus=pd.rigid.young_modulus_pa)
