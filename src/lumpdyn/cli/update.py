@@ -36,7 +36,7 @@ WORDS = (("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters
          ("(rig_point)", "(--rig-point)"), ("sensor set ", "--sensors "),
          ("a regularisation weight (regularisation > 0)", "--regularisation ALPHA > 0"))
 
-CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
+CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source", "model")
 
 
 def add_parameter_options(p) -> None:
