@@ -60,6 +60,9 @@ def register(subparsers) -> None:
                    help="complex modes of the damped model (ASSUMED damping, see --damping): frequency, "
                    "damping ratio, and the real mode's name paired by MAC")  # fmt: skip
     add_damping_option(p)
+    from lumpdyn.cli.modal_friction import add_friction_options
+
+    add_friction_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run_modal)
 
@@ -92,6 +95,10 @@ def run_modal(args) -> int:
     setup = setup_from_args(args, modes=args.modes)
     if args.damping and not args.damped:  # a --config Setup's [damping] is for the runs that use it
         raise InputError("--damping changes the damped analysis only; add --damped")
+    if getattr(args, "friction", None) is not None:  # describing-function modes (cli/modal_friction.py)
+        from lumpdyn.cli.modal_friction import run_friction
+
+        return run_friction(args, setup.model.build())
     with option_words(*WORDS):
         res = (run_damped if args.damped else modal)(setup, args.sensors)
     if png is not None:

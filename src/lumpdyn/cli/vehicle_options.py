@@ -83,6 +83,9 @@ def add_parameter_options(p) -> None:
     p.add_argument("--rig-point", default=None, choices=("9", "10"),
                    help="attach the shaker rig (stinger + moving mass, data/rig.toml) at point 9 or 10 "
                    "(default none: the free car)")
+    p.add_argument("--model", default=None, type=str.lower, metavar="{thesis,physical}",
+                   help="the thesis's model (default: chapter-4 tables) or the physical one (axial struts, held "
+                   "bars, double wishbones, tyre contact, preload; docs/vehicle.md)")  # fmt: skip
 
 
 def add_damping_option(p) -> None:
@@ -124,7 +127,7 @@ def config_from_args(args):
     """The :class:`~lumpdyn.vehicles.config.VehicleConfig` the options of :func:`add_model_options` name."""
     from lumpdyn.vehicles.config import VehicleConfig
 
-    return VehicleConfig(**model_keys(args), vehicle=vehicle_file(args))
+    return VehicleConfig(**model_keys(args), vehicle=vehicle_file(args), model=getattr(args, "model", None) or "thesis")
 
 
 def vehicle_file(args):
@@ -163,6 +166,7 @@ def setup_from_args(args, modes=None):
         raise InputError(f"--set {rig[0]}: the rig parameters need --rig-point 9|10")
     model = replace(setup.model, config={**setup.model.config, **model_keys(args)},
                     values={**setup.model.values, **given}, damping={**setup.model.damping, **damping_from_args(args)},
-                    rig_point=rig_point, vehicle=vehicle_file(args) or setup.model.vehicle)  # fmt: skip
+                    rig_point=rig_point, vehicle=vehicle_file(args) or setup.model.vehicle,
+                    variant=getattr(args, "model", None) or setup.model.variant)  # fmt: skip
     solution = setup.solution if modes is None else replace(setup.solution, modes=modes)
     return replace(setup, model=model, solution=solution)

@@ -12,6 +12,8 @@ from lumpdyn.vehicles.spring_rates import SOURCES
 ARB_CHOICES = ("none", "front", "rear", "both")
 STRUT_CHOICES = ("decomposed", "axial")
 RIDE_HEIGHT_CHOICES = ("measured", "nominal")
+#: ``thesis``: the thesis's model as built (chapter-4 tables); ``physical``: vehicles.physical
+MODEL_CHOICES = ("thesis", "physical")
 
 
 def _lower(value):
@@ -49,6 +51,9 @@ class VehicleConfig:
     vehicle : str or None
         Path of a vehicle file (the schema of the shipped ``lumpdyn/data/losi5ive.toml``, with its
         own spring catalogue); ``None`` is the shipped Losi 5ive-T.
+    model : {"thesis", "physical"}
+        The thesis's model, or the physical one (:mod:`lumpdyn.vehicles.physical`: axial struts,
+        held bars, double wishbones, tyre contact, preload; ``strut`` is then ``"axial"``).
     """
 
     body: bool = False
@@ -61,6 +66,7 @@ class VehicleConfig:
     strut: str = "decomposed"
     stiffness_source: str = "nominal"
     vehicle: str | None = None
+    model: str = "thesis"
 
     def data(self) -> VehicleData:
         """The vehicle data of this configuration's vehicle file (:func:`lumpdyn.vehicles.data.load`)."""
@@ -86,6 +92,9 @@ class VehicleConfig:
             raise InputError(f"unknown ride height {self.ride_height!r}; use one of {', '.join(RIDE_HEIGHT_CHOICES)}")
         if source not in SOURCES:
             raise InputError(f"unknown stiffness source {self.stiffness_source!r}; use one of {', '.join(SOURCES)}")
+        model = _lower(self.model)
+        if model not in MODEL_CHOICES:
+            raise InputError(f"unknown model {self.model!r}; use one of {', '.join(MODEL_CHOICES)}")
         front, rear = (data.nominal_spring(axle) if colour is None else str(colour).lower()
                        for axle, colour in (("front", self.front), ("rear", self.rear)))  # fmt: skip
         data.spring_rate("front", front, source)
@@ -96,7 +105,7 @@ class VehicleConfig:
             raise InputError(f"dh = {self.dh_m!r} is not a finite number of metres")
         vehicle = None if self.vehicle is None else str(self.vehicle)
         return replace(self, arb=arb, strut=strut, ride_height=ride_height, stiffness_source=source, front=front,
-                       rear=rear, tyre=tyre, dh_m=dh, body=bool(self.body), vehicle=vehicle)  # fmt: skip
+                       rear=rear, tyre=tyre, dh_m=dh, body=bool(self.body), vehicle=vehicle, model=model)  # fmt: skip
 
     @property
     def key(self) -> str:
@@ -115,6 +124,7 @@ class VehicleConfig:
             and self.ride_height == "measured"
             and self.strut == "decomposed"
             and self.stiffness_source == "nominal"
+            and self.model == "thesis"
         )
 
     def with_(self, **changes) -> VehicleConfig:

@@ -133,7 +133,7 @@ class ModelSetup:
         """The :class:`~lumpdyn.vehicles.config.VehicleConfig` (defaults for the keys not given)."""
         from lumpdyn.vehicles.config import VehicleConfig
 
-        return VehicleConfig(**self.config, vehicle=self.vehicle)
+        return VehicleConfig(**self.config, vehicle=self.vehicle, model=self.variant or "thesis")
 
     def rig_values(self) -> dict:
         """The ``values`` that belong to the rig (stinger stiffness, moving mass, ground spring)."""
@@ -318,7 +318,8 @@ def setup_of(built, values: dict, rig_point=None, note: str = "", damping: dict 
     cfg = {k: v for k, v in cfg.items() if v is not None and k in CONFIG_KEYS}
     return Setup(ModelSetup(cfg, {k: float(v) for k, v in values.items()}, dict(damping or {}),
                             None if rig_point is None else str(rig_point),
-                            vehicle=getattr(built.config, "vehicle", None)), note=note)  # fmt: skip
+                            vehicle=getattr(built.config, "vehicle", None),
+                            variant=None if built.config.model == "thesis" else built.config.model), note=note)  # fmt: skip
 
 
 def parse_values(items, name: str = "value") -> dict:
