@@ -126,9 +126,9 @@ def test_10_correlation_pairs_carry_the_update_pair_keys(cli, tmp_path):
     modes = tmp_path / "m.json"
     modes.write_text(json.dumps(cli.json("modal", "--sensors", "test3", "--set", "tyre_n_per_m=15000")))
     pair = cli.json("ema", "correlate", modes)["pairs"][0]
-    assert {"experimental_mode", "numerical_mode", "measured_mode", "model_mode", "frequency_measured_hz",
-            "frequency_model_hz"} <= set(pair)
-    assert pair["frequency_measured_hz"] == pair["frequency_exp_hz"] and pair["model_mode"] == pair["numerical_mode"]
+    # one pair format for correlation and updating (ema.correlate.pair_dict); the older keys are read, not written
+    assert {"measured_mode", "model_mode", "label", "frequency_measured_hz", "frequency_model_hz", "mac"} <= set(pair)
+    assert not {"experimental_mode", "numerical_mode", "frequency_exp_hz"} & set(pair)
 
 
 def test_13_plan_candidates_a_folder_is_refused_before_the_model_is_built(cli, tmp_path, monkeypatch):

@@ -38,10 +38,17 @@ def test_updated_toml_has_no_round_off_digits():
     from lumpdyn.vehicles.losi5ive import build
     from lumpdyn.workflows.setup import setup_of, setup_text
 
-    fitted = 0.1 + 0.2  # 0.30000000000000004: the round-off of a fit or a sum
-    text = setup_text(setup_of(build(), {"chassis_iyy_kg_m2": fitted}))
-    assert "0.30000000000000004" not in text and "chassis_iyy_kg_m2 = 0.3" in text
-    assert not re.search(r"\d\.\d{14,}", text)
+    from lumpdyn.workflows.setup import read_setup
+
+    # the shortest text that reads back exactly: 0.55, not %.17g's 0.55000000000000004 (a Setup file
+    # must rebuild the updated model to the last digit, so a fitted value is not rounded further)
+    setup = setup_of(build(), {"chassis_iyy_kg_m2": 0.55, "spring_front_n_per_m": 2250.8641234567891})
+    text = setup_text(setup)
+    assert "0.55000000000000004" not in text and "chassis_iyy_kg_m2 = 0.55\n" in text
+    assert not re.search(r"\d\.\d{17,}", text)
+    import io
+
+    assert read_setup(io.StringIO(text)) == setup
 
 
 @pytest.mark.parametrize("option", ["--input", "--road"])

@@ -143,7 +143,7 @@ def run_frf(setup, frequency_hz, outputs="1-8", force_input=None, road=None, kin
     else:
         res = vfrf.force_frf(built, f, rows(points), rows([force_input]), points, [force_input], kind=kind,
                              method=method)  # fmt: skip
-    doc = {"config": built.config.to_dict(), "damping_n_s_per_m": damping_values(built), "kind": res.kind,
+    doc = {"config": built.config.to_dict(), "vehicle_name": built.data.name, "damping_n_s_per_m": damping_values(built), "kind": res.kind,
            "inputs": list(res.inputs), "outputs": list(res.outputs), "lines": int(f.size),
            "band_hz": [float(f[0]), float(f[-1])], "df_hz": float(f[1] - f[0]), "method": method,
            "peaks": peaks(res)}  # fmt: skip

@@ -272,9 +272,9 @@ def _toml(v) -> str:
     if isinstance(v, int):
         return str(v)
     if isinstance(v, float):
-        from lumpdyn._numbers import computed_float
+        from lumpdyn._numbers import file_float
 
-        return computed_float(v)  # a fitted 0.3, not 0.30000000000000004
+        return file_float(v)  # shortest exact text (0.55, not %.17g's 0.55000000000000004): read back equal
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml(x) for x in v) + "]"
     return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'

@@ -96,55 +96,13 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
 # ---------------------------------------------------------------------------- correlation
 
 
-def _is_number(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool)
-
-
 def read_identified_modes(path):
-    """(frequencies [Hz], point labels, complex shapes (p, n)) from an identification JSON."""
-    import numpy as np
+    """(frequencies [Hz], point labels, complex shapes (p, n)) from an identification JSON, through the
+    one mode-JSON reader (:func:`lumpdyn.fe.modeset.read_modes`)."""
+    from lumpdyn.fe.modeset import read_modes
 
-    p = Path(path)
-    try:
-        raw = p.read_bytes()  # UTF-8, with or without a byte-order mark, or UTF-16 with one (Windows shells)
-        data = json.loads(raw.decode("utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"))
-    except FileNotFoundError:
-        raise DataFileError(f"{p}: no such file") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise DataFileError(f"{p}: not valid JSON ({exc})") from None
-    modes = data.get("modes") if isinstance(data, dict) else None
-    if not isinstance(modes, list) or not modes:
-        raise DataFileError(f"{p}: no \"modes\" list with at least one mode")
-    labels = None
-    freqs, cols = [], []
-    for i, m in enumerate(modes):
-        try:
-            f = float(m["frequency_hz"])
-            shape = m["shape"]
-            if labels is None:
-                labels = list(shape)
-            if list(shape) != labels:
-                raise DataFileError(f"{p}: mode {i + 1} has other points than mode 1")
-            if not isinstance(shape, dict) or not shape:
-                raise DataFileError(f"{p}: mode {i + 1} has no shape points")
-            col = []
-            for k in labels:
-                v = shape[k]
-                if not (isinstance(v, list) and len(v) == 2 and all(_is_number(x) for x in v)):
-                    raise DataFileError(f"{p}: mode {i + 1} point {k!r} must be [re, im] numbers, got {v!r}")
-                col.append(complex(float(v[0]), float(v[1])))
-            cols.append(col)
-        except (KeyError, TypeError, ValueError):
-            raise DataFileError(f"{p}: mode {i + 1} needs frequency_hz and shape {{POINT: [re, im]}}") from None
-        if isinstance(m.get("frequency_hz"), bool) or not np.isfinite(f) or f <= 0:
-            raise DataFileError(f"{p}: mode {i + 1} has frequency {m.get('frequency_hz')!r}")
-        if not np.all(np.isfinite(col)) or max(abs(c) for c in col) > 1e150:
-            raise DataFileError(f"{p}: mode {i + 1} has a non-finite or overflowing shape value")
-        freqs.append(f)
-    if len(labels) < 2:  # the MAC of one-component vectors is 1 whatever the shapes
-        raise DataFileError(f"{p}: the shapes have one point ({labels[0]}); a MAC needs two points at least")
-    return np.array(freqs), labels, np.array(cols).T
-
+    measured = read_modes(path).require_shapes(2, name=str(path))
+    return measured.frequency_hz, list(measured.points), measured.shapes
 
 def sensor_geometry(points=None, geometry=None, wheels=WHEEL_POINTS, names=("geometry", "wheel centres")):
     """The test's sensor geometry: a points CSV, a geometry UFF (``wheels`` its wheel-centre nodes), or the
@@ -186,12 +144,7 @@ def run_correlate(setup, result, geometry, min_mac: float = MIN_MAC, max_frequen
         raise
     except InputError as exc:  # the library names the shape point; the file it came from is named here
         raise InputError(f"{result}: {exc}") from None
-    out = link.correlation.to_dict()
-    for pair in out["pairs"]:
-        pair["label"] = link.modes.labels[pair["numerical_mode"] - 1]
-        # the pair keys of `update` beside these (one pair vocabulary; the experimental/numerical keys stay)
-        pair.update(measured_mode=pair["experimental_mode"], model_mode=pair["numerical_mode"],
-                    frequency_measured_hz=pair["frequency_exp_hz"], frequency_model_hz=pair["frequency_num_hz"])
+    out = link.correlation.to_dict(labels=link.modes.labels)  # the one pair format, shared with `update`
     doc = {"config": built.config.to_dict(), "sensors": {lab: int(n) for lab, n in zip(labels, link.carriers)}, **out}
     return CorrelationRun(doc, {"link": link, "f_exp": f_exp})
 
@@ -203,8 +156,11 @@ def mac_png(run: CorrelationRun) -> bytes:
 
     link, f_exp = run.extra["link"], run.extra["f_exp"]
     vm = link.modes
-    return figure_png(plot_mac(link.correlation, exp_labels=[f"{f:.3g} Hz" for f in f_exp],
-                               num_labels=[f"{lab} {f:.3g}" for lab, f in zip(vm.labels, vm.frequencies_hz)]))
+    from lumpdyn._numbers import frequency_texts  # enough figures to tell the hop pairs apart
+
+    return figure_png(plot_mac(link.correlation, exp_labels=[f"{f} Hz" for f in frequency_texts(f_exp, 3)],
+                               num_labels=[f"{lab} {f}" for lab, f in
+                                           zip(vm.labels, frequency_texts(vm.frequencies_hz, 3))]))
 
 
 # ------------------------------------------------------------------------------- updating

@@ -9,16 +9,20 @@ from __future__ import annotations
 from lumpdyn.workflows.files import format_table
 
 
+def configuration_header(built, rig_point=None, damped: bool = False) -> str:
+    """The run's one-line header, in words, from the vehicle file (:mod:`lumpdyn.vehicles.dynamics.labels`)."""
+    from lumpdyn.vehicles.dynamics.labels import configuration_header as header
+
+    return header(built, rig_point, damped)
+
+
 def modal_text(res) -> str:
     """The text `lumpdyn modal` prints: the configuration, the model, the modes beside the thesis table."""
     lines = []
     say = lines.append
     built, cfg, rows, ref = res.built, res.built.config, res.rows, res.reference
-    bars = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
-            "both": "both anti-roll bars"}[cfg.arb]  # fmt: skip
     source = "" if cfg.stiffness_source == "nominal" else f" ({cfg.stiffness_source} stiffness)"
-    say(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, {bars}; springs front {cfg.front}, "
-          f"rear {cfg.rear}{source}; tyre {cfg.tyre}; strut {cfg.strut}")  # fmt: skip
+    say(configuration_header(built))
     if source:
         say(f"spring rates: front {built.values['spring_front_n_per_m']:.2f} N/m, "
               f"rear {built.values['spring_rear_n_per_m']:.2f} N/m")  # fmt: skip
@@ -56,8 +60,7 @@ def damped_text(res, given: bool) -> str:
     lines = []
     say = lines.append
     cfg, values, rows = res.built.config, res.damping_n_s_per_m, res.rows
-    say(f"Losi 5ive-T, {'Body' if cfg.body else 'Chassis'} case, arb {cfg.arb}; springs front {cfg.front}, "
-          f"rear {cfg.rear}; tyre {cfg.tyre}; strut {cfg.strut}; dh = {cfg.dh_m * 1e3:.2f} mm")  # fmt: skip
+    say(configuration_header(res.built, damped=True))
     _set_line(say, res.values_set)
     given = "given" if given else "ASSUMED, data file"
     say(f"damping ({given}): strut front {values['strut_front_n_s_per_m']:.4g} N s/m, rear "
@@ -295,8 +298,8 @@ def correlate_text(run) -> str:
           f"sensors carried by nodes {sorted(set(int(n) for n in link.carriers))}")  # fmt: skip
     say(f"{'exp':>4} {'f_exp [Hz]':>11} {'num':>4} {'label':<24} {'f_num [Hz]':>11} {'error':>8} {'MAC':>6}")
     for p in run.doc["pairs"]:
-        say(f"{p['experimental_mode']:>4} {p['frequency_exp_hz']:11.4g} {p['numerical_mode']:>4} {p['label']:<24} "
-              f"{p['frequency_num_hz']:11.4g} {p['frequency_error_pct']:+7.1f}% {p['mac']:6.3f}"
+        say(f"{p['measured_mode']:>4} {p['frequency_measured_hz']:11.4g} {p['model_mode']:>4} {p['label']:<24} "
+              f"{p['frequency_model_hz']:11.4g} {p['frequency_error_pct']:+7.1f}% {p['mac']:6.3f}"
               + ("  frequency!" if p["frequency_mismatch"] else ""))  # fmt: skip
     return "\n".join(lines)
 
@@ -310,7 +313,10 @@ def frf_text(run) -> str:
     d, res = doc["damping_n_s_per_m"], run.frf
     key, unit = PEAK_KEYS[res.kind]
     cfg = doc["config"]
-    say(f"Losi 5ive-T {'body' if cfg['body'] else 'chassis'}-{cfg['arb']}; damping (ASSUMED) strut front "
+    from lumpdyn.vehicles.dynamics.labels import configuration_name
+
+    name = doc.get("vehicle_name", "the vehicle")
+    say(f"{name}, {configuration_name(('body' if cfg['body'] else 'chassis') + '-' + cfg['arb'])}; damping (ASSUMED) strut front "
           f"{d['strut_front_n_s_per_m']:.4g}, rear {d['strut_rear_n_s_per_m']:.4g}, tyre {d['tyre_n_s_per_m']:.4g} "
           "N s/m")  # fmt: skip
     f = res.frequency_hz

@@ -338,6 +338,8 @@ def configuration_header(built, rig_point=None, damped: bool = False) -> str:
     source = "" if cfg.stiffness_source == "nominal" or damped else f" ({cfg.stiffness_source} stiffness)"
     text = (f"{built.data.name}, {'Body' if cfg.body else 'Chassis'} case, {ARB_WORDS[cfg.arb]}; springs front "
             f"{cfg.front}, rear {cfg.rear}{source}; tyre {cfg.tyre}; strut {cfg.strut}")  # fmt: skip
+    if getattr(cfg, "model", "thesis") != "thesis":  # which model: every analysis beyond the thesis says it
+        text += f"; {cfg.model} model"
     if damped:
         text += f"; dh = {cfg.dh_m * 1e3:.2f} mm"
     if rig_point is not None:
