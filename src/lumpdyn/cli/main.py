@@ -34,6 +34,7 @@ COMMANDS = (
     "plan",
     "update",
     "report",
+    "panel",
 )
 
 #: exit code of an interrupted run (128 + SIGINT), as shells report it

@@ -1,0 +1,173 @@
+"""The JSON API of the panel: ``/api/COMMAND`` fields (the CLI's long option names) -> a run call's dict.
+
+Every command here answers with the ``to_dict()`` of the workflow run call the CLI calls, so that
+``GET /api/modal?front=gold`` is what ``lumpdyn modal --front gold --json`` prints.  Fields arrive as
+strings (query or form); repeatable options (``set``, ``damping``) may be given several times.  A bad
+field is one :class:`~lumpdyn.errors.InputError` line naming the option as the CLI does.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from lumpdyn.errors import InputError
+
+#: model options of ``lumpdyn modal`` (cli.vehicle_options) -> Setup [model] keys
+MODEL_FIELDS = {"body": "body", "arb": "arb", "front": "front", "rear": "rear", "tyre": "tyre", "dh": "dh_m",
+                "ride-height": "ride_height", "strut": "strut", "stiffness": "stiffness_source"}  # fmt: skip
+#: choices the CLI lower-cases (``type=str.lower``)
+LOWER = ("arb", "front", "rear", "strut", "stiffness", "ride-height")
+TRUE = ("", "1", "true", "yes", "on")
+FALSE = ("0", "false", "no", "off")
+
+
+def _flag(name: str, value: str) -> bool:
+    v = str(value).strip().lower()
+    if v in TRUE:
+        return True
+    if v in FALSE:
+        return False
+    raise InputError(f"--{name} {value!r}: a flag takes true or false")
+
+
+def _one(fields: dict, name: str):
+    """The single value of field ``name`` (None where absent); given twice is refused."""
+    v = fields.get(name)
+    if isinstance(v, (list, tuple)):
+        if len(v) > 1:
+            raise InputError(f"--{name} given {len(v)} times; it takes one value")
+        v = v[0] if v else None
+    return v
+
+
+def _many(fields: dict, name: str) -> list:
+    v = fields.get(name)
+    if v is None:
+        return []
+    return [str(x) for x in v] if isinstance(v, (list, tuple)) else [str(v)]
+
+
+def _inside(project: Path | None, value: str, name: str) -> Path:
+    """A file the request names: only inside the project folder (never a path outside it)."""
+    if project is None:
+        raise InputError(f"--{name} {value}: files are read from the project folder only, and there is none")
+    root = Path(project).resolve()
+    p = (root / value).resolve()
+    if root != p and root not in p.parents:
+        raise InputError(f"--{name} {value}: outside the project folder")
+    if not p.is_file():
+        raise InputError(f"--{name} {value}: no such file in the project folder")
+    return p
+
+
+def _parse_items(items: list, name: str, unit: str) -> dict:
+    import math
+
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise InputError(f"--{name} {item}: expected NAME=VALUE")
+        try:
+            v = float(value)
+        except ValueError:
+            raise InputError(f"--{name} {item}: {value.strip()!r} is not a number{unit}") from None
+        if not math.isfinite(v):
+            raise InputError(f"--{name} {item}: the value must be finite")
+        out[key] = v
+    return out
+
+
+def setup_from_fields(fields: dict, project: Path | None = None, modes=None):
+    """The :class:`~lumpdyn.workflows.setup.Setup` the model fields name (as ``setup_from_args`` does
+    for the command line: ``config`` first, model options replace its keys, ``set`` after its ``[set]``)."""
+    from dataclasses import replace
+
+    from lumpdyn.workflows.setup import Setup, read_setup
+
+    setup = Setup()
+    config = _one(fields, "config")
+    if config:
+        setup = read_setup(_inside(project, config, "config"))
+    keys = {}
+    for name, key in MODEL_FIELDS.items():
+        v = _one(fields, name)
+        if v is None:
+            continue
+        if name == "body":
+            if _flag(name, v):
+                keys[key] = True
+            continue
+        if name == "dh":
+            try:
+                v = float(v)
+            except ValueError:
+                raise InputError(f"--dh {v!r}: not a number of metres") from None
+        elif name in LOWER:
+            v = str(v).lower()
+        keys[key] = v
+    if "dh_m" in keys and "ride_height" in keys:
+        raise InputError("argument --ride-height: not allowed with argument --dh")
+    values = _parse_items(_many(fields, "set"), "set", "")
+    damping = _parse_items(_many(fields, "damping"), "damping", " of N s/m")
+    rig_point = _one(fields, "rig-point") or setup.model.rig_point
+    if rig_point is not None and str(rig_point) not in ("9", "10"):
+        raise InputError(f"argument --rig-point: invalid choice: {rig_point!r} (choose from '9', '10')")
+    model = replace(setup.model, config={**setup.model.config, **keys}, values={**setup.model.values, **values},
+                    damping={**setup.model.damping, **damping}, rig_point=rig_point)  # fmt: skip
+    solution = setup.solution if modes is None else replace(setup.solution, modes=modes)
+    return replace(setup, model=model, solution=solution)
+
+
+MODAL_FIELDS = (*MODEL_FIELDS, "modes", "set", "config", "rig-point", "sensors", "damped", "damping")
+
+
+def _check_fields(command: str, fields: dict, known) -> None:
+    other = [k for k in fields if k not in known and k != "token"]
+    if other:
+        raise InputError(f"{command}: unrecognized arguments: --{other[0]}")
+
+
+def modal(fields: dict, project: Path | None = None):
+    """``lumpdyn modal``: the :class:`~lumpdyn.workflows.model.ModalRun` (or ``DampedRun`` with ``damped``)."""
+    from lumpdyn.workflows.model import run_damped, run_modal
+
+    _check_fields("modal", fields, MODAL_FIELDS)
+    modes = _one(fields, "modes")
+    if modes is not None:
+        try:
+            modes = int(modes)
+        except ValueError:
+            raise InputError(f"argument --modes: invalid int value: {modes!r}") from None
+        if modes < 1:
+            raise InputError(f"--modes must be at least 1, got {modes}")
+    damped = _flag("damped", _one(fields, "damped")) if _one(fields, "damped") is not None else False
+    sensors = _one(fields, "sensors")
+    if sensors and sensors not in ("test1", "test3"):
+        sensors = str(_inside(project, sensors, "sensors"))
+    setup = setup_from_fields(fields, project, modes=modes)
+    if setup.model.damping and not damped:
+        raise InputError("--damping changes the damped analysis only; add --damped")
+    return (run_damped if damped else run_modal)(setup, sensors or None), setup
+
+
+def parameters(fields: dict, project: Path | None = None):
+    """``lumpdyn sweep --list-parameters``'s list for the model the fields name."""
+    from lumpdyn.workflows.model import run_parameters
+
+    _check_fields("parameters", fields, (*MODEL_FIELDS, "set", "config", "rig-point"))
+    setup = setup_from_fields(fields, project)
+    return run_parameters(setup), setup
+
+
+#: the API's commands: name -> callable(fields, project) -> (result with to_dict(), Setup)
+COMMANDS = {"modal": modal, "parameters": parameters}
+
+
+def run_command(command: str, fields: dict, project: Path | None = None):
+    """Run API ``command``; returns ``(result, setup)``.  Unknown command: InputError."""
+    fn = COMMANDS.get(command)
+    if fn is None:
+        raise InputError(f"no API command {command!r}; commands are {', '.join(COMMANDS)}")
+    return fn(fields, project)

@@ -1,0 +1,60 @@
+"""Serving the panel: a threaded local WSGI server, one URL line first, Ctrl-C stops it cleanly."""
+
+from __future__ import annotations
+
+import logging
+import sys
+
+from lumpdyn.errors import InputError
+
+LOCAL = "127.0.0.1"
+
+
+def make_server(project_dir, host: str = LOCAL, port: int = 8050, token: str | None = None):
+    """``(server, url, app)``: a started-but-not-serving WSGI server of the panel of ``project_dir``.
+
+    ``port`` 0 takes a free port.  A port in use, or a host that cannot be bound, is one InputError line."""
+    from werkzeug.serving import make_server as wsgi
+
+    from lumpdyn.panel.app import make_app
+    from lumpdyn.panel.project import Project
+
+    logging.getLogger("werkzeug").setLevel(logging.ERROR)  # no request log lines
+    app = make_app(Project(project_dir), token)
+    try:
+        srv = wsgi(host, port, app.server, threaded=True)
+    except (OSError, SystemExit) as e:
+        raise InputError(f"cannot listen on {host}:{port}: {getattr(e, 'strerror', None) or e}") from None
+    shown = LOCAL if host in (LOCAL, "0.0.0.0", "::", "") else host
+    url = f"http://{shown}:{srv.server_port}/?token={app.panel_token}"
+    return srv, url, app
+
+
+def serve(project_dir, host: str = LOCAL, port: int = 8050, browser: bool = True) -> int:
+    """Run the panel until Ctrl-C; prints ``lumpdyn panel: URL`` first."""
+    if host != LOCAL:
+        print(f"lumpdyn: warning: the panel listens on {host}, not only on this machine; anyone who can reach "
+              "it and has the token can run commands", file=sys.stderr)  # fmt: skip
+    srv, url, _ = make_server(project_dir, host, port)
+    print(f"lumpdyn panel: {url}", flush=True)
+    if browser:
+        import webbrowser
+
+        try:
+            webbrowser.open(url)
+        except Exception:  # noqa: BLE001 - no browser is not an error
+            pass
+    import signal
+
+    def _stop(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, _stop)  # Ctrl-C, even where the shell started it with SIGINT ignored
+    signal.signal(signal.SIGTERM, _stop)
+    try:
+        srv.serve_forever()
+    except KeyboardInterrupt:
+        print("lumpdyn panel: stopped", flush=True)
+    finally:
+        srv.server_close()
+    return 0
