@@ -21,10 +21,21 @@ def make_server(project_dir, host: str = LOCAL, port: int = 8050, token: str | N
 
     logging.getLogger("werkzeug").setLevel(logging.ERROR)  # no request log lines
     app = make_app(Project(project_dir), token)
-    try:
-        srv = wsgi(host, port, app.server, threaded=True)
-    except (OSError, SystemExit) as e:
+    import contextlib
+    import io
+    import socket
+
+    try:  # werkzeug prints its own lines and exits on a busy port: check first, in one line
+        family = socket.AF_INET6 if ":" in host else socket.AF_INET
+        with socket.socket(family, socket.SOCK_STREAM) as probe:
+            probe.bind((host, port))
+    except (OSError, OverflowError) as e:
         raise InputError(f"cannot listen on {host}:{port}: {getattr(e, 'strerror', None) or e}") from None
+    try:
+        with contextlib.redirect_stderr(io.StringIO()):
+            srv = wsgi(host, port, app.server, threaded=True)
+    except (OSError, SystemExit) as e:
+        raise InputError(f"cannot listen on {host}:{port}: {getattr(e, 'strerror', None) or 'in use'}") from None
     shown = LOCAL if host in (LOCAL, "0.0.0.0", "::", "") else host
     url = f"http://{shown}:{srv.server_port}/?token={app.panel_token}"
     return srv, url, app
@@ -52,9 +63,10 @@ def serve(project_dir, host: str = LOCAL, port: int = 8050, browser: bool = True
     signal.signal(signal.SIGINT, _stop)  # Ctrl-C, even where the shell started it with SIGINT ignored
     signal.signal(signal.SIGTERM, _stop)
     try:
-        srv.serve_forever()
+        srv.serve_forever()  # werkzeug's returns on KeyboardInterrupt
     except KeyboardInterrupt:
-        print("lumpdyn panel: stopped", flush=True)
+        pass
     finally:
         srv.server_close()
+    print("lumpdyn panel: stopped", flush=True)
     return 0
