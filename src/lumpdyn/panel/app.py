@@ -39,7 +39,7 @@ def modal_rows(result: dict) -> tuple[list, list]:
     damped = "damping_n_s_per_m" in result
     head = ["mode", "f [Hz]", "label"]
     if damped:
-        head = ["mode", "f [Hz]", "damping ratio", "label"]
+        head = ["mode", "f [Hz]", "f_d [Hz]", "zeta [%]", "label", "MAC"]  # as `lumpdyn modal --damped`
     if ref and not damped:
         head += [f"{ref['table']} [Hz]", "diff [%]", "thesis description"]
     rows = []
@@ -47,9 +47,12 @@ def modal_rows(result: dict) -> tuple[list, list]:
         f = r.get("frequency_hz")
         line = [(str(k + 1), None), (f"{f:.3f}", f)]
         if damped:
-            z = r.get("damping_ratio")
-            line.append((f"{z:.4f}" if z is not None else "", z))
+            fd, z, mac = r.get("damped_frequency_hz"), r.get("damping_ratio"), r.get("mac")
+            line += [(f"{fd:.3f}", fd) if fd is not None else ("", None),
+                     (f"{100 * z:.2f}", z) if z is not None else ("", None)]  # fmt: skip
         line.append((r.get("label", "") + (" *" if r.get("named_differently_on_purpose") else ""), None))
+        if damped:
+            line.append((f"{mac:.3f}", mac) if mac is not None else ("", None))
         if ref and not damped:
             f0 = r.get("thesis_frequency_hz")
             line += [(f"{f0:.3f}", f0) if f0 is not None else ("", None),
