@@ -98,3 +98,64 @@ def test_gold_front_spring_and_run_show_modal_front_gold(browser, panel, tmp_pat
     assert _table(page)[1] == freqs
     assert page.get_by_test_id("front-spring").get_by_label("gold").is_checked()
     page.close()
+
+
+@pytest.fixture(scope="module")
+def test_uff(tmp_path_factory):
+    """A synthetic shaker test of the nominal model's three body modes (as tests/report/conftest.py's
+    ``ema_files``): accelerances at thesis points 1-8 (+Z) for a force at point 10, as UFF 58."""
+    import numpy as np
+
+    from lumpdyn.ema.io.uff import write_uff58
+    from lumpdyn.ema.synthetic import synthetic_frf
+    from lumpdyn.report.ema_data import TestModes, model_at_sensors
+    from lumpdyn.vehicles.dynamics.analysis import analyse
+    from lumpdyn.vehicles.losi5ive import build
+
+    vm = analyse(build())
+    labels = tuple(f"{p}+Z" for p in range(1, 9)) + ("10+Z",)
+    stub = TestModes(("model",), np.zeros(0), np.zeros(0), labels, np.zeros((len(labels), 0)), {})
+    phi = model_at_sensors(vm, stub)[:, :3]
+    f = np.arange(0.5, 10.0 + 1e-9, 0.02)
+    frf, _ = synthetic_frf(f, vm.frequencies_hz[:3], np.array((0.02, 0.04, 0.03)), phi[:8], phi[8:9], noise=0.002,
+                           seed=3, outputs=labels[:8], references=("10+Z",))  # fmt: skip
+    d = tmp_path_factory.mktemp("uff")
+    write_uff58(d / "test.uff", frf, coherence=False)
+    raw = (d / "test.uff").read_bytes()
+    (d / "cut.uff").write_bytes(raw[: len(raw) // 3])
+    return d
+
+
+def test_upload_auto_select_and_a_truncated_upload(browser, panel, test_uff, tmp_path):
+    from lumpdyn.ema.io.read import read_frf
+    from lumpdyn.workflows.ema import run_identify
+
+    page, messages, _ = _open(browser, panel)
+    page.locator("#tab-test").click()
+    upload = page.get_by_test_id("basket-upload").locator("input[type=file]")
+    upload.set_input_files(str(test_uff / "test.uff"))
+    page.get_by_test_id("basket").get_by_text("test.uff").wait_for(timeout=120000)
+    page.get_by_test_id("order").locator("input").fill("40")
+    page.get_by_test_id("auto-select").click()
+    rows = page.get_by_test_id("modes-table").locator("tbody tr")
+    rows.first.wait_for(timeout=180000)
+    shown = [float(rows.nth(i).locator("td").nth(1).get_attribute("data-value")) for i in range(rows.count())]
+    own = run_identify([read_frf(test_uff / "test.uff")], None, 40, select="auto").to_dict()["modes"]
+    assert shown == [m["frequency_hz"] for m in own]
+    assert len(shown) == 3  # the three body modes of the synthetic test
+    src = page.get_by_test_id("stabilization").get_attribute("src")
+    assert src.startswith("data:image/png;base64,") and len(src) > 10000
+    assert (panel.folder / "basket" / "test.uff").read_bytes() == (test_uff / "test.uff").read_bytes()
+    # a truncated UFF: one line on the page, and the basket keeps the first file only
+    upload.set_input_files(str(test_uff / "cut.uff"))
+    err = page.get_by_test_id("test-error")
+    err.get_by_text("cut.uff").wait_for(timeout=120000)
+    assert "truncated" in err.inner_text() and "\n" not in err.inner_text().strip()
+    assert page.get_by_test_id("basket").locator("li").all_inner_texts() == ["test.uff"]
+    assert sorted(p.name for p in (panel.folder / "basket").iterdir()) == ["test.uff"]
+    assert not _errors(messages), messages
+    shot = tmp_path / "panel-test.png"
+    page.screenshot(path=str(shot), full_page=True)
+    if SHOTS:
+        shutil.copy(shot, Path(SHOTS) / "panel-test.png")
+    page.close()

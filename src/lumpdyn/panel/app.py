@@ -90,6 +90,7 @@ def make_app(project, token: str | None = None):
     from dash import Input, Output, State, dcc, html
     from flask import Response, request
 
+    from lumpdyn.panel import testlab
     from lumpdyn.panel.api import run_command
     from lumpdyn.vehicles.data import load
     from lumpdyn.workflows.files import dumps
@@ -99,7 +100,8 @@ def make_app(project, token: str | None = None):
     tyres = [{"label": name, "value": slug} for slug, name in data.tyre_slugs().items()]
     nominal_tyre = next((t["value"] for t in tyres if t["label"] == data.nominal_tyre), tyres[0]["value"])
 
-    app = dash.Dash(__name__, title="lumpdyn panel", update_title=None, serve_locally=True)
+    app = dash.Dash(__name__, title="lumpdyn panel", update_title=None, serve_locally=True,
+                    suppress_callback_exceptions=True)  # the Test tab's controls are drawn when it is opened
     app.panel_token = token
     server = app.server
 
@@ -172,10 +174,12 @@ def make_app(project, token: str | None = None):
         return html.Div([
             html.H1("lumpdyn panel"),
             html.Div(f"project {project.folder}", className="project"),
-            dcc.Tabs([dcc.Tab(model, label="Model", value="model")], value="model"),
+            dcc.Tabs([dcc.Tab(model, label="Model", value="model", id="tab-model"),
+                      dcc.Tab(testlab.tab(project), label="Test", value="test", id="tab-test")], value="model"),
         ])  # fmt: skip
 
     app.layout = layout
+    testlab.register(app, project)
 
     @app.callback(Output("modal-result", "children"), Output("error", "children"), Output("run-info", "children"),
                   Input("run", "n_clicks"), State("front", "value"), State("rear", "value"), State("arb", "value"),
