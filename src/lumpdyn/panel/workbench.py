@@ -3,7 +3,7 @@ identification of one of them.  Reading is the library's (``ema.io.read.read_frf
 workflow's (``workflows.ema.run_identify``, ``stabilization_png``); nothing is computed here.
 
 Uploads are capped (:data:`MAX_UPLOAD_BYTES`), take only the FRF suffixes, are parsed by the library's
-readers (no pickle, no eval; ``.npz`` is refused until its reader is checked for ``allow_pickle``), and
+readers (no pickle, no eval: the NPZ reader loads with ``allow_pickle=False``), and
 are stored only in the project's ``basket/`` folder, under a cleaned name.  A file that does not read as
 FRFs is removed again: the basket keeps what it had.
 """
@@ -19,7 +19,7 @@ from pathlib import Path
 from lumpdyn.errors import InputError, LumpdynError
 
 MAX_UPLOAD_BYTES = 32 * 1024 * 1024
-SUFFIXES = (".uff", ".unv", ".csv", ".txt")
+SUFFIXES = (".uff", ".unv", ".csv", ".npz", ".txt")  # .npz read with allow_pickle=False
 BASKET = "basket"
 
 
