@@ -100,32 +100,6 @@ def test_gold_front_spring_and_run_show_modal_front_gold(browser, panel, tmp_pat
     page.close()
 
 
-@pytest.fixture(scope="module")
-def test_uff(tmp_path_factory):
-    """A synthetic shaker test of the nominal model's three body modes (as tests/report/conftest.py's
-    ``ema_files``): accelerances at thesis points 1-8 (+Z) for a force at point 10, as UFF 58."""
-    import numpy as np
-
-    from lumpdyn.ema.io.uff import write_uff58
-    from lumpdyn.ema.synthetic import synthetic_frf
-    from lumpdyn.report.ema_data import TestModes, model_at_sensors
-    from lumpdyn.vehicles.dynamics.analysis import analyse
-    from lumpdyn.vehicles.losi5ive import build
-
-    vm = analyse(build())
-    labels = tuple(f"{p}+Z" for p in range(1, 9)) + ("10+Z",)
-    stub = TestModes(("model",), np.zeros(0), np.zeros(0), labels, np.zeros((len(labels), 0)), {})
-    phi = model_at_sensors(vm, stub)[:, :3]
-    f = np.arange(0.5, 10.0 + 1e-9, 0.02)
-    frf, _ = synthetic_frf(f, vm.frequencies_hz[:3], np.array((0.02, 0.04, 0.03)), phi[:8], phi[8:9], noise=0.002,
-                           seed=3, outputs=labels[:8], references=("10+Z",))  # fmt: skip
-    d = tmp_path_factory.mktemp("uff")
-    write_uff58(d / "test.uff", frf, coherence=False)
-    raw = (d / "test.uff").read_bytes()
-    (d / "cut.uff").write_bytes(raw[: len(raw) // 3])
-    return d
-
-
 def test_upload_auto_select_and_a_truncated_upload(browser, panel, test_uff, tmp_path):
     from lumpdyn.ema.io.read import read_frf
     from lumpdyn.workflows.ema import run_identify

@@ -127,3 +127,41 @@ def test_another_host_is_warned_about_and_a_busy_port_is_one_line(tmp_path):
     assert lines[0].startswith("lumpdyn: warning: the panel listens on 127.0.0.2")
     assert len(lines) == 2 and lines[1].startswith("lumpdyn: error: panel: cannot listen on 127.0.0.2:"), r.stderr
     assert r.stdout == ""
+
+
+def _multipart(fields: dict, files: dict) -> tuple[bytes, str]:
+    boundary = "lumpdyn-test-boundary"
+    out = []
+    for k, v in fields.items():
+        out.append(f'--{boundary}\r\nContent-Disposition: form-data; name="{k}"\r\n\r\n{v}\r\n'.encode())
+    for name, path in files.items():
+        out.append(f'--{boundary}\r\nContent-Disposition: form-data; name="files"; filename="{name}"\r\n'
+                   "Content-Type: application/octet-stream\r\n\r\n".encode() + path.read_bytes() + b"\r\n")
+    out.append(f"--{boundary}--\r\n".encode())
+    return b"".join(out), f"multipart/form-data; boundary={boundary}"
+
+
+def _post_files(panel, path, fields, files):
+    import urllib.error
+    import urllib.request
+
+    body, kind = _multipart(fields, files)
+    req = urllib.request.Request(panel.base + path, data=body, method="POST",
+                                 headers={"Content-Type": kind, "Authorization": f"token {panel.token}"})
+    try:
+        with urllib.request.urlopen(req, timeout=300) as r:
+            return r.status, json.loads(r.read())
+    except urllib.error.HTTPError as e:
+        return e.code, json.loads(e.read())
+
+
+def test_api_ema_identify_takes_a_multipart_file_and_answers_what_its_json_prints(panel, test_uff):
+    status, got = _post_files(panel, "/api/ema/identify", {"order": "40"}, {"test.uff": test_uff / "test.uff"})
+    assert status == 200, got
+    assert got == _cli_json("ema", "identify", str(test_uff / "test.uff"), "--order", "40")
+    assert len(got["modes"]) == 3
+    assert (panel.folder / "basket" / "test.uff").read_bytes() == (test_uff / "test.uff").read_bytes()
+    status, body = _post_files(panel, "/api/ema/identify", {"order": "40"}, {"cut.uff": test_uff / "cut.uff"})
+    assert status == 400 and "truncated" in body["error"] and "\n" not in body["error"]
+    assert not (panel.folder / "basket" / "cut.uff").exists()
+    assert get(panel, "/api/ema/identify?files=../x.uff")[0] == 400

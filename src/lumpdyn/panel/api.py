@@ -161,8 +161,86 @@ def parameters(fields: dict, project: Path | None = None):
     return run_parameters(setup), setup
 
 
+IDENTIFY_FIELDS = ("files", "order", "select", "damping-max", "min-mpc", "rig-tolerance", "method")
+#: library words of identify's messages -> the CLI's option (as ``lumpdyn ema identify`` rewords them)
+IDENTIFY_WORDS = (("the upper bound of damping_range", "--damping-max"),)
+
+
+def _number(fields, name, default, kind=float):
+    v = _one(fields, name)
+    if v is None:
+        return default
+    try:
+        return kind(v)
+    except (TypeError, ValueError):
+        raise InputError(f"argument --{name}: invalid {kind.__name__} value: {v!r}") from None
+
+
+def ema_identify(fields: dict, project: Path | None = None):
+    """``lumpdyn ema identify FILE... --json`` of basket files (``files``: names in the project's basket,
+    uploaded with the request as multipart ``files``)."""
+    import warnings
+
+    from lumpdyn.panel import workbench
+    from lumpdyn.workflows.ema import MIN_MPC, run_identify
+
+    _check_fields("ema identify", fields, IDENTIFY_FIELDS)
+    names = _many(fields, "files")
+    if not names:
+        raise InputError("ema identify: the following arguments are required: FILE (upload it as 'files')")
+    if project is None:
+        raise InputError("ema identify: files are read from the project folder only, and there is none")
+    for n in names:
+        if n not in workbench.basket(project):
+            raise InputError(f"{n}: not in the basket")
+    order = _number(fields, "order", 150, int)
+    if order < 2:
+        raise InputError(f"--order: {order} is too low (at least 2)")
+    select = _one(fields, "select") or "auto"
+    if select.strip().lower() != "auto":
+        try:
+            select = [float(x) for x in select.split(",") if x.strip()]
+        except ValueError:
+            raise InputError(f"--select {select}: give 'auto' or frequencies such as 1.6,2.5") from None
+        if not select:
+            raise InputError("--select: the selection is empty; give 'auto' or frequencies such as 1.6,2.5")
+    else:
+        select = "auto"
+    damping_max = _number(fields, "damping-max", 25.0)
+    if not 0 < damping_max < 100:
+        raise InputError(f"--damping-max: {damping_max:g} % is not a damping ratio between 0 and 100 %")
+    min_mpc = _number(fields, "min-mpc", MIN_MPC)
+    rig_pct = _number(fields, "rig-tolerance", 5.0)
+    method = (_one(fields, "method") or "confirmed").lower()
+    if method not in ("confirmed", "clusters"):
+        raise InputError(f"argument --method: invalid choice: {method!r} (choose from 'confirmed', 'clusters')")
+    from lumpdyn.ema.io.read import read_frf
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sets = [read_frf(workbench.basket_dir(project) / n) for n in names]
+        run = run_identify(sets, None, order, min_mpc=min_mpc, rig_tolerance=rig_pct / 100.0, select=select,
+                           damping_range=(0.0, damping_max / 100.0), method=method)  # fmt: skip
+    notes = list(run.result.warnings)
+    for i, w in enumerate(notes):
+        for lib, opt in IDENTIFY_WORDS:
+            w = w.replace(lib, opt, 1)
+        notes[i] = w
+    return _Doc({**run.to_dict(), "warnings": notes, "rig_tolerance_pct": rig_pct}), None
+
+
+class _Doc:
+    """A JSON document already in its dict form (the CLI's additions to a run's dict)."""
+
+    def __init__(self, doc: dict) -> None:
+        self.doc = doc
+
+    def to_dict(self) -> dict:
+        return self.doc
+
+
 #: the API's commands: name -> callable(fields, project) -> (result with to_dict(), Setup)
-COMMANDS = {"modal": modal, "parameters": parameters}
+COMMANDS = {"modal": modal, "parameters": parameters, "ema/identify": ema_identify}
 
 
 def run_command(command: str, fields: dict, project: Path | None = None):

@@ -104,6 +104,9 @@ def make_app(project, token: str | None = None):
                     suppress_callback_exceptions=True)  # the Test tab's controls are drawn when it is opened
     app.panel_token = token
     server = app.server
+    from lumpdyn.panel.workbench import MAX_UPLOAD_BYTES
+
+    server.config["MAX_CONTENT_LENGTH"] = 2 * MAX_UPLOAD_BYTES  # a base64 upload through Dash is 4/3 larger
 
     def _token_ok() -> bool:
         given = request.args.get("token") or request.cookies.get(COOKIE)
@@ -142,6 +145,11 @@ def make_app(project, token: str | None = None):
         if isinstance(body, dict):
             fields.update({k: v for k, v in body.items() if k != "token"})
         try:
+            uploads = request.files.getlist("files")
+            if uploads:  # multipart files: into the basket (checked there), then named as the CLI's FILE
+                from lumpdyn.panel.workbench import add_bytes
+
+                fields["files"] = [add_bytes(project.folder, u.filename or "", u.read()) for u in uploads]
             result, setup = run_command(command.strip("/"), fields, project.folder)
         except LumpdynError as e:
             return Response(dumps({"error": str(e).splitlines()[0] if str(e) else type(e).__name__}), status=400,

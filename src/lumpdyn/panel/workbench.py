@@ -19,7 +19,7 @@ from pathlib import Path
 from lumpdyn.errors import InputError, LumpdynError
 
 MAX_UPLOAD_BYTES = 32 * 1024 * 1024
-SUFFIXES = (".uff", ".unv", ".csv", ".npz", ".txt")  # .npz read with allow_pickle=False
+SUFFIXES = (".uff", ".unv", ".csv", ".npz")  # .npz read with allow_pickle=False; .txt needs its kind: next
 BASKET = "basket"
 
 
@@ -62,6 +62,18 @@ def add_upload(folder, name: str, contents: str) -> str:
         data = base64.b64decode(b64, validate=True)
     except (binascii.Error, ValueError):
         raise InputError(f"{fname}: the upload is not a file") from None
+    return add_bytes(folder, fname, data)
+
+
+def add_bytes(folder, name: str, data: bytes) -> str:
+    """Store the bytes of an uploaded file in the basket after reading them as FRFs (see :func:`add_upload`)."""
+    from lumpdyn.ema.io.read import read_frf
+
+    fname = _clean(name)
+    if Path(fname).suffix.lower() not in SUFFIXES:
+        raise InputError(f"{fname}: not an FRF file the basket takes ({', '.join(SUFFIXES)})")
+    if len(data) > MAX_UPLOAD_BYTES:
+        raise InputError(f"{fname}: larger than {MAX_UPLOAD_BYTES // (1024 * 1024)} MiB")
     if not data:
         raise InputError(f"{fname}: the file is empty")
     d = basket_dir(folder)
