@@ -95,7 +95,8 @@ def test_library_messages_name_no_cli_option():
     for pkg in LIBRARY:
         for path in sorted((SRC / pkg).rglob("*.py")):
             offenders += [f"{path.relative_to(SRC)} {o}" for o in _offenders(path.read_text(encoding="utf-8"))]
-    every = {p.relative_to(SRC).parts[0] for p in SRC.rglob("*.py") if p.parent != SRC} - {"data", "cli"}
+    # the front ends (cli, panel: DESIGN.md) speak the command line's option names on purpose
+    every = {p.relative_to(SRC).parts[0] for p in SRC.rglob("*.py") if p.parent != SRC} - {"data", "cli", "panel"}
     assert every <= set(LIBRARY), f"packages the scan misses: {every - set(LIBRARY)}"
     assert not offenders, offenders
 

@@ -165,3 +165,25 @@ def test_api_ema_identify_takes_a_multipart_file_and_answers_what_its_json_print
     assert status == 400 and "truncated" in body["error"] and "\n" not in body["error"]
     assert not (panel.folder / "basket" / "cut.uff").exists()
     assert get(panel, "/api/ema/identify?files=../x.uff")[0] == 400
+
+
+def test_json_prints_the_address_as_one_object(tmp_path):
+    import os
+    import signal
+
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    proc = subprocess.Popen([sys.executable, "-m", "lumpdyn.cli.main", "panel", str(tmp_path), "--port", "0",
+                             "--no-browser", "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env)  # fmt: skip
+    import threading
+
+    guard = threading.Timer(180, proc.kill)  # a bounded wait for the first line
+    guard.start()
+    try:
+        doc = json.loads(proc.stdout.readline())
+    finally:
+        guard.cancel()
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    assert doc["url"] == f"http://127.0.0.1:{doc['port']}/?token={doc['token']}" and doc["host"] == "127.0.0.1"
+    assert proc.returncode == 0 and out == "" and "Traceback" not in err

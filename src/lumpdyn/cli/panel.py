@@ -22,13 +22,15 @@ def register(subparsers) -> None:
     p.add_argument("--host", default="127.0.0.1", metavar="H",
                    help="address to listen on (default 127.0.0.1; another is warned about)")
     p.add_argument("--no-browser", action="store_true", help="do not open a browser")
+    p.add_argument("--json", action="store_true",
+                   help="print the address as one JSON object (url, host, port, token) instead of the URL line")
     p.set_defaults(func=run)
 
 
 def argv_of(args) -> list:
     """The ``python -m lumpdyn.panel`` arguments of the parsed options."""
     return [str(args.project), "--port", str(args.port), "--host", args.host,
-            *(["--no-browser"] if args.no_browser else [])]  # fmt: skip
+            *(["--no-browser"] if args.no_browser else []), *(["--json"] if getattr(args, "json", False) else [])]
 
 
 def run(args) -> int:

@@ -41,13 +41,18 @@ def make_server(project_dir, host: str = LOCAL, port: int = 8050, token: str | N
     return srv, url, app
 
 
-def serve(project_dir, host: str = LOCAL, port: int = 8050, browser: bool = True) -> int:
-    """Run the panel until Ctrl-C; prints ``lumpdyn panel: URL`` first."""
+def serve(project_dir, host: str = LOCAL, port: int = 8050, browser: bool = True, json: bool = False) -> int:
+    """Run the panel until Ctrl-C; prints ``lumpdyn panel: URL`` first (``json``: one JSON object instead)."""
     if host != LOCAL:
         print(f"lumpdyn: warning: the panel listens on {host}, not only on this machine; anyone who can reach "
               "it and has the token can run commands", file=sys.stderr)  # fmt: skip
-    srv, url, _ = make_server(project_dir, host, port)
-    print(f"lumpdyn panel: {url}", flush=True)
+    srv, url, app = make_server(project_dir, host, port)
+    if json:
+        from lumpdyn.workflows.files import dumps
+
+        print(dumps({"url": url, "host": host, "port": srv.server_port, "token": app.panel_token}), flush=True)
+    else:
+        print(f"lumpdyn panel: {url}", flush=True)
     if browser:
         import webbrowser
 
@@ -68,5 +73,6 @@ def serve(project_dir, host: str = LOCAL, port: int = 8050, browser: bool = True
         pass
     finally:
         srv.server_close()
-    print("lumpdyn panel: stopped", flush=True)
+    if not json:
+        print("lumpdyn panel: stopped", flush=True)
     return 0
