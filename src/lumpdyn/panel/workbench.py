@@ -14,6 +14,7 @@ import base64
 import binascii
 import os
 import re
+import threading
 from pathlib import Path
 
 from lumpdyn.errors import InputError, LumpdynError
@@ -47,9 +48,8 @@ def _clean(name: str) -> str:
 def add_upload(folder, name: str, contents: str) -> str:
     """Store an upload (Dash's ``data:...;base64,...`` string) in the basket after reading it as FRFs.
 
-    Returns the stored file name; a bad upload is one InputError line and leaves the basket as it was."""
-    from lumpdyn.ema.io.read import read_frf
-
+    Returns the stored file name; a bad upload is one InputError line and leaves the basket as it was
+    (a good one of a name already there replaces that file)."""
     fname = _clean(name)
     if Path(fname).suffix.lower() not in SUFFIXES:
         raise InputError(f"{fname}: not an FRF file the basket takes ({', '.join(SUFFIXES)})")
@@ -79,7 +79,7 @@ def add_bytes(folder, name: str, data: bytes) -> str:
     d = basket_dir(folder)
     d.mkdir(parents=True, exist_ok=True)
     target = d / fname
-    tmp = d / f".upload-{os.getpid()}-{fname}"
+    tmp = d / f".upload-{os.getpid()}-{threading.get_ident()}-{fname}"  # one per request thread
     tmp.write_bytes(data)  # the same suffix: the reader chooses by it
     try:
         import warnings
