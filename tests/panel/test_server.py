@@ -158,7 +158,11 @@ def _post_files(panel, path, fields, files):
 def test_api_ema_identify_takes_a_multipart_file_and_answers_what_its_json_prints(panel, test_uff):
     status, got = _post_files(panel, "/api/ema/identify", {"order": "40"}, {"test.uff": test_uff / "test.uff"})
     assert status == 200, got
-    assert got == _cli_json("ema", "identify", str(test_uff / "test.uff"), "--order", "40")
+    want = _cli_json("ema", "identify", str(test_uff / "test.uff"), "--order", "40")
+    # the same document; each file named as its front end was given it (the basket's name here)
+    assert [i.pop("file") for i in got["input"]] == ["test.uff"]
+    assert [i.pop("file") for i in want["input"]] == [str(test_uff / "test.uff")]
+    assert got == want
     assert len(got["modes"]) == 3
     assert (panel.folder / "basket" / "test.uff").read_bytes() == (test_uff / "test.uff").read_bytes()
     status, body = _post_files(panel, "/api/ema/identify", {"order": "40"}, {"cut.uff": test_uff / "cut.uff"})

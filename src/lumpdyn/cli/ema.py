@@ -234,10 +234,10 @@ def run_identify(args) -> int:
             run_ = identify(sets, args.band, args.order, min_mpc=args.min_mpc, rig_tolerance=args.rig_tolerance / 100.0,
                             select=select, rig_frequencies_hz=rig, method=args.method, fit_kind=args.fit_kind or "auto",
                             damping_range="auto" if args.damping_max is None else (0.0, args.damping_max / 100.0),
-                            on_progress=bar.update)  # fmt: skip
+                            on_progress=bar.update, files=args.files)  # fmt: skip
         finally:
             warnings.showwarning = _show
-    result, flags = run_.result, run_.flags
+    result = run_.result
     if synthesis and result.lsfd is None:
         raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
     if png:  # every output made first, then all written together (each atomically)
@@ -258,7 +258,6 @@ def run_identify(args) -> int:
         print(f"lumpdyn: note: {result.message}", file=sys.stderr)
     if args.json:
         doc = {**run_.to_dict(), "warnings": notes, "rig_tolerance_pct": args.rig_tolerance}
-        doc["input"] = [{"file": str(p), **s.meta.get("input", {})} for p, s in zip(args.files, sets)]
         print_json({**doc, "written": written} if written else doc)
         return 0
     from lumpdyn.workflows.text import identify_text

@@ -61,22 +61,10 @@ def _inside(project: Path | None, value: str, name: str) -> Path:
 
 
 def _parse_items(items: list, name: str, unit: str) -> dict:
-    import math
+    """``NAME=VALUE`` fields, checked as the CLI checks ``--set`` (one reader: workflows.setup)."""
+    from lumpdyn.workflows.setup import parse_values
 
-    out = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        key = key.strip()
-        if not sep or not key:
-            raise InputError(f"--{name} {item}: expected NAME=VALUE")
-        try:
-            v = float(value)
-        except ValueError:
-            raise InputError(f"--{name} {item}: {value.strip()!r} is not a number{unit}") from None
-        if not math.isfinite(v):
-            raise InputError(f"--{name} {item}: the value must be finite")
-        out[key] = v
-    return out
+    return parse_values(items, f"--{name}", unit)
 
 
 def setup_from_fields(fields: dict, project: Path | None = None, modes=None):
@@ -206,8 +194,8 @@ def ema_identify(fields: dict, project: Path | None = None):
             raise InputError("--select: the selection is empty; give 'auto' or frequencies such as 1.6,2.5")
     else:
         select = "auto"
-    damping_max = _number(fields, "damping-max", 25.0)
-    if not 0 < damping_max < 100:
+    damping_max = _number(fields, "damping-max", None)  # None: the library's "auto" range, as the CLI's default
+    if damping_max is not None and not 0 < damping_max < 100:
         raise InputError(f"--damping-max: {damping_max:g} % is not a damping ratio between 0 and 100 %")
     min_mpc = _number(fields, "min-mpc", MIN_MPC)
     rig_pct = _number(fields, "rig-tolerance", 5.0)
@@ -220,7 +208,8 @@ def ema_identify(fields: dict, project: Path | None = None):
         warnings.simplefilter("ignore")
         sets = [read_frf(workbench.basket_dir(project) / n) for n in names]
         run = run_identify(sets, None, order, min_mpc=min_mpc, rig_tolerance=rig_pct / 100.0, select=select,
-                           damping_range=(0.0, damping_max / 100.0), method=method)  # fmt: skip
+                           damping_range="auto" if damping_max is None else (0.0, damping_max / 100.0),
+                           method=method, fit_kind="auto", files=names)  # fmt: skip
     notes = list(run.result.warnings)
     for i, w in enumerate(notes):
         for lib, opt in IDENTIFY_WORDS:

@@ -177,9 +177,6 @@ def _groups(data: VehicleData, cfg: VehicleConfig, t: RowBuilder) -> dict:
     return groups
 
 
-groups_of = _groups  #: the node groups of a configuration's tables (used by vehicles.physical)
-
-
 def build_at(cfg: VehicleConfig, data: VehicleData | None = None) -> BuiltVehicle:
     """Build ``cfg`` at its ``dh_m`` (no ride-height search); ``cfg`` must be validated."""
     data = data or load(cfg.vehicle)
@@ -191,13 +188,19 @@ def build_at(cfg: VehicleConfig, data: VehicleData | None = None) -> BuiltVehicl
     values = parameter_values(data, cfg)
     # the massless "rigid" rods and links (E = data.rigid) are exact rigid links: docs/vehicle.md
     model, cells = t.to_model(values, name=f"{data.model_name} {cfg.key}", rigid_modulus=data.rigid.young_modulus_pa)
+    return built_vehicle(model, cfg, data, t, cells, values, angles, nuts)
+
+
+def built_vehicle(model, cfg, data, t, cells, values, angles, nuts, group_data=None) -> BuiltVehicle:
+    """The BuiltVehicle of a model made from the tables ``t``: the mass and geometry parameters added
+    to ``cells`` and ``values`` (in place), node groups from ``group_data`` (default ``data``)."""
     extra = mass_and_geometry_cells(model, cfg.body)
     cells.update(extra)
     values.update(cell_values(model, extra))
     return BuiltVehicle(
         model=model,
         config=cfg,
-        groups=FrozenDict(_groups(data, cfg, t)),
+        groups=FrozenDict(_groups(data if group_data is None else group_data, cfg, t)),
         parameters=FrozenDict(cells),
         values=FrozenDict(values),
         strut=FrozenDict(angles),

@@ -338,8 +338,7 @@ def build_physical(cfg, data: VehicleData | None = None, *, preload: bool | None
     BuiltVehicle
     """
     from lumpdyn.vehicles.data import load
-    from lumpdyn.vehicles.losi5ive import BuiltVehicle, groups_of, parameter_values, structure
-    from lumpdyn.vehicles.parameters import cell_values, mass_and_geometry_cells
+    from lumpdyn.vehicles.losi5ive import built_vehicle, parameter_values, structure
 
     data = data or load()
     pdata = pdata or load_physical()
@@ -368,16 +367,4 @@ def build_physical(cfg, data: VehicleData | None = None, *, preload: bool | None
         _, factors = _fold_preload(t, first, pd, values)
         model, cells = t.to_model(values, name=name, rigid_modulus=pd.rigid.young_modulus_pa)
         model = _keep_dashpots(model, t, values, factors)
-    extra = mass_and_geometry_cells(model, cfg.body)
-    cells.update(extra)
-    values.update(cell_values(model, extra))
-    return BuiltVehicle(
-        model=model,
-        config=cfg,
-        groups=FrozenDict(groups_of(pd, cfg, t)),
-        parameters=FrozenDict(cells),
-        values=FrozenDict(values),
-        strut=FrozenDict(angles),
-        ring_nut=FrozenDict(nuts),
-        data=data,
-    )
+    return built_vehicle(model, cfg, data, t, cells, values, angles, nuts, group_data=pd)

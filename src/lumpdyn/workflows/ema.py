@@ -39,12 +39,13 @@ class IdentifyRun:
 
 
 def run_identify(sets, band=None, max_order: int = 150, min_mpc: float = MIN_MPC, rig_tolerance: float = 0.05,
-                 **options) -> IdentifyRun:
+                 files=None, **options) -> IdentifyRun:
     """Identify modes from FRF sets (one or several acquisitions) and flag the doubtful ones.
 
     ``options`` go to :func:`~lumpdyn.ema.identification.identify.identify` (``select``,
     ``damping_range``, ``rig_frequencies_hz``, ``method``, ``fit_kind``, ``on_progress``);
-    ``rig_tolerance`` is relative.  A result with no mode is an :class:`InputError`."""
+    ``rig_tolerance`` is relative; ``files`` names the sets' files for the ``input`` key (what each
+    reader recognised: format, encoding, kind, units).  A result with no mode is an :class:`InputError`."""
     from lumpdyn.ema.identification.identify import identify
 
     result = identify(sets if len(sets) > 1 else sets[0], band, max_order, rig_tolerance=rig_tolerance, **options)
@@ -58,6 +59,8 @@ def run_identify(sets, band=None, max_order: int = 150, min_mpc: float = MIN_MPC
         mode["flags"] = list(f)
     doc["rig_tolerance_pct"] = 100.0 * rig_tolerance
     doc["min_mpc"] = min_mpc
+    if files is not None:
+        doc["input"] = [{"file": str(f), **s.meta.get("input", {})} for f, s in zip(files, sets)]
     return IdentifyRun(doc, result, flags)
 
 

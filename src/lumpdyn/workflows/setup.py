@@ -322,8 +322,9 @@ def setup_of(built, values: dict, rig_point=None, note: str = "", damping: dict 
                             variant=None if built.config.model == "thesis" else built.config.model), note=note)  # fmt: skip
 
 
-def parse_values(items, name: str = "value") -> dict:
-    """``["NAME=VALUE", ...]`` -> ``{NAME: float}`` (finite); ``name`` is what messages call an item."""
+def parse_values(items, name: str = "value", unit: str = "") -> dict:
+    """``["NAME=VALUE", ...]`` -> ``{NAME: float}`` (finite); ``name`` is what messages call an item,
+    ``unit`` what a value is said to be (``" of N s/m"``)."""
     out = {}
     for item in items or []:
         key, sep, value = str(item).partition("=")
@@ -333,7 +334,7 @@ def parse_values(items, name: str = "value") -> dict:
         try:
             v = float(value)
         except ValueError:
-            raise InputError(f"{name} {item}: {value.strip()!r} is not a number") from None
+            raise InputError(f"{name} {item}: {value.strip()!r} is not a number{unit}") from None
         if not math.isfinite(v):
             raise InputError(f"{name} {item}: the value must be finite")
         out[key] = v

@@ -2,22 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from lumpdyn.workflows.result import RunResult
 
 
-@dataclass(frozen=True)
-class SpringRun:
+class SpringRun(RunResult):
     """A spring workflow's JSON document (``to_dict``) and what it was made from (``extra``)."""
-
-    doc: dict
-    extra: dict = field(default_factory=dict, compare=False)
-
-    def to_dict(self) -> dict:
-        return self.doc
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "SpringRun":
-        return cls(dict(d))
 
 
 def convergence_figure(spec, rows, force, ax=None):

@@ -6,11 +6,10 @@ Each run call takes a :class:`~lumpdyn.workflows.setup.Setup` and returns a resu
 
 from __future__ import annotations
 
-import json
-from dataclasses import dataclass, field
-from pathlib import Path
 
 from lumpdyn.errors import DataFileError, InputError
+
+from lumpdyn.workflows.result import RunResult  # the run results' base (re-exported here)
 
 #: smallest MAC of a measured-model pair, one default for correlation and updating
 MIN_MAC = 0.6
@@ -18,19 +17,6 @@ MIN_MAC = 0.6
 WHEEL_POINTS = ("1", "2", "3", "4")
 
 
-@dataclass(frozen=True)
-class RunResult:
-    """A run's JSON-ready document, with the solved objects beside it (``extra``, not serialised)."""
-
-    doc: dict
-    extra: dict = field(default_factory=dict, compare=False)
-
-    def to_dict(self) -> dict:
-        return self.doc
-
-    @classmethod
-    def from_dict(cls, d: dict):
-        return cls(dict(d))
 
 
 # ------------------------------------------------------------------------------- planning
@@ -56,7 +42,7 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     """
     import numpy as np
 
-    from lumpdyn.ema.io.geometry import read_points_csv, thesis_points
+    from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.updating.modes import SENSOR_SETS, place
     from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
     from lumpdyn.vehicles.dynamics.analysis import analyse

@@ -59,7 +59,7 @@ def damped_text(res, given: bool) -> str:
     """The text `lumpdyn modal --damped` prints (``given``: damping given, not the data file's)."""
     lines = []
     say = lines.append
-    cfg, values, rows = res.built.config, res.damping_n_s_per_m, res.rows
+    values, rows = res.damping_n_s_per_m, res.rows
     say(configuration_header(res.built, damped=True))
     _set_line(say, res.values_set)
     given = "given" if given else "ASSUMED, data file"
