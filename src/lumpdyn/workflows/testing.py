@@ -32,7 +32,9 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     Parameters
     ----------
     targets : list of str, optional
-        Target modes by label (default the sprung and hop modes; bar torsion modes only when named).
+        Target modes by label (default the sprung and hop modes; bar torsion modes, and the "other"
+        modes of the physical model, in-plane motions on the tyres that vertical sensors barely see,
+        only when named).
     band : (lo, hi), optional
         Target modes in this band [Hz].
     candidates : path, optional
@@ -54,7 +56,7 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     geo = read_candidates(candidates) if candidates else None  # read before the model is built; a wrong delimiter named
     built = setup.model.build()
     vm = analyse(built)
-    wanted = list(targets) if targets else [lab for lab in vm.labels if "torsion" not in lab]
+    wanted = list(targets) if targets else [lab for lab in vm.labels if "torsion" not in lab and lab != "other"]
     idx = select_modes(vm.labels, vm.frequencies_hz, band, wanted)
     labels = [vm.labels[i] for i in idx]
     shapes = vm.modes.shapes[:, :, idx]
@@ -76,7 +78,7 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
                vm.frequencies_hz[idx], n)  # fmt: skip
     return PlanRun({"config": built.config.to_dict(), **res.to_dict()},
-                   {"labels": labels, "frequencies_hz": vm.frequencies_hz[idx], "plan": res})  # fmt: skip
+                   {"labels": labels, "frequencies_hz": vm.frequencies_hz[idx], "plan": res, "built": built})  # fmt: skip
 
 
 # ---------------------------------------------------------------------------- correlation
@@ -132,7 +134,7 @@ def run_correlate(setup, result, geometry, min_mac: float = MIN_MAC, max_frequen
         raise InputError(f"{result}: {exc}") from None
     out = link.correlation.to_dict(labels=link.modes.labels)  # the one pair format, shared with `update`
     doc = {"config": built.config.to_dict(), "sensors": {lab: int(n) for lab, n in zip(labels, link.carriers)}, **out}
-    return CorrelationRun(doc, {"link": link, "f_exp": f_exp})
+    return CorrelationRun(doc, {"link": link, "f_exp": f_exp, "built": built})
 
 
 def mac_png(run: CorrelationRun) -> bytes:
@@ -229,4 +231,4 @@ def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: 
                if loose else ""))  # fmt: skip
     nonrig = {k: v for k, v in setup.model.values.items() if k not in rig}
     updated = setup_of(base, {**nonrig, **rig, **fitted}, rig_point, note, setup.model.damping)
-    return UpdateRun(doc, {"result": res, "measured": measured, "setup": updated})
+    return UpdateRun(doc, {"result": res, "measured": measured, "setup": updated, "built": base})

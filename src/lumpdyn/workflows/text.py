@@ -16,6 +16,12 @@ def configuration_header(built, rig_point=None, damped: bool = False) -> str:
     return header(built, rig_point, damped)
 
 
+def model_line(built) -> str:
+    """The header of an analysis beyond the thesis: the configuration and which model it used."""
+    thesis = getattr(built.config, "model", "thesis") == "thesis"
+    return configuration_header(built) + ("; thesis model" if thesis else "")
+
+
 def modal_text(res) -> str:
     """The text `lumpdyn modal` prints: the configuration, the model, the modes beside the thesis table."""
     lines = []
@@ -146,6 +152,8 @@ def update_text(run) -> str:
     """The text `lumpdyn update` prints: the parameters before and after, the pairs before and after."""
     res, lines = run.extra["result"], []
     say = lines.append
+    if "built" in run.extra:
+        say(model_line(run.extra["built"]))
     say(f"model updating against {run.doc['measured']}: {len(res.pairs_before)} paired modes, "
           f"{res.iterations} evaluations ({res.message})")  # fmt: skip
     say(f"{'parameter':<26} {'initial':>12} {'updated':>12} {'std':>10} {'change':>8}")
@@ -181,6 +189,8 @@ def plan_text(run) -> str:
     lines = []
     say = lines.append
     res, labels, freqs = run.extra["plan"], run.extra["labels"], run.extra["frequencies_hz"]
+    if "built" in run.extra:
+        say(model_line(run.extra["built"]))
     say(f"target modes: {', '.join(f'{lab} {f:.3f} Hz' for lab, f in zip(labels, freqs))}")
     say("shaker points, best first: normalised driving-point residue per mode (1 = the best chassis point; "
           f"below {res.to_dict()['weak_residue']:g} = near a node line)")  # fmt: skip
@@ -294,6 +304,8 @@ def correlate_text(run) -> str:
     lines = []
     say = lines.append
     link = run.extra["link"]
+    if "built" in run.extra:
+        say(model_line(run.extra["built"]))
     say(f"{len(run.extra['f_exp'])} identified modes against the model ({len(link.modes.frequencies_hz)} modes); "
           f"sensors carried by nodes {sorted(set(int(n) for n in link.carriers))}")  # fmt: skip
     say(f"{'exp':>4} {'f_exp [Hz]':>11} {'num':>4} {'label':<24} {'f_num [Hz]':>11} {'error':>8} {'MAC':>6}")
