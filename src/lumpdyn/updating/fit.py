@@ -362,18 +362,9 @@ def inertia_checks(values: dict, owners=("chassis", "body")) -> list:
     values : mapping name -> value with ``OWNER_ixx_kg_m2``, ``OWNER_iyy_kg_m2``, ``OWNER_izz_kg_m2``
         (the model's values after the update, updated or held).
     """
-    out = []
-    for owner in owners:
-        keys = [f"{owner}_i{a}{a}_kg_m2" for a in "xyz"]
-        if not all(k in values for k in keys):
-            continue
-        i = np.array([float(values[k]) for k in keys])
-        for a in range(3):
-            rest = i.sum() - i[a]
-            if i[a] > rest * (1 + 1e-12):
-                out.append(f"{keys[a]} = {i[a]:.4g} exceeds the sum of the other two ({rest:.4g}): no rigid body "
-                           f"has these inertias; {keys[a]} must be <= {rest:.4g}")  # fmt: skip
-    return out
+    from lumpdyn.vehicles.parameters import inertia_triangle  # the one triangle check
+
+    return inertia_triangle(values, owners)
 
 
 def _sigma(measured, frequency_std: float) -> np.ndarray:

@@ -325,18 +325,12 @@ def physical_notes(masses: dict, box, lengths: dict | None = None) -> list:
                    f"{total / volume:.3g} kg/m^3 on average, denser than steel: grams read as kilograms? values are "
                    "SI (kg)")  # fmt: skip
     size = max(length, width, height)
+    out += inertia_triangle(masses)
     for owner in _OWNERS:
         keys = [f"{owner}_i{a}{a}_kg_m2" for a in "xyz"]
         if not all(k in masses for k in keys):
             continue
-        i = np.array([float(masses[k]) for k in keys])
-        for a in range(3):
-            rest = i.sum() - i[a]
-            if i[a] > rest * (1 + 1e-12):
-                b, c = (j for j in range(3) if j != a)
-                out.append(f"{keys[a]} = {i[a]:.4g} kg m^2 exceeds the sum of the other two, {keys[b]} + {keys[c]} "
-                           f"= {i[b]:.4g} + {i[c]:.4g} = {rest:.4g}: no rigid body has these inertias; {keys[a]} "
-                           f"must be <= {rest:.4g}")  # fmt: skip
+        i = [float(masses[k]) for k in keys]
         m = masses.get(f"{owner}_mass_kg", 0.0)
         if m > 0 and size > 0:
             for k, inertia in zip(keys, i):
@@ -344,6 +338,26 @@ def physical_notes(masses: dict, box, lengths: dict | None = None) -> list:
                 if r > size:
                     out.append(f"{k} = {inertia:g} kg m^2 gives the {owner} a radius of gyration of {r:.3g} m, more "
                                f"than the car's size ({size:g} m): kg mm^2 read as kg m^2? values are SI (kg m^2)")
+    return out
+
+
+def inertia_triangle(values, owners=_OWNERS) -> list:
+    """Warnings where an owner's principal moments of inertia break ``I_a <= I_b + I_c``, which every
+    distribution of mass obeys; ``values`` holds ``OWNER_ixx_kg_m2`` ... (owners without all three
+    are skipped)."""
+    out = []
+    for owner in owners:
+        keys = [f"{owner}_i{a}{a}_kg_m2" for a in "xyz"]
+        if not all(k in values for k in keys):
+            continue
+        i = np.array([float(values[k]) for k in keys])
+        for a in range(3):
+            rest = i.sum() - i[a]
+            if i[a] > rest * (1 + 1e-12):
+                b, c = (j for j in range(3) if j != a)
+                out.append(f"{keys[a]} = {i[a]:.4g} kg m^2 exceeds the sum of the other two, {keys[b]} + {keys[c]} "
+                           f"= {i[b]:.4g} + {i[c]:.4g} = {rest:.4g}: no rigid body has these inertias; {keys[a]} "
+                           f"must be <= {rest:.4g}")  # fmt: skip
     return out
 
 
