@@ -66,6 +66,18 @@ def package_data(name: str):
     return _Path(str(resources.files("lumpdyn") / "data" / name))
 
 
+def read_bytes(path) -> bytes:
+    """A file's bytes; a missing or unreadable file is a one-line :class:`DataFileError` naming it."""
+    from lumpdyn.errors import DataFileError
+
+    try:
+        return Path(path).read_bytes()
+    except FileNotFoundError:
+        raise DataFileError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise DataFileError(f"{path}: cannot read ({exc.strerror or exc})") from None
+
+
 def read_toml(path, what: str = "data") -> dict:
     """Parse a TOML file; a missing or malformed file is a one-line :class:`DataFileError`."""
     import tomllib

@@ -222,14 +222,10 @@ def read_modes(source) -> ModeSet:
     if hasattr(source, "read"):
         raw, name = source.read(), str(getattr(source, "name", "") or "modes")
     else:
-        p = Path(source)
-        name = str(p)
-        try:
-            raw = p.read_bytes()
-        except FileNotFoundError:
-            raise DataFileError(f"{p}: no such file") from None
-        except OSError as exc:
-            raise DataFileError(f"{p}: cannot read ({exc.strerror or exc})") from None
+        from lumpdyn._files import read_bytes
+
+        name = str(Path(source))
+        raw = read_bytes(Path(source))
     try:
         if isinstance(raw, bytes):  # UTF-8, with or without a byte-order mark, or UTF-16 with one (Windows shells)
             raw = raw.decode("utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig")

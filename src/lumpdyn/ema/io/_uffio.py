@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pyuff
 
-from lumpdyn._files import write_atomic
+from lumpdyn._files import read_bytes, write_atomic
 from lumpdyn._warnings import ignored
 from lumpdyn.ema.io._units import ABSCISSA_UNITS, NO_LABEL, Units, UnitsError, parse_units, unit_key
 from lumpdyn.ema.data import DataWarning
@@ -99,10 +99,7 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
     path = Path(path)
     if not path.is_file():
         raise DataFileError(f"{path}: no such file")
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise DataFileError(f"{path}: cannot read ({exc.strerror or exc})") from None
+    raw = read_bytes(path)
     if raw.strip() and b"    -1" not in raw:
         raise DataFileError(f"{path}: not a UFF file (no '    -1' dataset delimiters)")
     if raw.strip() and not _closed(raw):

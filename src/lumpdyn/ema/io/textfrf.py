@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lumpdyn._files import read_bytes
 from lumpdyn.ema.data import FRF_KINDS, FRFData, kind_read_as, read_as_meta
 from lumpdyn.ema.io._units import FRF_OF_MOTION, UnitsError, parse_units
 from lumpdyn.errors import DataFileError, InputError
@@ -232,12 +233,7 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
         ``units`` and ``scale_to_si``.
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise DataFileError(f"{path}: no such file") from None
-    except OSError as exc:
-        raise DataFileError(f"{path}: cannot read ({exc.strerror or exc})") from None
+    raw = read_bytes(path)
     if b"\x00" in raw[:4096]:
         raise DataFileError(f"{path}: a binary file, not a text FRF export (expected lines of numbers)")
     text, encoding = decode_text(raw)
