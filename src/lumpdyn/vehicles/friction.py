@@ -218,12 +218,7 @@ def modes_at_force(cf: CarFriction, force_node, force_n: float, n_modes: int = 3
     if not (np.isfinite(force_n) and force_n > 0):
         raise InputError(f"force {force_n!r} N must be a positive number")
     frow = chassis_point_row(cf, force_node) if np.ndim(force_node) else _row(cf.system, int(force_node), 3)
-    grid = GRID if grid is None else np.asarray(grid, float)
-    out = []
-    for path in _paths(cf, grid, n_modes):
-        ratio = [_response_ratio(cf, md, frow, force_n) for md in path]
-        out.append(_crossing(cf, path, grid, ratio, 1.0))
-    return out
+    return _where(cf, grid, n_modes, lambda md: _response_ratio(cf, md, frow, force_n), 1.0)
 
 
 def modes_at_chassis_amplitude(cf: CarFriction, amplitude_m: float, n_modes: int = 3, grid=None) -> list[SweepPoint]:
@@ -237,9 +232,11 @@ def modes_at_chassis_amplitude(cf: CarFriction, amplitude_m: float, n_modes: int
     """
     if not (np.isfinite(amplitude_m) and amplitude_m > 0):
         raise InputError(f"amplitude {amplitude_m!r} m must be a positive number")
+    return _where(cf, grid, n_modes, lambda md: float(np.sqrt(np.mean(np.abs(cf.reference @ md.shape) ** 2))),
+                  amplitude_m)
+
+
+def _where(cf: CarFriction, grid, n_modes: int, measure, target: float) -> list[SweepPoint]:
+    """Each followed mode at the grid amplitude where ``measure(mode)`` crosses ``target``."""
     grid = GRID if grid is None else np.asarray(grid, float)
-    out = []
-    for path in _paths(cf, grid, n_modes):
-        chassis = [float(np.sqrt(np.mean(np.abs(cf.reference @ md.shape) ** 2))) for md in path]
-        out.append(_crossing(cf, path, grid, chassis, amplitude_m))
-    return out
+    return [_crossing(cf, path, grid, [measure(md) for md in path], target) for path in _paths(cf, grid, n_modes)]

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from lumpdyn.errors import InputError
+from lumpdyn.workflows.result import DocResult
 
 MIN_MPC = 0.5  #: modes with a lower modal phase collinearity are flagged ``low-MPC``
 
@@ -23,15 +24,12 @@ def summed(sets):
 
 
 @dataclass(frozen=True)
-class IdentifyRun:
+class IdentifyRun(DocResult):
     """Identified modes: the JSON document (``to_dict``) and the IdentificationResult (``result``)."""
 
     doc: dict
     result: object = field(default=None, compare=False)
     flags: tuple = ()
-
-    def to_dict(self) -> dict:
-        return self.doc
 
     @classmethod
     def from_dict(cls, d: dict) -> "IdentifyRun":
@@ -107,18 +105,11 @@ def stabilization_png(result, frf, background: str = "sum") -> bytes:
 
 
 @dataclass(frozen=True)
-class EstimateRun:
+class EstimateRun(DocResult):
     """Estimated FRFs: the summary (``to_dict``) and the FRFData (``frf``)."""
 
     doc: dict
     frf: object = field(default=None, compare=False)
-
-    def to_dict(self) -> dict:
-        return self.doc
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "EstimateRun":
-        return cls(dict(d))
 
 
 def run_estimate(data, references, estimator: str = "H1", nperseg=None, overlap: float = 0.5, window: str = "hann",

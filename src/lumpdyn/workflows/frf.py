@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 from lumpdyn.errors import InputError
 from lumpdyn.fe.kinds import TRANSMISSIBILITY
+from lumpdyn.workflows.result import DocResult
 
 ROADS = ("FL", "FR", "RL", "RR", "ALL")
 MAX_LINES = 200_000
@@ -84,18 +85,11 @@ def peaks(res) -> list[dict]:
 
 
 @dataclass(frozen=True)
-class FRFRun:
+class FRFRun(DocResult):
     """Model FRFs: the summary (``to_dict``) and the FRFs themselves (``frf``, not serialised)."""
 
     doc: dict
     frf: object = field(default=None, compare=False)
-
-    def to_dict(self) -> dict:
-        return self.doc
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "FRFRun":
-        return cls(dict(d))
 
 
 def run_frf(setup, frequency_hz, outputs="1-8", force_input=None, road=None, kind="accelerance",

@@ -4,20 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from lumpdyn.workflows.result import DocResult
+
 
 @dataclass(frozen=True)
-class ReportRun:
+class ReportRun(DocResult):
     """What a report holds (``to_dict``) and the report itself (``report``: html text, PNG bytes by name)."""
 
     doc: dict
     report: object = field(default=None, compare=False)
-
-    def to_dict(self) -> dict:
-        return self.doc
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "ReportRun":
-        return cls(dict(d))
 
 
 def run_report(setup, ema=(), max_order: int = 150, band_hz=None, sensors=None, sweep=None, study=None,

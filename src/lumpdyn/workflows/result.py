@@ -5,13 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 
-@dataclass(frozen=True)
-class RunResult:
-    """A run's JSON-ready document (``to_dict``), with the solved objects beside it (``extra``,
-    not serialised: ``from_dict`` gives the document back without them)."""
-
-    doc: dict
-    extra: dict = field(default_factory=dict, compare=False)
+class DocResult:
+    """What every run result shares: ``to_dict()`` is its JSON-ready ``doc``, and ``from_dict`` gives
+    the document back (without the solved objects, which are not serialised)."""
 
     def to_dict(self) -> dict:
         return self.doc
@@ -19,3 +15,12 @@ class RunResult:
     @classmethod
     def from_dict(cls, d: dict):
         return cls(dict(d))
+
+
+@dataclass(frozen=True)
+class RunResult(DocResult):
+    """A run's JSON-ready document (``to_dict``), with the solved objects beside it (``extra``,
+    not serialised: ``from_dict`` gives the document back without them)."""
+
+    doc: dict
+    extra: dict = field(default_factory=dict, compare=False)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from lumpdyn.workflows.result import DocResult
+
 ANALYSES = ("static", "modal", "complex")
 
 
@@ -48,7 +50,7 @@ def results_dict(analysis: str, res) -> dict:
 
 
 @dataclass(frozen=True)
-class SolveRun:
+class SolveRun(DocResult):
     """A model file's solution: the FE-results JSON (``to_dict``), the model and the solver's result."""
 
     doc: dict
@@ -59,13 +61,6 @@ class SolveRun:
     @property
     def analysis(self) -> str:
         return self.doc["analysis"]
-
-    def to_dict(self) -> dict:
-        return self.doc
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "SolveRun":
-        return cls(dict(d))
 
 
 def read_model(path):

@@ -7,25 +7,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lumpdyn.errors import InputError
+from lumpdyn.workflows.result import DocResult
 
 #: what a sweep writes into its results folder (anything else there is not its own)
 SWEEP_FILES = re.compile(r"^(chunk-\d{6}\.parquet|manifest\.json|sobol\.json|\.chunk-.*\.tmp)$")
 
 
 @dataclass(frozen=True)
-class StudyRun:
+class StudyRun(DocResult):
     """A study's table (``to_dict``), the Study itself and its files (``files``: name -> bytes or text)."""
 
     doc: dict
     study: object = field(default=None, compare=False)
     files: dict = field(default_factory=dict, compare=False)
-
-    def to_dict(self) -> dict:
-        return self.doc
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "StudyRun":
-        return cls(dict(d))
 
 
 def study_total(name: str, values=None) -> int:
@@ -71,17 +65,10 @@ def check_sweep_folder(out, resume: bool = False, name: str = "results folder") 
 
 
 @dataclass(frozen=True)
-class SweepRun:
+class SweepRun(DocResult):
     """A sweep's summary (``to_dict``: the JSON ``lumpdyn sweep --json`` prints)."""
 
     doc: dict
-
-    def to_dict(self) -> dict:
-        return self.doc
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "SweepRun":
-        return cls(dict(d))
 
 
 def prepare_sweep(spec_path, method: str = "fast"):
