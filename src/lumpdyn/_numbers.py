@@ -10,7 +10,7 @@
 * :func:`number_text`: a number for a reader (tables, labels): ``digits`` significant digits in
   plain notation from 1e-3 to 1e7 (``18280``, not ``1.828e+04``), exponent notation outside;
 * :func:`separating_decimals` / :func:`frequency_texts`: frequencies with as many decimals as it
-  takes to tell every pair of modes apart (``27.501`` and ``27.502``, not ``27.5`` twice), never
+  takes to tell every pair of modes apart (``30.101`` and ``30.102``, not ``30.1`` twice), never
   fewer than ``digits`` significant digits;
 * :func:`resolution_round`: values rounded to an estimator's resolution and clipped to their
   range (Sobol' indices: ``-1.4e-07`` and ``4.7e-29`` are ``0``).
@@ -75,7 +75,7 @@ def number_text(x, digits: int = 4) -> str:
 
 def separating_decimals(values, max_decimals: int = MAX_DECIMALS) -> int:
     """Fewest decimals that print every two of ``values`` apart that differ by more than
-    :data:`SAME_RTOL` (relative): ``[27.387, 27.388, 27.501, 27.502]`` -> 3, ``[1.5, 2.1]`` -> 0."""
+    :data:`SAME_RTOL` (relative): ``[12.341, 12.344, 30.101, 30.102]`` -> 3, ``[1.2, 5.7]`` -> 0."""
     vals = sorted(float(v) for v in values if v is not None and math.isfinite(float(v)))
     pairs = [(a, b) for a, b in zip(vals, vals[1:]) if abs(b - a) > SAME_RTOL * max(abs(a), abs(b), 1e-300)]
     d = 0
@@ -86,8 +86,9 @@ def separating_decimals(values, max_decimals: int = MAX_DECIMALS) -> int:
 
 def frequency_texts(values, digits: int = 4) -> list:
     """Frequencies [Hz] as texts: each with ``digits`` significant digits at least, and every one with
-    the decimals that tell the closest modes apart (:func:`separating_decimals`): ``1.582``, ``27.387``,
-    ``27.388`` rather than ``1.582``, ``27.39``, ``27.39``.  None stays None."""
+    the decimals that tell the closest modes apart (:func:`separating_decimals`): for 1.2345, 12.3412
+    and 12.3438 Hz, ``1.234``, ``12.341``, ``12.344`` rather than ``1.234``, ``12.34``, ``12.34``.
+    None stays None."""
     sep = separating_decimals(values)
     out = []
     for v in values:

@@ -7,8 +7,6 @@ import warnings
 import numpy as np
 import pytest
 
-from pathlib import Path
-
 from lumpdyn.cli.main import main
 from lumpdyn.ema.hard_sets import hard_case
 from lumpdyn.ema.identification import identify as identify_module
@@ -16,7 +14,6 @@ from lumpdyn.ema.identification.identify import OrderWarning, identify
 from lumpdyn.ema.identification.plscf import highest_order
 from lumpdyn.ema.io.tabular import write_frf_npz
 
-SHARED = Path(__file__).resolve().parents[3] / "shared" / "data" / "external"  # as tests/ema/conftest.py
 
 
 def test_an_order_too_high_is_capped_and_said_before_the_diagram(tmp_path, capsys, monkeypatch):
@@ -128,14 +125,12 @@ def test_no_driving_point_no_modal_mass():
     assert "modal_mass_kg" not in res.to_dict()["modes"][0]
 
 
-def test_measurement_uff_roving_hammer_gives_six_three_point_modes_at_every_order():
+def test_measurement_uff_roving_hammer_gives_six_three_point_modes_at_every_order(data_dir):
     """The pyuff beam (response 1, hammer 1-3): the six beam modes with three-point shapes at
     orders 30-300, no split 278.7 Hz mode (it gave one-point shapes and 278.5 + 278.7 Hz)."""
     from lumpdyn.ema.io.read import read_frf
 
-    path = SHARED / "pyuff" / "measurement.uff"
-    if not path.is_file():
-        pytest.skip("measurement.uff not in shared/")
+    path = data_dir / "pyuff" / "measurement.uff"  # pyuff's file, copied into the repository (MIT note)
     data = read_frf(path)
     for order in (30, 100, 300):
         with warnings.catch_warnings():
