@@ -254,19 +254,87 @@ def _nearest(sel: Selection, frequencies_hz, tolerance) -> tuple[np.ndarray, str
     return keep, note
 
 
-def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=None,
-             weighting="output", damping_range="auto", tolerances=None, min_support: float = 0.3,
-             select_tolerance: float = 0.05, rig_frequencies_hz=(), rig_tolerance: float = 0.03,
-             residuals: bool = True, min_significance: float = 1.0,
-             method: str = "confirmed", fit_kind: str | None = "auto", blas_threads: int | None = None,
-             on_progress=None, progress=None) -> IdentifiedModes:
+@dataclass(frozen=True)
+class IdentifyOptions:
+    """The options of :func:`identify` (and of :func:`lumpdyn.ema.identification.picked.identify_picked`),
+    one field per keyword, with its default; each is described in :func:`identify`.
+
+    ``identify(frf, options=opts)``, ``identify(frf, opts)`` and ``identify(frf, band_hz, max_order,
+    select=...)`` all work; keywords given beside ``options`` replace its fields.  The progress hooks
+    (``progress``, ``on_progress``) are arguments of a call, not options: a Progress carries a cancel
+    state, and options are a value (:meth:`key` is a cache key of the diagram they give).
+    """
+
+    band_hz: tuple | None = None
+    max_order: int = 150
+    select: object = "auto"
+    orders: object = None
+    weighting: object = "output"
+    damping_range: object = "auto"
+    tolerances: dict | None = None
+    min_support: float = 0.3
+    select_tolerance: float = 0.05
+    rig_frequencies_hz: object = ()
+    rig_tolerance: float = 0.03
+    residuals: bool = True
+    min_significance: float = 1.0
+    method: str = "confirmed"
+    fit_kind: str | None = "auto"
+    blas_threads: int | None = None
+
+    @classmethod
+    def merged(cls, options=None, **given) -> "IdentifyOptions":
+        """``options`` (default: every default) with the fields ``given`` replaced; ``band_hz`` and
+        ``max_order`` given as None keep the options' own.  An unknown name is a TypeError, as an
+        unknown keyword of a call is."""
+        if options is not None and not isinstance(options, cls):
+            raise TypeError(f"options must be an IdentifyOptions, got {type(options).__name__}")
+        known = set(cls.__dataclass_fields__)
+        unknown = sorted(set(given) - known)
+        if unknown:
+            raise TypeError(f"identify() got an unexpected keyword argument {unknown[0]!r}")
+        for k in ("band_hz", "max_order"):
+            if k in given and given[k] is None:
+                del given[k]
+        return replace(options or cls(), **given)
+
+    def to_dict(self) -> dict:
+        """The options as JSON-able values (arrays as lists, tuples as lists)."""
+        def plain(v):
+            if isinstance(v, np.ndarray):
+                return v.tolist()
+            if isinstance(v, (tuple, list)):
+                return [plain(x) for x in v]
+            if isinstance(v, dict):
+                return {str(k): plain(x) for k, x in sorted(v.items())}
+            if isinstance(v, np.generic):
+                return v.item()
+            return v
+
+        return {k: plain(getattr(self, k)) for k in self.__dataclass_fields__}
+
+    def key(self) -> str:
+        """A text that is equal for equal options (JSON of :meth:`to_dict`, sorted keys)."""
+        import json
+
+        return json.dumps(self.to_dict(), sort_keys=True, default=repr)
+
+
+def identify(frf, band_hz=None, max_order: int | None = None, *, options: IdentifyOptions | None = None,
+             on_progress=None, progress=None, **kwargs) -> IdentifiedModes:
     """Identify modes from FRFs in one call.
+
+    The options are an :class:`IdentifyOptions` (``options=``, or the second argument), or its
+    fields as keywords (``select=``, ``method=``, ...; they replace the ``options``' fields);
+    ``band_hz`` and ``max_order`` may also be given in place, as before.
 
     Parameters
     ----------
     frf : FRFData or sequence of FRFData
         FRFs; several acquisitions with the same references and frequency lines are summed
         (outputs stacked) and cross-checked.
+    options : IdentifyOptions, optional
+        Every option below at once (keywords beside it win).
     band_hz : (float, float), optional
         Band [Hz]; the whole axis by default.
     max_order : int
@@ -353,12 +421,15 @@ def identify(frf, band_hz=None, max_order: int = 150, *, select="auto", orders=N
         progress.stage(next(names))
         progress.check()
 
+    if isinstance(band_hz, IdentifyOptions) and options is None:  # identify(frf, options)
+        options, band_hz = band_hz, None
+    o = IdentifyOptions.merged(options, band_hz=band_hz, max_order=max_order, **kwargs)
     progress.stage(STAGE_NAMES[0])
     progress.check()
-    with limit(blas_threads):
-        result = _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances,
-                           min_support, select_tolerance, rig_frequencies_hz, rig_tolerance, residuals,
-                           min_significance, method, fit_kind, step)
+    with limit(o.blas_threads):
+        result = _identify(frf, o.band_hz, o.max_order, o.select, o.orders, o.weighting, o.damping_range,
+                           o.tolerances, o.min_support, o.select_tolerance, o.rig_frequencies_hz, o.rig_tolerance,
+                           o.residuals, o.min_significance, o.method, o.fit_kind, step)
     progress.finish()
     return result
 
@@ -371,18 +442,7 @@ STAGES = len(STAGE_NAMES)
 def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range, tolerances, min_support,
               select_tolerance, rig_frequencies_hz, rig_tolerance, residuals, min_significance, method, fit_kind,
               step):
-    sets = [frf] if isinstance(frf, FRFData) else list(frf)
-    if not sets or not all(isinstance(s, FRFData) for s in sets):
-        raise InputError("identify needs an FRFData or a non-empty list of them")
-    sets, kind_notes = _reciprocal(sets)
-    reciprocal = bool(kind_notes)
-    if fit_kind == "auto":
-        fit_kind, more = _flattest_kind(sets, band_hz)
-        kind_notes = kind_notes + more
-    if fit_kind is not None:
-        sets = [s if s.kind == fit_kind else convert_frf(s, fit_kind) for s in sets]
-    stacked = None if len(sets) == 1 else stack(sets)
-    data = sets[0] if stacked is None else stacked.data
+    sets, stacked, data, kind_notes, reciprocal = _prepared(frf, band_hz, fit_kind)
     tol = dict(DEFAULT_TOLERANCES, **(tolerances or {}))
     max_order, orders, early = _capped(data, band_hz, max_order, orders)
     auto = isinstance(damping_range, str)
@@ -394,11 +454,9 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
 
     def diagram_and_selection(lines):  # on every line, or every D-th of an oversampled band (decimate.py)
         nonlocal damping_range, widened
-        diagram = _diagram(lines, band_hz, max_order, orders, weighting, damping_range, tol)
-        if auto and damping_range == AUTO_DAMPING and recurring_beyond(diagram.poles):
-            widened = diagram.poles
-            damping_range = AUTO_DAMPING_WIDE
-            diagram = _diagram(lines, band_hz, max_order, orders, weighting, damping_range, tol)
+        diagram, damping_range, first = _stable_diagram(lines, band_hz, max_order, orders, weighting, damping_range,
+                                                        tol, auto)
+        widened = first if first is not None else widened
         return diagram, _select(lines, diagram, select, min_support, rig_frequencies_hz, rig_tolerance,
                                 select_tolerance, method, residuals, damping_range)
 
@@ -422,6 +480,43 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
     notes = early + kind_notes + _beyond_damping(diagram.poles)
     if widened is not None and np.any(sel.damping_ratio > AUTO_DAMPING[1]):  # said where it gave modes
         notes += widened_note(widened, AUTO_DAMPING_WIDE[1])
+    return _modes(sets, stacked, data, diagram, sel, fit, notes, len(early), reciprocal, residuals, reported)
+
+
+def _prepared(frf, band_hz, fit_kind):
+    """The FRFs as :func:`identify` fits them: ``(sets, stacked, data, notes, reciprocal)``: the sets
+    (swapped by reciprocity, converted to ``fit_kind``), their stack (None for one set), the data
+    fitted, the notes on the swap and the kind, and whether the sets were swapped."""
+    sets = [frf] if isinstance(frf, FRFData) else list(frf)
+    if not sets or not all(isinstance(s, FRFData) for s in sets):
+        raise InputError("identify needs an FRFData or a non-empty list of them")
+    sets, kind_notes = _reciprocal(sets)
+    reciprocal = bool(kind_notes)
+    if fit_kind == "auto":
+        fit_kind, more = _flattest_kind(sets, band_hz)
+        kind_notes = kind_notes + more
+    if fit_kind is not None:
+        sets = [s if s.kind == fit_kind else convert_frf(s, fit_kind) for s in sets]
+    stacked = None if len(sets) == 1 else stack(sets)
+    data = sets[0] if stacked is None else stacked.data
+    return sets, stacked, data, kind_notes, reciprocal
+
+
+def _stable_diagram(lines, band_hz, max_order, orders, weighting, damping_range, tol, auto):
+    """The stabilization diagram of ``lines`` with ``damping_range`` widened as ``"auto"`` widens it:
+    ``(diagram, damping range used, poles of the first diagram where it was widened, else None)``."""
+    diagram = _diagram(lines, band_hz, max_order, orders, weighting, damping_range, tol)
+    if auto and damping_range == AUTO_DAMPING and recurring_beyond(diagram.poles):
+        first = diagram.poles
+        return _diagram(lines, band_hz, max_order, orders, weighting, AUTO_DAMPING_WIDE, tol), AUTO_DAMPING_WIDE, first
+    return diagram, damping_range, None
+
+
+def _modes(sets, stacked, data, diagram, sel, fit, notes, n_early, reciprocal, residuals, reported=None):
+    """The IdentifiedModes of the selection ``sel`` whose shapes ``fit`` (LSFD of ``data``) holds:
+    shared points merged, the acquisitions cross-checked, synthesis quality, driving point and window
+    bias; ``notes`` (of which the first ``n_early`` were warned already) become its warnings."""
+    band = diagram.poles.band_hz
     shapes, outputs = (None if fit is None else fit.shapes), data.outputs
     if stacked is not None and len(sel):
         if stacked.shared and data.n_references == 1:
@@ -429,8 +524,8 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
             shapes, outputs = _rank_one(merged[:, None, :])[0], stacked.points
             notes += more
         notes += _cross_check(sets, sel, band, residuals)
-    for n in notes[len(early):]:  # the early ones were warned before the work
-        warnings.warn(n, AcquisitionWarning, stacklevel=2)
+    for n in notes[n_early:]:  # the early ones were warned before the work
+        warnings.warn(n, AcquisitionWarning, stacklevel=4)
     if reported is not None and len(sel):
         # the modes asked for, out of shapes fitted with every mode found: a mode left out of the
         # fit would bend the others' shapes and residuals (and could hide the one asked for)
@@ -454,7 +549,7 @@ def _identify(frf, band_hz, max_order, select, orders, weighting, damping_range,
                      f"hammer point, in its direction?)")
     corrected, more = _window_bias(data, sel)
     for n in more:
-        warnings.warn(n, AcquisitionWarning, stacklevel=2)
+        warnings.warn(n, AcquisitionWarning, stacklevel=4)
     notes += more
     return IdentifiedModes(sel.frequency_hz, sel.damping_ratio, sel.pole, shapes,
                            real_shapes(shapes), mpc(shapes), mpd(shapes), sel.flags,
