@@ -1,6 +1,7 @@
 """The panel in headless Chromium (Playwright on the system Chromium, as tests/report/test_browser.py):
 the page loads without console errors, the Gold front spring and Run show ``lumpdyn modal --front gold``'s
-frequencies, and a reload shows the last run again (the project reopens as it was left)."""
+frequencies, and a reload shows the last run again (the project reopens as it was left).  The Test tab's
+flows are in tests/panel/test_testlab_browser.py."""
 
 from __future__ import annotations
 
@@ -97,39 +98,4 @@ def test_gold_front_spring_and_run_show_modal_front_gold(browser, panel, tmp_pat
     page.get_by_test_id("run").wait_for(timeout=120000)
     assert _table(page)[1] == freqs
     assert page.get_by_test_id("front-spring").get_by_label("gold").is_checked()
-    page.close()
-
-
-def test_upload_auto_select_and_a_truncated_upload(browser, panel, test_uff, tmp_path):
-    from lumpdyn.ema.io.read import read_frf
-    from lumpdyn.workflows.ema import run_identify
-
-    page, messages, _ = _open(browser, panel)
-    page.locator("#tab-test").click()
-    upload = page.get_by_test_id("basket-upload").locator("input[type=file]")
-    upload.set_input_files(str(test_uff / "test.uff"))
-    page.get_by_test_id("basket").get_by_text("test.uff").wait_for(timeout=120000)
-    page.get_by_test_id("order").locator("input").fill("40")
-    page.get_by_test_id("auto-select").click()
-    rows = page.get_by_test_id("modes-table").locator("tbody tr")
-    rows.first.wait_for(timeout=180000)
-    shown = [float(rows.nth(i).locator("td").nth(1).get_attribute("data-value")) for i in range(rows.count())]
-    own = run_identify([read_frf(test_uff / "test.uff")], None, 40, select="auto").to_dict()["modes"]
-    assert shown == [m["frequency_hz"] for m in own]
-    assert len(shown) == 3  # the three body modes of the synthetic test
-    src = page.get_by_test_id("stabilization").get_attribute("src")
-    assert src.startswith("data:image/png;base64,") and len(src) > 10000
-    assert (panel.folder / "basket" / "test.uff").read_bytes() == (test_uff / "test.uff").read_bytes()
-    # a truncated UFF: one line on the page, and the basket keeps the first file only
-    upload.set_input_files(str(test_uff / "cut.uff"))
-    err = page.get_by_test_id("test-error")
-    err.get_by_text("cut.uff").wait_for(timeout=120000)
-    assert "truncated" in err.inner_text() and "\n" not in err.inner_text().strip()
-    assert page.get_by_test_id("basket").locator("li").all_inner_texts() == ["test.uff"]
-    assert sorted(p.name for p in (panel.folder / "basket").iterdir()) == ["test.uff"]
-    assert not _errors(messages), messages
-    shot = tmp_path / "panel-test.png"
-    page.screenshot(path=str(shot), full_page=True)
-    if SHOTS:
-        shutil.copy(shot, Path(SHOTS) / "panel-test.png")
     page.close()
