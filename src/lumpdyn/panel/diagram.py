@@ -17,7 +17,7 @@ LETTER_STYLE = {
     "v": ("stable frequency and vector", "triangle-up", "#1f77b4"),
     "d": ("stable frequency and damping", "square", "#2ca02c"),
     "f": ("stable frequency", "diamond", "#9467bd"),
-    "o": ("unstable (new)", "x-thin", "#999999"),
+    "o": ("unstable (new)", "x", "#aaaaaa"),
 }
 #: the index of the picked-poles trace in :func:`stabilization_figure`'s data
 PICKED_TRACE = len(LETTER_STYLE) + 1
