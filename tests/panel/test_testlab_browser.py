@@ -97,6 +97,14 @@ def _wait_count(page, n: int) -> None:
                            arg=n, timeout=WAIT)  # fmt: skip
 
 
+def _wait_values(page, values) -> None:
+    """Until the modes table shows exactly ``values`` (its data-value attributes)."""
+    want = [repr(float(v)) for v in values]
+    page.wait_for_function("(want) => { const rows = document.querySelectorAll('[data-testid=modes-table] tbody tr');"
+                           " const got = Array.from(rows).map(r => r.querySelectorAll('td')[1].dataset.value);"
+                           " return JSON.stringify(got) === JSON.stringify(want); }", arg=want, timeout=WAIT)  # fmt: skip
+
+
 def _library(test_uff):
     from lumpdyn.ema.identification.identify import IdentifyOptions, identify
     from lumpdyn.ema.identification.picked import identify_picked, stabilization_diagram
@@ -226,8 +234,11 @@ def test_two_files_in_the_basket_and_picking_one(browser, panel, test_uff, tmp_p
     page.get_by_test_id("auto-select").click()
     page.wait_for_function("() => document.querySelectorAll('[data-testid=modes-table] tbody tr').length > 0",
                            timeout=WAIT)  # fmt: skip
+    auto_four = _shown(page)
     page.get_by_test_id("basket").get_by_label("test.uff").check()
-    _wait_count(page, len(before))
+    _wait_values(page, before)  # (four.uff's modes are three as well: waited for by value)
     assert _shown(page) == before
+    page.get_by_test_id("basket").get_by_label("four.uff").check()
+    _wait_values(page, auto_four)  # and four.uff's picks are its own
     assert not _errors(messages), messages
     page.close()
