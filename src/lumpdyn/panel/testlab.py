@@ -214,6 +214,7 @@ def tab(project):
                  **{"data-testid": "synthesis"}),  # fmt: skip
         html.Div(dcc.Graph(id="shapes-graph", figure=shown["shapes"], config=graph), **{"data-testid": "test-shapes"}),
         dcc.Store(id="test-state", data=state),
+        dcc.Store(id="test-uploaded", data=0),  # counts good uploads: a file replaced under its name is drawn again
     ])  # fmt: skip
 
 
@@ -229,10 +230,10 @@ def register(app, project) -> None:
     lab = lab_of(project)
 
     @app.callback(Output("basket-pick", "options"), Output("basket-pick", "value"),
-                  Output("test-error", "children", allow_duplicate=True),
+                  Output("test-error", "children", allow_duplicate=True), Output("test-uploaded", "data"),
                   Input("basket-upload-input", "contents"), State("basket-upload-input", "filename"),
-                  prevent_initial_call=True)  # fmt: skip
-    def _upload(contents, filenames):
+                  State("test-uploaded", "data"), prevent_initial_call=True)  # fmt: skip
+    def _upload(contents, filenames, uploaded):
         contents = contents if isinstance(contents, list) else [contents]
         filenames = filenames if isinstance(filenames, list) else [filenames]
         added, errors = [], []
@@ -242,7 +243,9 @@ def register(app, project) -> None:
             except LumpdynError as e:
                 errors.append(str(e).splitlines()[0])
         names = workbench.basket(project.folder)
-        return names, (added[-1] if added else dash.no_update), "; ".join(errors)
+        if not added:
+            return names, dash.no_update, "; ".join(errors), dash.no_update
+        return names, added[-1], "; ".join(errors), int(uploaded or 0) + 1
 
     def _store(state, doc, how):
         if not state.get("file"):
@@ -257,14 +260,14 @@ def register(app, project) -> None:
                   Output("test-error", "children", allow_duplicate=True), Output("picks-info", "children"),
                   Input("basket-pick", "value"), Input("order", "value"), Input("auto-select", "n_clicks"),
                   Input("stabilization-graph", "clickData"), Input("synthesis-frf", "value"),
-                  State("test-state", "data"), prevent_initial_call=True)  # fmt: skip
-    def _work(name, order, n_auto, click, output, state):
+                  Input("test-uploaded", "data"), State("test-state", "data"), prevent_initial_call=True)  # fmt: skip
+    def _work(name, order, n_auto, click, output, uploaded, state):
         nu = dash.no_update
         trigger = ctx.triggered_id
         state = dict(state or {"file": None, "order": DEFAULT_ORDER, "poles": [], "how": ""})
         output = None if output in (None, "sum") else output
         try:
-            if trigger in ("basket-pick", "order"):
+            if trigger in ("basket-pick", "order", "test-uploaded"):
                 new = {"file": name, "order": int(order) if order is not None else DEFAULT_ORDER, "poles": [],
                        "how": ""}  # fmt: skip
                 lab.options(new["order"])  # checked before the work
