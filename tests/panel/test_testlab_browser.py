@@ -207,7 +207,9 @@ def test_upload_diagram_auto_select_pick_truncated_upload_and_reload(browser, pa
 
 def test_two_files_in_the_basket_and_picking_one(browser, panel, test_uff, tmp_path):
     """A second file (a UFF of the test's first four outputs) joins the basket and is picked: its own
-    diagram, no picks; auto-select on it; picking the first file again shows the first file's picks."""
+    diagram, no picks; auto-select on it; picking the first file again shows the first file's picks,
+    and the second again its own.  An empty file and a wrong type are one line each and change
+    nothing; the second file replaced under its name by other bytes is drawn again, without picks."""
     from lumpdyn.ema.data import FRFData
     from lumpdyn.ema.io.read import read_frf
     from lumpdyn.ema.io.uff import write_uff58
@@ -240,5 +242,22 @@ def test_two_files_in_the_basket_and_picking_one(browser, panel, test_uff, tmp_p
     assert _shown(page) == before
     page.get_by_test_id("basket").get_by_label("four.uff").check()
     _wait_values(page, auto_four)  # and four.uff's picks are its own
+    # an empty file and a wrong type: one line each, the basket as it was, the picks standing
+    (tmp_path / "empty.uff").write_bytes(b"")
+    (tmp_path / "notes.docx").write_bytes(b"PK\x03\x04 not an FRF file")
+    err = page.get_by_test_id("error")
+    for bad, words in (("empty.uff", "empty"), ("notes.docx", "not an FRF file")):
+        upload.set_input_files(str(tmp_path / bad))
+        err.get_by_text(bad).wait_for(timeout=WAIT)
+        assert words in err.inner_text() and "\n" not in err.inner_text().strip()
+        assert sorted(page.get_by_test_id("basket").locator("label").all_inner_texts()) == ["four.uff", "test.uff"]
+        assert _shown(page) == auto_four
+    # four.uff replaced under its own name by other bytes (six outputs): drawn again, its old picks gone
+    six = FRFData(frf.frequency_hz, frf.frf[:6], frf.outputs[:6], frf.references, kind=frf.kind)
+    (tmp_path / "six").mkdir()
+    write_uff58(tmp_path / "six" / "four.uff", six, coherence=False)
+    upload.set_input_files(str(tmp_path / "six" / "four.uff"))
+    _wait_count(page, 0)
+    assert (panel.folder / "basket" / "four.uff").read_bytes() == (tmp_path / "six" / "four.uff").read_bytes()
     assert not _errors(messages), messages
     page.close()
