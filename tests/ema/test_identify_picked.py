@@ -176,3 +176,20 @@ def test_identify_options_object_equals_the_keywords():
         warnings.simplefilter("ignore")
         full = identify(frf, options=opts)
     assert np.array_equal(stabilization_diagram(frf, opts).poles.pole, full.diagram.poles.pole)
+
+
+def test_two_acquisitions_sharing_points_give_identify_modes():
+    """Stacked acquisitions with shared points (the merge of their residues, the cross-check): the
+    same preparation, so the same modes as identify to 1e-9."""
+    from lumpdyn.ema.hard_sets import hard_case
+
+    case = hard_case("roving", seed=3)
+    sets = list(case.acquisitions)
+    opts = IdentifyOptions(band_hz=case.band_hz, max_order=60)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        modes = identify(sets, options=opts)
+        picked = identify_picked(sets, modes.poles, opts, diagram=modes.diagram)
+    assert modes.shared_points and picked.shared_points == modes.shared_points
+    assert len(modes) >= 2
+    _same(modes.to_dict(), picked.to_dict())
