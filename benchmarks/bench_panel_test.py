@@ -14,7 +14,7 @@ Data: bench_ema.py's set, ``lumpdyn.ema.synthetic.car_like("full")`` (8 outputs 
 
 Run: ``PYTHONPATH=src python benchmarks/bench_panel_test.py [--repeat 7] [--clicks 21]``.  The
 machine is shared: the load (``uptime``) is printed before and after; medians and fastest are
-printed, the fastest being the least disturbed by other work.
+printed, the fastest being the least disturbed by other work, and the median process CPU time.
 """
 
 from __future__ import annotations
@@ -44,20 +44,29 @@ def _uptime() -> str:
         return f"load average {os.getloadavg()}"
 
 
+CPU: dict = {}  # id(times) -> the process CPU times of the same calls
+
+
 def _timed(fn, repeat):
-    times, out = [], None
+    times, cpu, out = [], [], None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = fn()
+        cpu.append(time.process_time() - c0)
         times.append(time.perf_counter() - t0)
+    CPU[id(times)] = cpu
     return times, out
 
 
 def _line(name, times, target=None):
+    """One line: wall-clock median and fastest, and the median process CPU time (less load-sensitive
+    on a shared machine: the wall clock of a busy box mostly measures the wait for a core)."""
     med, best = statistics.median(times), min(times)
+    cpu = CPU.get(id(times))
     verdict = "" if target is None else (f"  target < {target:g} s: {'reached' if med < target else 'NOT reached'}"
                                          f" (median)")  # fmt: skip
-    print(f"{name:58s} median {med * 1000:8.1f} ms  fastest {best * 1000:8.1f} ms  (n={len(times)}){verdict}")
+    print(f"{name:56s} median {med * 1000:7.1f} ms  fastest {best * 1000:7.1f} ms"
+          + (f"  cpu {statistics.median(cpu) * 1000:7.1f} ms" if cpu else "") + f"  (n={len(times)}){verdict}")
     return med
 
 
@@ -114,14 +123,16 @@ def main() -> int:
         base = dict(state, poles=testlab._auto_poles(auto, d), how="auto")
         spare = [int(i) for i in np.flatnonzero((d.order == d.poles.orders[-1]) & (d.status != "s"))]
         st = dict(base)
-        clicks, sizes = [], []
+        clicks, cpu, sizes = [], [], []
         for k in range(args.clicks):
             idx = spare[(k // 2) % len(spare)]  # picked on the even clicks, unpicked on the odd
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             out = testlab.on_pick(lab, st, idx)
             sizes.append(send({k2: out[k2] for k2 in ("synthesis", "shapes", "picked_trace", "picked_lines")}))
+            cpu.append(time.process_time() - c0)
             clicks.append(time.perf_counter() - t0)
             st = out["state"]
+        CPU[id(clicks)] = cpu
         print(f"pole click: {len(auto)} poles of identify's selection picked, one more picked or unpicked per click;"
               f" sent {statistics.median(sizes) / 1e3:.0f} kB")  # fmt: skip
         med_c = _line("pole click -> shapes + synthesis (on_pick + JSON)", clicks, CLICK_TARGET_S)
