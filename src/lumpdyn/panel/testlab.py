@@ -158,15 +158,24 @@ def pick(lab, state, index) -> tuple[dict, object]:
 def on_pick(lab, state, index, output=None) -> dict:
     """A click's work (what the callback runs, and the benchmark times): the new picks, their modes
     (the shape fit on the cached diagram), the table, the synthesis, the shapes and the diagram's
-    picked trace."""
-    from lumpdyn.panel import diagram as fig
+    picked trace (:func:`shown_picks`)."""
 
     new, modes = pick(lab, state, index)
-    d = lab.diagram(new["file"], lab.options(new["order"]))
-    syn, shapes = _synthesis_and_shapes(lab, new, modes, output)
+    return shown_picks(lab, new, modes, output)
+
+
+def shown_picks(lab, state, modes=None, output=None) -> dict:
+    """What changes on the tab when the picks of ``state`` change (their ``modes``, fitted here where
+    not given): the state, the modes' dict and table, synthesis, shapes, the synthesis menu and the
+    diagram's picked trace and lines (the diagram itself is not sent again)."""
+    from lumpdyn.panel import diagram as fig
+
+    modes = _modes(lab, state) if modes is None else modes
+    d = lab.diagram(state["file"], lab.options(state["order"]))
+    syn, shapes = _synthesis_and_shapes(lab, state, modes, output)
     doc = modes.to_dict() if modes is not None else None
-    return {"state": new, "doc": doc, "modes": modes_table(doc), "synthesis": syn, "shapes": shapes,
-            "picked_trace": fig.picked_trace(d, new["poles"]), "picked_lines": fig.picked_lines(new["poles"]),
+    return {"state": state, "doc": doc, "modes": modes_table(doc), "synthesis": syn, "shapes": shapes,
+            "picked_trace": fig.picked_trace(d, state["poles"]), "picked_lines": fig.picked_lines(state["poles"]),
             "outputs": _outputs_of(modes)}  # fmt: skip
 
 
@@ -285,7 +294,7 @@ def register(app, project) -> None:
                 if len(auto) == 0:
                     raise InputError(auto.message or "no physical pole found")
                 new = dict(state, poles=_auto_poles(auto, lab.diagram(state["file"], opts)), how="auto")
-                out = _after(new, output)
+                out = shown_picks(lab, new, None, output)
                 _store(new, out["doc"], "auto")
                 project.add_run("ema identify", {"files": state["file"], "order": state["order"], "select": "auto"},
                                 None, dumps(auto.to_dict()))  # fmt: skip
@@ -310,13 +319,3 @@ def register(app, project) -> None:
         patch["layout"]["shapes"] = out["picked_lines"]
         return (patch, out["modes"], out["synthesis"], out["shapes"], out["outputs"], new, "",
                 _info(new, out["doc"]))  # fmt: skip
-
-    def _after(new, output):
-        from lumpdyn.panel import diagram as fig
-
-        modes = _modes(lab, new)
-        d = lab.diagram(new["file"], lab.options(new["order"]))
-        syn, shapes = _synthesis_and_shapes(lab, new, modes, output)
-        doc = modes.to_dict() if modes is not None else None
-        return {"doc": doc, "modes": modes_table(doc), "synthesis": syn, "shapes": shapes, "outputs": _outputs_of(modes),
-                "picked_trace": fig.picked_trace(d, new["poles"]), "picked_lines": fig.picked_lines(new["poles"])}

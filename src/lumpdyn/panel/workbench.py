@@ -194,7 +194,8 @@ class Lab:
         return sha, self.files.get(sha, read)
 
     @staticmethod
-    def options(max_order) -> "IdentifyOptions":  # noqa: F821 (imported when called)
+    def options(max_order):
+        """The :class:`~lumpdyn.ema.identification.identify.IdentifyOptions` of the tab's fields (the order)."""
         from lumpdyn.ema.identification.identify import IdentifyOptions
 
         try:
