@@ -225,14 +225,30 @@ def whole(data, truth, args):
 
         floor = [sys.executable, "-c", "import numpy, json; print(json.dumps({}))"]
         reading = [sys.executable, "-c", READ_SCRIPT, path]
-        t_ours, t_theirs, t_floor, t_read = [], [], [], []
+        env_pyc = compiled_env(env, tmp)
+        cpu_pyc = []
+
+        def run_pyc(cmd):
+            t0, c0 = time.perf_counter(), _children_cpu()
+            out = subprocess.run(cmd, env=env_pyc, capture_output=True, text=True, check=True).stdout
+            cpu_pyc.append(_children_cpu() - c0)
+            return time.perf_counter() - t0, json.loads(out)
+
+        subprocess.run(ours, env=env_pyc, capture_output=True, check=True)  # warm-up: writes the bytecode
+        subprocess.run(reading, env=env_pyc, capture_output=True, check=True)
+        t_ours, t_theirs, t_floor, t_read, t_pyc, t_read_pyc = [], [], [], [], [], []
         for _ in range(args.whole_repeat):  # interleaved, so all see the same load
             dt, res_ours = run(ours)
             t_ours.append(dt)
             dt, res_theirs = run(theirs)
             t_theirs.append(dt)
+            dt, res_pyc = run_pyc(ours)
+            t_pyc.append(dt)
             t_floor.append(run(floor)[0])
             t_read.append(run(reading)[0])
+            t_read_pyc.append(run_pyc(reading)[0])
+        cpu_pyc = cpu_pyc[::2]  # the identify runs (reading runs interleaved)
+        assert res_pyc == res_ours, "the compiled-bytecode process gave another answer"
     f_ours = [m["frequency_hz"] for m in res_ours["modes"]]
     z_ours = [m["damping_ratio"] for m in res_ours["modes"]]
     fe, ze = errors(f_ours, z_ours, truth)
@@ -252,6 +268,13 @@ def whole(data, truth, args):
     print(f"  ratio sdypy-EMA / lumpdyn: medians {statistics.median(t_theirs) / statistics.median(t_ours):.1f}x, "
           f"fastest {min(t_theirs) / min(t_ours):.1f}x (issue 17 target 10x: "
           f"{'reached' if statistics.median(t_theirs) >= 10 * statistics.median(t_ours) else 'NOT reached'})")
+    m_pyc = statistics.median(t_pyc)
+    print(f"  lumpdyn ema identify, compiled bytecode (as installed; sdypy-EMA's script runs so already): median "
+          f"{m_pyc:.3f} s, fastest {min(t_pyc):.3f} s, CPU {statistics.median(cpu_pyc):.3f} s; start-up + read "
+          f"{statistics.median(t_read_pyc):.3f} s")
+    print(f"  ratio sdypy-EMA / lumpdyn with compiled bytecode: medians {statistics.median(t_theirs) / m_pyc:.1f}x, "
+          f"fastest {min(t_theirs) / min(t_pyc):.1f}x, CPU {c2 / statistics.median(cpu_pyc):.1f}x (target 10x: "
+          f"{'reached' if statistics.median(t_theirs) >= 10 * m_pyc else 'NOT reached'})")
     budget = statistics.median(t_theirs) / 20
     t_id = statistics.median(t_ours) - statistics.median(t_read)
     print(f"\n20x budget, start to JSON: {budget:.3f} s; start-up + read alone take "
@@ -262,6 +285,17 @@ def whole(data, truth, args):
         t_la = timed(lambda: bare_denominators(args.order // 2, data.n_outputs), args.repeat)[0]
     print(f"the diagram's bare linear algebra alone (the {args.order // 2} orders' rank-k updates and LU solves, "
           f"no roots): {t_la:.3f} s")
+
+
+def compiled_env(env, tmp):
+    """``env`` with a bytecode cache of its own (``PYTHONPYCACHEPREFIX`` in ``tmp``, writing allowed):
+    a process run with it after one warm-up run imports every module from compiled bytecode, as an
+    installed package does (pip compiles on install; sdypy-EMA, pyuff and numpy have theirs in
+    site-packages), where lumpdyn's source tree under ``PYTHONDONTWRITEBYTECODE`` (this machine's
+    setting) compiles each of its modules at every start."""
+    out = dict(env, PYTHONPYCACHEPREFIX=os.path.join(tmp, "pycache"))
+    out.pop("PYTHONDONTWRITEBYTECODE", None)
+    return out
 
 
 def _children_cpu():
@@ -293,12 +327,17 @@ def many(args, EMA, order=100):
         ours = [sys.executable, "-m", "lumpdyn.cli.main", "ema", "identify", path, "--order", str(order), "--json"]
         theirs = [sys.executable, "-c", SDYPY_SCRIPT, path, str(order // 2), json.dumps(list(truth.frequency_hz))]
         reading = [sys.executable, "-c", READ_SCRIPT, path]
-        t_ours, t_theirs, t_read, c_ours = [], [], [], []
+        env_pyc = compiled_env(env, tmp)
+        subprocess.run(ours, env=env_pyc, capture_output=True, check=True)  # warm-up: writes the bytecode
+        t_ours, t_theirs, t_read, c_ours, t_pyc = [], [], [], [], []
         for _ in range(repeat):  # interleaved, so all see the same load
             t0, c0 = time.perf_counter(), _children_cpu()
             res = json.loads(subprocess.run(ours, env=env, capture_output=True, text=True, check=True).stdout)
             t_ours.append(time.perf_counter() - t0)
             c_ours.append(_children_cpu() - c0)
+            t0 = time.perf_counter()
+            subprocess.run(ours, env=env_pyc, capture_output=True, text=True, check=True)
+            t_pyc.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
             subprocess.run(reading, env=env, capture_output=True, text=True, check=True)
             t_read.append(time.perf_counter() - t0)
@@ -318,6 +357,7 @@ def many(args, EMA, order=100):
           f"damping {100 * ze.max():.2f} %; target under 5 s: {'reached' if med < 5 else 'NOT reached'}")
     print(f"  lumpdyn ema identify, CPU time of the process (user + system, less load-sensitive): median "
           f"{statistics.median(c_ours):.3f} s")
+    print(f"  lumpdyn ema identify, compiled bytecode (as installed): median {statistics.median(t_pyc):.3f} s")
     print(f"  lumpdyn start-up + read alone: median {statistics.median(t_read):.3f} s")
     if t_theirs:
         fe2, ze2 = errors(res2["frequency_hz"], res2["damping_ratio"], truth)

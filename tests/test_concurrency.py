@@ -141,7 +141,7 @@ def test_library_calls_leave_process_wide_state_as_they_found_it(tmp_path):
 THREAD_SETTERS = {"threads.py", "studies/executors.py"}
 #: set inside identification calls today, each to be removed by the identification's owners (the
 #: test fails when one is gone and still listed, so the list only shrinks)
-KNOWN_SETTERS = {"ema/identification/confirm.py", "ema/identification/nls.py", "ema/identification/plscf.py"}
+KNOWN_SETTERS: set = set()  # confirm.py, nls.py, plscf.py: the caller's context (lumpdyn.threads) since issue 17
 
 
 def test_no_library_module_sets_blas_threads_outside_the_callers_context():

@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.identification.lsfd import _real_basis
@@ -23,6 +22,7 @@ from lumpdyn.ema.identification.noise import LEVERAGE_FLOOR, PRECISION, Noise, n
 from lumpdyn.ema.identification.select import Selection, candidates, select_auto
 from lumpdyn.ema.identification.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
+from lumpdyn.threads import blas_threads
 from lumpdyn.fe.modes import mac
 
 
@@ -122,7 +122,7 @@ def confirm(frf: FRFData, poles, band_hz=None, *, residuals: bool = True, penalt
     n_col = 2 * lam.size + 2 * residuals
     if n_col >= rhs.shape[0]:
         raise InputError(f"{lam.size} candidate poles cannot be tested on {f.size} lines")
-    with threadpool_limits(1):
+    with blas_threads(1):
         if noise is None:  # from the fit with every candidate
             noise = _noise_of(frf, lam, band_hz, residuals)
         if lam.size == 0:
@@ -161,7 +161,7 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
     f, rhs = _lines(frf, band_hz)
     n_f, n_frf = f.size, rhs.shape[1]
     wt = _row_weights(noise, rhs.shape)
-    with threadpool_limits(1):
+    with blas_threads(1):
         misfit = _gains(f, rhs, lam, frf.kind, residuals, wt)[1] if lam.size else rhs * wt
     e = np.sum(misfit[:n_f] ** 2 + misfit[n_f:] ** 2, axis=1)  # per line, in noise units
     dof = 1 - (2 * lam.size + 2 * residuals) / (2 * n_f)
@@ -375,7 +375,7 @@ def _fits_better(frf, lam, before, band, residuals, noise) -> bool:
     once it is refined alone)."""
     f, rhs = _lines(frf, band)
     wt = _row_weights(noise, rhs.shape)
-    with threadpool_limits(1):
+    with blas_threads(1):
         chi2 = [float(np.sum(_gains(f, rhs, p, frf.kind, residuals, wt)[1] ** 2)) for p in (lam, before)]
     return chi2[1] - chi2[0] > (lam.size - before.size) * bic_penalty(f.size, rhs.shape[1])
 
@@ -386,7 +386,7 @@ def _noise_of(frf, lam, band, residuals, noise=None):
     wt = _row_weights(noise, rhs.shape)
     if lam.size == 0:
         return noise_model(rhs, np.zeros_like(rhs), 2 * residuals)
-    with threadpool_limits(1):
+    with blas_threads(1):
         _, misfit, hat = _gains(f, rhs, lam, frf.kind, residuals, wt, leverage=True)
     misfit = misfit / wt
     return with_coherence(noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals, leverage=hat),

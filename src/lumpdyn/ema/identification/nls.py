@@ -13,16 +13,15 @@ step of :func:`lumpdyn.ema.identification.identify.identify`.
 
 from __future__ import annotations
 
-import contextlib
 from dataclasses import dataclass
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.identification.lsfd import _POWER, _real_basis
 from lumpdyn.ema.identification.plscf import band_slice
 from lumpdyn.errors import InputError
+from lumpdyn.threads import blas_threads as thread_limit
 
 
 @dataclass(frozen=True)
@@ -211,15 +210,14 @@ def refine(frf: FRFData, poles, band_hz=None, *, noise=None, residuals: bool = T
         Weight of each line of the band (the inverse of the noise's standard deviation profile
         along frequency, :func:`lumpdyn.ema.identification.confirm.noise_model`); uniform when None.
     blas_threads : int or None
-        BLAS threads (threadpoolctl): the matrices are tall and thin, where several threads
+        BLAS threads (:func:`lumpdyn.threads.blas_threads`: inside a caller's limit, that limit): the matrices are tall and thin, where several threads
         cost tens of times more than they give; None leaves the setting alone.
 
     Returns
     -------
     NLSResult
     """
-    limit = threadpool_limits(blas_threads) if blas_threads else contextlib.nullcontext()
-    with limit:
+    with thread_limit(blas_threads or None):
         return _refine(frf, poles, band_hz, noise, residuals, max_shift, max_nfev, line_weight, damping_max)
 
 

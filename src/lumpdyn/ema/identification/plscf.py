@@ -31,16 +31,15 @@ method: a new standard for modal parameter estimation?", Shock and Vibration 11 
 
 from __future__ import annotations
 
-import contextlib
 from dataclasses import dataclass, field
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from lumpdyn.ema.identification._normal import _lag_sums, _reduced_system, _solve_denominator  # noqa: F401 (_lag_sums: tests)
 from lumpdyn.ema.identification._polyroots import arrange_blocks, block_values, next_roots, powers
 from lumpdyn.ema.data import FRFData
 from lumpdyn.errors import InputError
+from lumpdyn.threads import blas_threads as thread_limit
 
 WEIGHTINGS = ("uniform", "output", "inverse", "coherence")
 
@@ -199,7 +198,8 @@ def plscf(frf: FRFData, band_hz=None, max_order: int = 64, *, orders=None, weigh
     roots : str
         ``aberth`` (warm-started iteration, eigen-solver fallback) or ``eig`` (always dense).
     blas_threads : int or None
-        BLAS threads while the orders are solved (threadpoolctl).  The per-order matrices are
+        BLAS threads while the orders are solved (:func:`lumpdyn.threads.blas_threads`: inside a
+        caller's limit, that limit, at no cost).  The per-order matrices are
         small, and several BLAS threads on them cost more than they give (tens of times slower
         on two shared cores); None leaves the thread setting alone.
 
@@ -230,8 +230,7 @@ def plscf(frf: FRFData, band_hz=None, max_order: int = 64, *, orders=None, weigh
     w = _weights(frf, idx, weighting)
     dt = 1.0 / (2.0 * f[-1])
     theta = 2 * np.pi * f * dt
-    limit = threadpool_limits(blas_threads) if blas_threads else contextlib.nullcontext()
-    with limit:
+    with thread_limit(blas_threads or None):
         red = _reduced_system(theta, h, w, p_max)
         order, pole, keep_v, fallbacks, beyond = _all_orders(red, orders, m, h.shape[0], dt, (f[0], f[-1]),
                                                              damping_range, roots == "aberth")

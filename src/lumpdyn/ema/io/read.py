@@ -35,11 +35,13 @@ def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
     DataFileError
         For an unknown extension or a file its reader refuses.
     """
-    from lumpdyn.ema.io import tabular, textfrf, uff
-
     ext = Path(path).suffix.lower()
-    if ext in (".uff", ".unv"):
+    if ext in (".uff", ".unv"):  # each reader imported where its format is read (process start of `ema identify`)
+        from lumpdyn.ema.io import uff
+
         return uff.read_uff_frf(path, kind=kind)
+    from lumpdyn.ema.io import tabular, textfrf
+
     if ext == ".csv" and tabular.is_frf_csv(path):
         return tabular.read_frf_csv(path, kind=kind)  # lumpdyn's own CSV: its header names every FRF
     if ext == ".npz":
