@@ -19,7 +19,12 @@ one that only imports numpy (the start-up floor of any numpy program on the mach
 that does what ``ema identify`` does before and after the identification (its imports, the UFF
 read, JSON out): what is left of sdypy-EMA's time / 20 after it is the time a 20x process leaves
 for the identification, printed beside what it takes in the whole process (the median of the
-whole process less that of start-up + read), and beside the diagram's bare LAPACK work.
+whole process less that of start-up + read), and beside the diagram's bare LAPACK work.  The
+lumpdyn process is timed twice, interleaved: as it runs from this source tree (under
+``PYTHONDONTWRITEBYTECODE``, set on this machine, Python compiles every lumpdyn module at every
+start: 0.08 s of CPU, more of the wall clock under load) and from compiled bytecode (a bytecode
+cache of its own, written by one untimed warm-up run), as an installed package runs and as
+sdypy-EMA's script runs (its packages have their ``__pycache__`` in site-packages).
 
 The whole in-process identification (``identify``: diagram, confirmed selection, NLS, shapes) is
 timed beside them on the same data, against the same sdypy-EMA figure.

@@ -100,9 +100,10 @@ def read_sets(path, wanted=None, skipped: Counter | None = None) -> list[dict]:
     if not path.is_file():
         raise DataFileError(f"{path}: no such file")
     raw = read_bytes(path)
-    if raw.strip() and b"    -1" not in raw:
+    blank = not raw or raw.isspace()  # raw.strip() without a copy of the file
+    if not blank and b"    -1" not in raw:
         raise DataFileError(f"{path}: not a UFF file (no '    -1' dataset delimiters)")
-    if raw.strip() and not _closed(raw):
+    if not blank and not _closed(raw):
         raise DataFileError(f"{path}: truncated UFF file (the last dataset has no closing '-1' line)")
     try:
         with ignored():  # pyuff's own warnings (not catch_warnings: thread-safe, lumpdyn._warnings)
@@ -161,14 +162,14 @@ def _ascii_58(u, i: int, raw: bytes, block: tuple[int, int]) -> dict | None:
     d = u.read_sets(i, header_only=True)
     if int(d.get("binary", 0)):
         return None
-    lines = raw[block[0]:block[1]].splitlines()
-    if len(lines) < 13:
+    body = _after_lines(raw, block[0], block[1], 13)
+    if body is None:
         return None
     n, odt, even = int(d["num_pts"]), int(d["ord_data_type"]), int(d["abscissa_spacing"]) == 1
     if odt not in (2, 4, 5, 6):
         return None
     per = (1 if odt in (2, 4) else 2) + (0 if even else 1)
-    text = b" ".join(lines[13:])
+    text = raw[body:block[1]]  # the values' lines: their line breaks are blanks to np.fromstring
     if b"," in text:  # np.fromstring would take a decimal comma as the end of a number
         return None
     try:
@@ -184,11 +185,35 @@ def _ascii_58(u, i: int, raw: bytes, block: tuple[int, int]) -> dict | None:
     return d
 
 
+def _after_lines(raw: bytes, start: int, end: int, k: int) -> int | None:
+    """Offset in ``raw`` of the ``k``-th line of ``raw[start:end]`` (0-based; line breaks as
+    ``bytes.splitlines`` takes them: ``\\n``, ``\\r\\n``, ``\\r``), found without splitting the block;
+    ``end`` where the block has exactly ``k`` lines, None where it has fewer."""
+    pos = start
+    for i in range(k):
+        if pos >= end:
+            return None
+        n = raw.find(b"\n", pos, end)
+        r = raw.find(b"\r", pos, n if n >= 0 else end)  # a \r before the \n (or the block's end) only
+        if n < 0 and r < 0:  # a last line without a break: the block's k-th line if i == k - 1
+            return end if i == k - 1 else None
+        brk = n if r < 0 or (0 <= n < r) else r
+        pos = brk + (2 if brk == r and raw[brk + 1 : brk + 2] == b"\n" and brk + 1 < end else 1)
+    return pos
+
+
+_WHITESPACE = b" \t\n\r\x0b\x0c"  # what bytes.strip() takes off
+
+
 def _closed(raw: bytes) -> bool:
     """Whether the file ends with a dataset delimiter: a ``-1`` line, or (UFF 58b) ``    -1`` right after
-    the binary block, which ends in any bytes and need not end in a line break."""
-    tail = raw.rstrip()
-    return tail.rsplit(b"\n", 1)[-1].strip() == b"-1" or tail.endswith(b"    -1")
+    the binary block, which ends in any bytes and need not end in a line break.  (By offsets: a
+    strip or split of ``raw`` would copy the whole file.)"""
+    end = len(raw)
+    while end and raw[end - 1] in _WHITESPACE:
+        end -= 1
+    last = raw.rfind(b"\n", 0, end) + 1
+    return raw[last:end].strip() == b"-1" or raw.endswith(b"    -1", 0, end)
 
 
 _BYTE_ORDER = {1: "little", 2: "big"}
