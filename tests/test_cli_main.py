@@ -119,22 +119,19 @@ def test_ctrl_c_one_line_exit_130_no_partial_file(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_every_command_module_states_its_help_once():
-    """``lumpdyn --help`` reads each command module's ``COMMAND_HELP`` literal from its source: it
-    must be there, once (a second assignment would be what Python uses but not what --help shows),
-    and say the same as the registered parser."""
-    import ast
-    from pathlib import Path
+def test_every_command_is_declared_once_and_its_help_is_the_parsers():
+    """Each command's options and help are declared once (lumpdyn.workflows.commands, issue 18): the
+    list ``lumpdyn --help`` shows is the registered parser's help, and no name is declared twice."""
+    import argparse
 
     from lumpdyn.cli import main as cli_main
+    from lumpdyn.workflows.commands import commands
 
-    folder = Path(cli_main.__file__).parent
+    assert len(commands()) == len(set(commands()))
     for name in cli_main.COMMANDS:
-        tree = ast.parse((folder / f"{name}.py").read_text(encoding="utf-8"))
-        assigned = [n for n in tree.body if isinstance(n, ast.Assign)
-                    and any(getattr(t, "id", None) == "COMMAND_HELP" for t in n.targets)]
-        assert len(assigned) == 1, f"cli/{name}.py assigns COMMAND_HELP {len(assigned)} times"
-        assert cli_main._command_help(name) == ast.literal_eval(assigned[0].value), name
+        sub = next(a for a in cli_main.build_parser([name])._actions if isinstance(a, argparse._SubParsersAction))
+        shown = {c.dest: c.help for c in sub._choices_actions}
+        assert shown[name] == cli_main._command_help(name)[name], name
 
 
 def _all_parsers():

@@ -95,6 +95,8 @@ def test_library_messages_name_no_cli_option():
     offenders = []
     for pkg in LIBRARY:
         for path in sorted((SRC / pkg).rglob("*.py")):
+            if path.parent == SRC / "workflows" / "commands":  # the commands' declarations: the options'
+                continue  # own words, shared by both front ends (issue 18: one options description)
             offenders += [f"{path.relative_to(SRC)} {o}" for o in _offenders(path.read_text(encoding="utf-8"))]
     # the front ends (cli, panel: DESIGN.md) speak the command line's option names on purpose
     every = {p.relative_to(SRC).parts[0] for p in SRC.rglob("*.py") if p.parent != SRC} - {"data", "cli", "panel"}

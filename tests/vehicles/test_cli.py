@@ -9,7 +9,7 @@ from lumpdyn.cli import main as cli
 
 @pytest.fixture
 def run(monkeypatch, capsys):
-    monkeypatch.setattr(cli, "COMMANDS", ("vehicle",))
+    monkeypatch.setattr(cli, "COMMANDS", ("modal", "halfcar", "scale"))
 
     def go(*argv):
         rc = cli.main(list(argv))

@@ -20,7 +20,7 @@ from lumpdyn.vehicles.spring_rates import SOURCES
 
 @pytest.fixture
 def run(monkeypatch, capsys):
-    monkeypatch.setattr(cli, "COMMANDS", ("vehicle", "ema"))
+    monkeypatch.setattr(cli, "COMMANDS", ("modal", "halfcar", "scale", "ema"))
 
     def go(*argv):
         rc = cli.main(list(argv))

@@ -1,112 +1,95 @@
-"""Entry point of the ``lumpdyn`` command.
+"""Entry point of the ``lumpdyn`` command: parsers built from the declarations, one entry, printed.
 
-Each sub-command lives in its own module of this package and exposes
-``register(subparsers)``, which adds its parser and sets ``func`` to a callable
-``func(args) -> int``.  Errors of the :class:`lumpdyn.errors.LumpdynError`
-family become one line on stderr and exit code 2; Ctrl-C becomes one line and
-exit code 130.
-
-Command modules import numpy, scipy and matplotlib inside their ``run`` functions only,
-and declare ``COMMAND_HELP = {"command": "one-line help", ...}``: a module whose commands
-are not the one asked for is then not registered at all (a stub lists its commands), so
-``lumpdyn --help`` stays fast (``tests/test_cli_main.py`` checks the import list).
+Every command's options are declared once, as data, in :mod:`lumpdyn.workflows.commands` (the panel's
+API parses its fields with the same declarations); this module builds the argparse parsers from them
+(only the command asked for in full: ``lumpdyn --help`` imports no numpy), calls the command's entry
+and prints its ``--json`` document or its text.  Errors of the :class:`lumpdyn.errors.LumpdynError`
+family become one line on stderr and exit code 2; Ctrl-C becomes one line and exit code 130.
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 import warnings
 
 from lumpdyn import __version__
 from lumpdyn.errors import LumpdynError
+from lumpdyn.workflows.commands import ORDER, commands, subcommands
+from lumpdyn.workflows.options import Parser, UsageError, add_options, lazy
 
-# Modules of lumpdyn.cli that register sub-commands, in help order.
-COMMANDS = (
-    "solve",
-    "springs",
-    "vehicle",
-    "ema",
-    "frf",
-    "study",
-    "sweep",
-    "plan",
-    "update",
-    "report",
-    "panel",
-)
-
+#: the top-level commands, in help order (``panel`` is this package's own: cli/panel.py)
+COMMANDS = (*ORDER, "panel")
+PANEL_HELP = "the local control panel: a web page and a JSON API over the workflows"
 #: exit code of an interrupted run (128 + SIGINT), as shells report it
 EXIT_INTERRUPTED = 130
 
 
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose usage errors follow the one-line, exit-2 rule, with one prefix."""
+#: commands not yet declared, still registered by their own module (name -> module of lumpdyn.cli)
+LEGACY = {"springs": "springs", "ema": "ema", "study": "study", "sweep": "sweep", "plan": "plan",
+          "update": "update", "report": "report"}
 
-    def _get_value(self, action, arg_string):  # noqa: D401 - argparse API
-        """Choices are case-insensitive everywhere: a value matching a choice but for case becomes it."""
-        choices = action.choices
-        if choices and isinstance(arg_string, str) and not isinstance(choices, dict) and arg_string not in choices:
-            canonical = {str(c).lower(): c for c in choices if isinstance(c, str)}
-            arg_string = canonical.get(arg_string.lower(), arg_string)
-        return super()._get_value(action, arg_string)
 
-    def error(self, message: str):  # noqa: D401 - argparse API
-        where = self.prog[len("lumpdyn"):].strip()
-        self.exit(2, f"lumpdyn: error: {where + ': ' if where else ''}{message}\n")
+def _command_help(name: str) -> dict:
+    """``{name: one-line help}`` of a top-level command (read from its declaration)."""
+    if name in LEGACY:
+        import importlib
+
+        return {name: importlib.import_module(f"lumpdyn.cli.{LEGACY[name]}").COMMAND_HELP[name]}
+    return {name: PANEL_HELP if name == "panel" else commands()[name].help}
+
+
+def _value(x):
+    return x.fn() if isinstance(x, lazy) else x
+
+
+def _add(sub, c, rest: list) -> None:
+    """Add command ``c`` to ``sub``: in full, with its sub-commands (the one in ``rest`` or all)."""
+    p = sub.add_parser(c.name.split()[-1], help=c.help, description=_value(c.description),
+                       epilog=_value(c.epilog),
+                       formatter_class=argparse.RawDescriptionHelpFormatter if c.raw else argparse.HelpFormatter)
+    names = subcommands(c.name)
+    if not names:
+        add_options(p, c)
+        return
+    ss = p.add_subparsers(dest=c.defaults.get("dest", "subcommand"), metavar=c.defaults.get("metavar", "SUBCOMMAND"),
+                          parser_class=Parser)
+    ss.required = True
+    for name in names:
+        s = commands()[f"{c.name} {name}"]
+        if rest and rest[0] != name:
+            ss.add_parser(name, help=s.help, add_help=False)  # not asked for: listed, nothing imported
+        else:
+            _add(ss, s, rest[1:])
 
 
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
-    """The parser; only the sub-command named in ``argv`` is registered in full (see COMMAND_HELP)."""
-    parser = _Parser(
+    """The parser; only the command named in ``argv`` is registered in full."""
+    parser = Parser(
         prog="lumpdyn",
         description="Lumped-parameter FE models and modal analysis of scaled vehicles.",
         epilog="Conventions: --json prints one JSON object; --out FILE|DIR writes the main product; "
         "--png FILE|DIR writes figures; --uff FILE writes universal files. See README.md.",
     )
     parser.add_argument("--version", action="version", version=f"lumpdyn {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
     words = [w for w in (sys.argv[1:] if argv is None else argv) if not w.startswith("-")]
-    wanted = words[0] if words else None
-    sub.command_words = words  # a module with sub-commands of its own registers only the one named
     for name in COMMANDS:
-        helps = _command_help(name)
-        if helps is not None and wanted not in helps:
-            # not the command asked for: a stub for the command list, nothing imported
-            for command, text in helps.items():
-                sub.add_parser(command, help=text, add_help=False)
-            continue
-        importlib.import_module(f"lumpdyn.cli.{name}").register(sub)
+        if words[:1] != [name]:
+            sub.add_parser(name, help=_command_help(name)[name], add_help=False)
+        elif name in LEGACY:
+            import importlib
+
+            sub.command_words = words
+            importlib.import_module(f"lumpdyn.cli.{LEGACY[name]}").register(sub)
+        elif name == "panel":
+            from lumpdyn.cli import panel
+
+            panel.register(sub)
+        else:
+            _add(sub, commands()[name], words[1:])
     return parser
-
-
-def _command_help(name: str) -> dict | None:
-    """A command module's ``COMMAND_HELP`` literal, read from its source without importing it.
-
-    Only the literal is parsed (from ``COMMAND_HELP = {`` to the first ``}`` that closes it), so
-    listing the commands costs no import and almost no parsing."""
-    import ast
-    import os
-
-    path = os.path.join(os.path.dirname(__file__), f"{name}.py")
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except OSError:
-        return None
-    start = text.find("\nCOMMAND_HELP = {")
-    if start < 0:
-        return None
-    start += len("\nCOMMAND_HELP = ")
-    end = text.find("}", start)
-    while end >= 0:  # the first closing brace that ends a literal
-        try:
-            return dict(ast.literal_eval(text[start : end + 1]))
-        except (ValueError, SyntaxError):
-            end = text.find("}", end + 1)
-    return None
 
 
 def _one_line_warning(message, category, filename, lineno, file=None, line=None):
@@ -114,14 +97,33 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
     print(f"lumpdyn: warning: {message}", file=sys.stderr)
 
 
+def run(args) -> int:
+    """Run the parsed command: its entry, then its JSON or text, then what it says after them."""
+    if hasattr(args, "func"):  # the panel: a process of its own
+        return int(args.func(args) or 0)
+    from lumpdyn.workflows.files import dumps
+
+    res = args.command_entry.run(args)
+    text = dumps(res.to_dict()) if getattr(args, "json", False) else res.text()
+    if text:
+        print(text)
+    sys.stdout.flush()  # the results first, then the warnings (stderr)
+    for message in res.after:
+        warnings.warn(message, UserWarning, stacklevel=1)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _one_line_warning
-            parser = build_parser(argv)
-            args = parser.parse_args(argv)
             try:
-                return int(args.func(args) or 0)
+                args = build_parser(argv).parse_args(argv)
+            except UsageError as exc:  # as argparse exits on a usage error: SystemExit(2)
+                print(f"lumpdyn: error: {exc}", file=sys.stderr)
+                raise SystemExit(2) from None
+            try:
+                return run(args)
             except LumpdynError as exc:
                 print(f"lumpdyn: error: {exc}", file=sys.stderr)
                 return 2

@@ -7,13 +7,9 @@ Parsing only.  The panel is a front end beside the CLI (DESIGN.md's layers: ``cl
 
 from __future__ import annotations
 
-#: one-line help of each command this module registers (main lists them without importing more)
-COMMAND_HELP = {"panel": "the local control panel: a web page and a JSON API over the workflows"}
-
-
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "panel", help=COMMAND_HELP["panel"],
+        "panel", help="the local control panel: a web page and a JSON API over the workflows",
         description="Start the local control panel (docs/panel.md) on http://127.0.0.1:PORT/ with a random "
         "token, and open the browser. The first line printed is the URL with its token. Ctrl-C stops it.")  # fmt: skip
     p.add_argument("project", nargs="?", default=".", metavar="PROJECT_DIR",

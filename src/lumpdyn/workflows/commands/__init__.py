@@ -1,0 +1,45 @@
+"""Every command's declaration (:mod:`lumpdyn.workflows.options`): options as data and one entry.
+
+``commands()`` maps each command as typed (``"modal"``, ``"ema identify"``) to its
+:class:`~lumpdyn.workflows.options.Command`; a command with sub-commands (``ema``, ``springs``,
+``study``) is declared too, without an entry.  The modules below import nothing heavy at load time.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+#: declaration modules, in the order ``lumpdyn --help`` lists their commands
+MODULES = ("model",)
+#: top-level commands, in help order
+ORDER = ("solve", "springs", "modal", "halfcar", "scale", "ema", "frf", "study", "sweep", "plan", "update", "report")
+
+_REGISTRY: dict = {}
+
+
+def commands() -> dict:
+    """``{name: Command}`` of every declared command and sub-command."""
+    if not _REGISTRY:
+        for m in MODULES:
+            for c in importlib.import_module(f"{__name__}.{m}").COMMANDS:
+                if c.name in _REGISTRY:
+                    raise ValueError(f"command {c.name!r} declared twice")
+                _REGISTRY[c.name] = c
+    return _REGISTRY
+
+
+def command(name: str):
+    """The declaration of ``name`` (``"ema identify"``, or ``"ema/identify"`` as the API spells it)."""
+    from lumpdyn.errors import InputError
+
+    key = " ".join(name.replace("/", " ").split())
+    c = commands().get(key)
+    if c is None or c.entry is None:
+        names = [n for n, c in commands().items() if c.entry]
+        raise InputError(f"no command {name!r}; commands are {', '.join(names)}")
+    return c
+
+
+def subcommands(name: str) -> list:
+    """The sub-commands of ``name`` (``"ema"`` -> ``["identify", "frf", "correlate"]``), in declared order."""
+    return [n.split(" ", 1)[1] for n in commands() if n.startswith(name + " ")]
