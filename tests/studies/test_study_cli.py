@@ -79,7 +79,7 @@ def test_help_works_and_marks_the_varied_options(name, capsys):
     text = capsys.readouterr().out
     assert "--out DIR" in text and "not accepted: this study varies it" in text
     if name == "dh":  # the help and the check agree on the fewest values dh_values can space
-        from lumpdyn.cli.study import MIN_DH_STEPS
+        from lumpdyn.workflows.commands.studies import MIN_DH_STEPS
         from lumpdyn.errors import InputError
         from lumpdyn.studies.catalogue import dh_values
 
