@@ -26,7 +26,7 @@ EXIT_INTERRUPTED = 130
 
 
 #: commands not yet declared, still registered by their own module (name -> module of lumpdyn.cli)
-LEGACY = {"springs": "springs", "ema": "ema", "plan": "plan",
+LEGACY = {"ema": "ema", "plan": "plan",
           "update": "update", "report": "report"}
 
 
