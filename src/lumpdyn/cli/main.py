@@ -26,8 +26,7 @@ EXIT_INTERRUPTED = 130
 
 
 #: commands not yet declared, still registered by their own module (name -> module of lumpdyn.cli)
-LEGACY = {"ema": "ema", "plan": "plan",
-          "update": "update", "report": "report"}
+LEGACY = {"ema": "ema", }
 
 
 def _command_help(name: str) -> dict:
