@@ -38,7 +38,7 @@ def test_pair_far_apart_in_frequency_is_flagged():
 
 def test_rig_tolerance_default_covers_51_5_hz_against_a_50_hz_rig():
     # the rule of lumpdyn.ema.identification.select.flag_rig, |f - f_rig| <= tolerance f_rig, with the CLI default
-    from lumpdyn.cli.ema import RIG_TOLERANCE_PCT
+    from lumpdyn.workflows.commands.ema import RIG_TOLERANCE_PCT
 
     f = np.array([51.5, 53.0])
     assert (np.abs(f - 50.0) <= RIG_TOLERANCE_PCT / 100 * 50.0).tolist() == [True, False]

@@ -91,7 +91,7 @@ def test_the_message_scan_catches_cli_words():
 
 def test_library_messages_name_no_cli_option():
     """No library module names a CLI option in an error, warning or note (issue 12, item 16); the
-    command line rewords what it must (``lumpdyn.cli.common.option_words``, or its own checks)."""
+    command line rewords what it must (the words of its declaration, ``lumpdyn.workflows.options.Command.words``, or its own checks)."""
     offenders = []
     for pkg in LIBRARY:
         for path in sorted((SRC / pkg).rglob("*.py")):

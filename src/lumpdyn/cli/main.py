@@ -25,16 +25,8 @@ PANEL_HELP = "the local control panel: a web page and a JSON API over the workfl
 EXIT_INTERRUPTED = 130
 
 
-#: commands not yet declared, still registered by their own module (name -> module of lumpdyn.cli)
-LEGACY = {"ema": "ema", }
-
-
 def _command_help(name: str) -> dict:
     """``{name: one-line help}`` of a top-level command (read from its declaration)."""
-    if name in LEGACY:
-        import importlib
-
-        return {name: importlib.import_module(f"lumpdyn.cli.{LEGACY[name]}").COMMAND_HELP[name]}
     return {name: PANEL_HELP if name == "panel" else commands()[name].help}
 
 
@@ -43,7 +35,7 @@ def _value(x):
 
 
 def _add(sub, c, rest: list) -> None:
-    """Add command ``c`` to ``sub``: in full, with its sub-commands (the one in ``rest`` or all)."""
+    """Add command ``c`` to ``sub``: in full, with the sub-command ``rest`` names in full (the others listed)."""
     p = sub.add_parser(c.name.split()[-1], help=c.help, description=_value(c.description),
                        epilog=_value(c.epilog),
                        formatter_class=argparse.RawDescriptionHelpFormatter if c.raw else argparse.HelpFormatter)
@@ -56,7 +48,7 @@ def _add(sub, c, rest: list) -> None:
     ss.required = True
     for name in names:
         s = commands()[f"{c.name} {name}"]
-        if rest and rest[0] != name:
+        if rest[:1] != [name]:
             ss.add_parser(name, help=s.help, add_help=False)  # not asked for: listed, nothing imported
         else:
             _add(ss, s, rest[1:])
@@ -77,11 +69,6 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     for name in COMMANDS:
         if words[:1] != [name]:
             sub.add_parser(name, help=_command_help(name)[name], add_help=False)
-        elif name in LEGACY:
-            import importlib
-
-            sub.command_words = words
-            importlib.import_module(f"lumpdyn.cli.{LEGACY[name]}").register(sub)
         elif name == "panel":
             from lumpdyn.cli import panel
 

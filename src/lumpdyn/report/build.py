@@ -3,7 +3,7 @@
 :func:`check_folders` refuses a bad sweep or study folder before any work starts;
 :func:`build_report` computes every section and figure in memory (HTML text and, if asked, PNG
 bytes), which the caller writes whole (``lumpdyn report`` does it through
-:class:`lumpdyn.cli.common.Outputs`, atomically, so a failure leaves no partial HTML).
+:class:`lumpdyn.workflows.files.Outputs`, atomically, so a failure leaves no partial HTML).
 It writes no file itself: a cancelled build (``progress=``, :class:`lumpdyn.progress.Progress`)
 raises :class:`~lumpdyn.errors.Cancelled` between two steps and leaves nothing to write.
 """

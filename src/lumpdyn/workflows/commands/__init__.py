@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 
 #: declaration modules, in the order ``lumpdyn --help`` lists their commands
-MODULES = ("model", "springs", "studies", "testing")
+MODULES = ("model", "springs", "ema", "studies", "testing")
 #: top-level commands, in help order
 ORDER = ("solve", "springs", "modal", "halfcar", "scale", "ema", "frf", "study", "sweep", "plan", "update", "report")
 
