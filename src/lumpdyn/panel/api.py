@@ -46,19 +46,11 @@ def _relative(obj, prefixes):
     return obj
 
 
-def run_command(command: str, fields: dict, project: Path | None = None):
-    """Run API ``command`` (``"modal"``, ``"ema/identify"``; ``"parameters"`` is ``sweep
-    --list-parameters``) on ``fields``; returns ``(result, setup or None)``, ``result.to_dict()`` the
-    command's ``--json`` document.  A bad command or field: one :class:`InputError` line."""
-    from lumpdyn.workflows.commands import command as declared
+def _parsed(c, fields: dict, project):
+    """``fields`` parsed by command ``c``'s parser, every file it names kept inside the project folder."""
     from lumpdyn.workflows.options import fields_argv, parse
 
-    name = command.strip("/")
-    fields = {k: v for k, v in fields.items() if k not in ("token", "json")}
-    if name == "parameters":
-        name, fields = "sweep", {**fields, "list-parameters": "true"}
-    c = declared(name)
-    args = parse(c, fields_argv(c, fields) + ["--json"])
+    args = parse(c, ["--json", *fields_argv(c, fields)])
     root = Path(project).resolve() if project is not None else None
     for o in c.options:
         value = getattr(args, o.key, None)
@@ -67,7 +59,31 @@ def run_command(command: str, fields: dict, project: Path | None = None):
         shown = (o.metavar or o.key.upper()) if o.positional else f"--{o.name}"
         one = lambda v: v if v in o.names else _inside(root, v, shown, o.path)  # noqa: E731
         setattr(args, o.key, [one(v) for v in value] if isinstance(value, (list, tuple)) else one(value))
-    result = c.run(args)
+    return args
+
+
+def setup_from_fields(fields: dict, project: Path | None = None, modes=None):
+    """The Setup the model fields name (``modal``'s model options, ``config``, ``set``, ``rig-point``,
+    ``damping``), as the command line builds it from the same options."""
+    from lumpdyn.workflows.commands import command
+    from lumpdyn.workflows.commands.shared import setup_from_args
+
+    return setup_from_args(_parsed(command("modal"), fields, project), modes=modes)
+
+
+def run_command(command: str, fields: dict, project: Path | None = None):
+    """Run API ``command`` (``"modal"``, ``"ema/identify"``; ``"parameters"`` is ``sweep
+    --list-parameters``) on ``fields``; returns ``(result, setup or None)``, ``result.to_dict()`` the
+    command's ``--json`` document.  A bad command or field: one :class:`InputError` line."""
+    from lumpdyn.workflows.commands import command as declared
+
+    name = command.strip("/")
+    fields = {k: v for k, v in fields.items() if k not in ("token", "json")}
+    if name == "parameters":
+        name, fields = "sweep", {**fields, "list-parameters": "true"}
+    c = declared(name)
+    result = c.run(_parsed(c, fields, project))
+    root = Path(project).resolve() if project is not None else None
     if root is not None:
         from lumpdyn.panel.workbench import basket_dir
 

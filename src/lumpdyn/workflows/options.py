@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import warnings
-from dataclasses import dataclass, field
 from typing import Any, Callable
 
 from lumpdyn.errors import InputError, LumpdynError
@@ -38,51 +37,54 @@ def _value(x):
     return x.fn() if isinstance(x, lazy) else x
 
 
-@dataclass
-class Option:
-    """One option (``name`` its long name without ``--``) or positional argument (``positional=True``,
-    ``name`` its metavar-free destination)."""
+class _Declared:
+    """Keyword fields with defaults (``FIELDS``), set on construction (no dataclasses: help stays fast)."""
 
-    name: str
-    help: Any = None
-    type: Any = None  #: a callable from text (``float``, ``str.lower``, :func:`number_type`); None: text
-    default: Any = None
-    choices: Any = None  #: case-insensitive on every front end
-    metavar: Any = None
-    nargs: Any = None
-    flag: bool = False  #: store_true
-    repeat: bool = False  #: action append (the API takes a list)
-    required: bool = False
-    positional: bool = False
-    dest: str | None = None
-    aliases: tuple = ()  #: deprecated spellings, hidden and warned on use
-    group: str | None = None  #: mutually exclusive group (``"!name"``: one of them is required)
-    section: str | None = None  #: argument group title in --help
-    path: str | None = None  #: "in" (a file read), "out" (a file written) or "dir": the panel keeps them in its project
-    names: tuple = ()  #: values of a path option that are names, not files (``test1``)
-    unit: str = ""
+    FIELDS: dict = {}
+
+    def __init__(self, *args, **kw) -> None:
+        names = list(self.FIELDS)
+        for name, value in zip(names, args):
+            kw[name] = value
+        other = set(kw) - set(names)
+        if other:
+            raise TypeError(f"{type(self).__name__}: unknown field {sorted(other)[0]!r}")
+        for name, default in self.FIELDS.items():
+            value = kw.get(name, default)
+            setattr(self, name, dict(value) if isinstance(value, dict) else value)
+
+
+class Option(_Declared):
+    """One option (``name`` its long name without ``--``) or positional argument (``positional=True``).
+
+    Fields: ``help``; ``type`` (a callable from text: ``float``, ``str.lower``, :func:`number_type`; None:
+    text); ``default``; ``choices`` (case-insensitive on every front end); ``metavar``; ``nargs``;
+    ``flag`` (store_true); ``repeat`` (append; the API takes a list); ``required``; ``positional``;
+    ``dest``; ``aliases`` (deprecated spellings, hidden and warned on use); ``group`` (mutually
+    exclusive; ``"!name"``: one of them required); ``section`` (argument group title in --help);
+    ``path`` ("in" a file read, "out" a file written, "dir": the panel keeps them in its project);
+    ``names`` (values of a path option that are names, not files: ``test1``); ``unit``."""
+
+    FIELDS = {"name": None, "help": None, "type": None, "default": None, "choices": None, "metavar": None,
+              "nargs": None, "flag": False, "repeat": False, "required": False, "positional": False, "dest": None,
+              "aliases": (), "group": None, "section": None, "path": None, "names": (), "unit": ""}
 
     @property
     def key(self) -> str:
         return self.dest or self.name.replace("-", "_")
 
 
-@dataclass
-class Command:
-    """One command (``name`` as typed: ``"modal"``, ``"ema identify"``)."""
+class Command(_Declared):
+    """One command (``name`` as typed: ``"modal"``, ``"ema identify"``).
 
-    name: str
-    help: str
-    options: list = field(default_factory=list)
-    entry: str | None = None  #: ``"module:function"``, imported when run
-    description: Any = None
-    epilog: Any = None
-    raw: bool = False  #: RawDescriptionHelpFormatter
-    overrides: dict = field(default_factory=dict)  #: help texts replaced in this command (dest -> text)
-    defaults: dict = field(default_factory=dict)  #: set_defaults (values the entry reads)
-    #: (library words, option) pairs: the library's errors name its arguments and concepts; the first
-    #: occurrence of each phrase is said as the option that gave the value (:func:`reword`)
-    words: tuple = ()
+    Fields: ``help`` (one line); ``options``; ``entry`` (``"module:function"``, imported when run);
+    ``description``, ``epilog``; ``raw`` (RawDescriptionHelpFormatter); ``overrides`` (help texts
+    replaced in this command, dest -> text); ``defaults`` (set_defaults: values the entry reads);
+    ``words``: (library words, option) pairs: the library's errors name its arguments and concepts,
+    and the first occurrence of each phrase is said as the option that gave the value (:func:`reword`)."""
+
+    FIELDS = {"name": None, "help": None, "options": (), "entry": None, "description": None, "epilog": None,
+              "raw": False, "overrides": {}, "defaults": {}, "words": ()}
 
     def run(self, args) -> "CommandRun":
         """The entry's result for the parsed ``args`` (errors in the command's words)."""
@@ -118,6 +120,11 @@ class CommandRun:
 
     def text(self) -> str:
         return self._text() if callable(self._text) else self._text
+
+    def __getattr__(self, name):  # the workflow result's own attributes (``modes``, ``built``)
+        if name.startswith("__") or "run" not in self.__dict__ or self.__dict__["run"] is None:
+            raise AttributeError(name)
+        return getattr(self.__dict__["run"], name)
 
 
 def wrote(written, suffix: str = "") -> list[str]:
@@ -279,6 +286,8 @@ def fields_argv(command: Command, fields: dict) -> list[str]:
             continue
         if o.positional:
             positional.extend(values)
+        elif len(values) > 1 and not o.repeat and o.nargs not in ("+", "*"):
+            raise UsageError(f"{command.name}: --{o.name} given {len(values)} times; it takes one value")
         elif o.flag:
             for v in values:
                 if v.strip().lower() not in TRUE + FALSE:
