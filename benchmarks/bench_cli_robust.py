@@ -62,8 +62,9 @@ def help_imports():
     code = ("import sys, time\nt = time.perf_counter()\nfrom lumpdyn.cli import main as m\n"
             "{body}\nprint(time.perf_counter() - t, sorted(x for x in ('numpy', 'scipy', 'matplotlib') if x in sys.modules))")
     lazy = "try:\n    m.main(['--help'])\nexcept SystemExit:\n    pass"
-    full = ("import argparse, importlib, io, contextlib\np = argparse.ArgumentParser()\ns = p.add_subparsers()\n"
-            "for n in m.COMMANDS:\n    importlib.import_module('lumpdyn.cli.' + n).register(s)")
+    full = ("import argparse\nfrom lumpdyn.workflows.commands import commands\nfrom lumpdyn.workflows.options import "
+            "add_options\np = argparse.ArgumentParser()\ns = p.add_subparsers()\n"
+            "for n, c in commands().items():\n    add_options(s.add_parser(n), c)")
     out = {}
     for name, body in (("every command registered (before)", full), ("stubs from COMMAND_HELP (now)", lazy)):
         times = []
