@@ -89,14 +89,26 @@ class Command(_Declared):
     def run(self, args) -> "CommandRun":
         """The entry's result for the parsed ``args`` (errors in the command's words)."""
         module, _, fn = self.entry.partition(":")
-        try:
+        with reworded(self.words):
             return getattr(importlib.import_module(module), fn)(args)
-        except LumpdynError as exc:
+
+
+class reworded:
+    """``with reworded(pairs):`` re-raises a :class:`LumpdynError` from inside with :func:`reword` applied
+    (for a library call whose phrases mean one option of the command only there)."""
+
+    def __init__(self, pairs) -> None:
+        self.pairs = pairs
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb) -> bool:
+        if isinstance(exc, LumpdynError):
             text = str(exc)
-            worded = reword(text, self.words)
-            if worded != text:
-                raise type(exc)(worded) from None
-            raise
+            if reword(text, self.pairs) != text:
+                raise type(exc)(reword(text, self.pairs)) from None
+        return False
 
 
 def reword(text: str, pairs) -> str:

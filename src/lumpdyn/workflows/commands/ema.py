@@ -8,7 +8,7 @@ import warnings
 from lumpdyn.errors import InputError
 from lumpdyn.workflows.commands.shared import JSON, PARAMETER_OPTIONS, model_options
 from lumpdyn.workflows.options import (Command, CommandRun, Option, fraction, lines, non_negative_float,
-                                       positive_float, positive_int, reword, wrote)
+                                       positive_float, positive_int, reword, reworded, wrote)
 
 FRF_KINDS = ("receptance", "mobility", "accelerance")  #: as lumpdyn.fe.kinds.FRF_KINDS (help stays fast)
 #: the identification's words for what the command line calls an option
@@ -126,13 +126,11 @@ def identify(a) -> CommandRun:
     png = outs.file(a.png, "--png", (".png",)) if a.png else None
     uff = outs.file(a.uff, "--uff", UFF) if a.uff else None
     synthesis = outs.file(a.synthesis, "--synthesis", UFF) if a.synthesis else None
-    try:
+    with reworded(READ_WORDS):
         sets = _read(a)
-    except InputError as exc:
-        raise InputError(reword(str(exc), READ_WORDS)) from None
     band_words = (("band [", "--band ["),) if a.band else ()  # the library names the band it was given
     shown = []  # warned before the work (an order capped): printed at once, not again below
-    with warnings.catch_warnings(), progress(a, "identify", STAGES, "stage") as bar:
+    with warnings.catch_warnings(), reworded(band_words), progress(a, "identify", STAGES, "stage") as bar:
         warnings.simplefilter("ignore", AcquisitionWarning)  # said below, as one line each
         warnings.filterwarnings("always", category=OrderWarning)
         _show = warnings.showwarning
@@ -150,8 +148,8 @@ def identify(a) -> CommandRun:
                                select=select, rig_frequencies_hz=rig, method=a.method, fit_kind=a.fit_kind or "auto",
                                damping_range="auto" if a.damping_max is None else (0.0, a.damping_max / 100.0),
                                on_progress=bar.update, files=a.files)  # fmt: skip
-        except InputError as exc:
-            raise InputError(reword(str(exc), band_words)) from None
+        finally:
+            warnings.showwarning = _show
     result = run.result
     if synthesis and result.lsfd is None:
         raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
@@ -203,10 +201,8 @@ def estimate(a) -> CommandRun:
     check_unique_responses(data, refs)
     overlap = a.overlap / 100.0
     nperseg = segment_length(data.n_samples, a.averages, overlap, "--averages")
-    try:
+    with reworded(FRF_WORDS):
         run = run_estimate(data, refs, a.estimator, nperseg, overlap, a.window, a.kind)
-    except InputError as exc:
-        raise InputError(reword(str(exc), FRF_WORDS)) from None
     frf, doc = run.frf, {"out": str(out), **run.to_dict(), "overlap_pct": a.overlap}
     if doc["n_averages"] == 1:
         print("lumpdyn: warning: one average: the coherence of a single average is 1 by construction and tells "
