@@ -10,6 +10,7 @@ family become one line on stderr and exit code 2; Ctrl-C becomes one line and ex
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import warnings
 
@@ -87,6 +88,7 @@ def run(args) -> int:
     """Run the parsed command: its entry, then its JSON or text, then what it says after them."""
     if hasattr(args, "func"):  # the panel: a process of its own
         return int(args.func(args) or 0)
+    os.environ.setdefault("MPLBACKEND", "Agg")  # figures go to files: never a window (the front end's choice)
     from lumpdyn.workflows.files import dumps
 
     res = args.command_entry.run(args)

@@ -23,14 +23,11 @@ DESCRIPTIONS = {
 
 
 def study(a) -> CommandRun:
-    import matplotlib
-
     from lumpdyn.studies import catalogue
     from lumpdyn.workflows.commands.shared import progress, setup_from_args
     from lumpdyn.workflows.files import Outputs
     from lumpdyn.workflows.studies import run_study, study_total
 
-    matplotlib.use("Agg")
     given = [opt for dest, opt in SWEPT[a.study].items() if getattr(a, dest) is not None]
     if given:
         raise InputError(f"study {a.study} varies {' and '.join(SWEPT[a.study].values())} itself; "
