@@ -283,8 +283,10 @@ def dh_range(data=None) -> tuple[float, float]:
     return 0.0, min(arm, ring_nut_reach(data))
 
 
-def dh_values(data=None, steps: int = DH_STEPS, low: float | None = None, high: float | None = None) -> np.ndarray:
-    """``steps`` evenly spaced dh [m] from ``low`` up to, not including, ``high`` (default :func:`dh_range`).
+def dh_values(data=None, steps: int = DH_STEPS, low: float | None = None, high: float | None = None, *,
+              names: tuple = ("steps =", "the high end")) -> np.ndarray:
+    """``steps`` evenly spaced dh [m] from ``low`` up to, not including, ``high`` (default :func:`dh_range`);
+    ``names`` is what messages call ``steps`` and ``high`` (a front end passes its option names).
 
     Raises
     ------
@@ -296,13 +298,13 @@ def dh_values(data=None, steps: int = DH_STEPS, low: float | None = None, high: 
     a = lo if low is None else float(low)
     b = hi if high is None else float(high)
     if int(steps) < 2:
-        raise InputError(f"steps = {steps}: a dh study needs at least 2 values")
+        raise InputError(f"{names[0]} {steps}: a dh study needs at least 2 values")
     if int(steps) > MAX_DH_STEPS:
-        raise InputError(f"steps = {steps}: a dh study solves one model per value; at most {MAX_DH_STEPS}")
+        raise InputError(f"{names[0]} {steps}: a dh study solves one model per value; at most {MAX_DH_STEPS}")
     if not (np.isfinite(a) and np.isfinite(b)) or a >= b:
         raise InputError(f"dh range [{a:g}, {b:g}) m is empty")
     if high is not None and b >= hi:  # a given high end is built itself
-        raise InputError(f"dh range [{a:g}, {b:g}] m: the high end {b:g} m cannot be reached: the ring nut and "
+        raise InputError(f"dh range [{a:g}, {b:g}] m: {names[1]} {b:g} m cannot be reached: the ring nut and "
                          f"the low arm allow dh < {hi:g} m (physical.toml [ring_nut], eq. 3.1.2)")
     if high is None:
         return np.linspace(a, b, int(steps) + 1)[:-1]  # the arm's limit itself cannot be built

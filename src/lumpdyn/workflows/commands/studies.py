@@ -37,7 +37,8 @@ def study(a) -> CommandRun:
     out = outs.directory(a.out, "--out")
     values = None
     if a.study == "dh":
-        values = catalogue.dh_values(steps=a.steps or catalogue.DH_STEPS, low=a.dh_min, high=a.dh_max)
+        values = catalogue.dh_values(steps=a.steps or catalogue.DH_STEPS, low=a.dh_min, high=a.dh_max,
+                                     names=("--steps", "--dh-max"))
     with progress(a, f"study {a.study}", study_total(a.study, values), "config") as bar:
         run = run_study(setup, a.study, a.mac_threshold, values, step=bar.update)
     for name, content in run.files.items():
@@ -125,8 +126,7 @@ def _study(name) -> Command:
         Option("json", "print the table as one JSON object", flag=True)]
     return Command(f"study {name}", DESCRIPTIONS[name].split(":")[0], options, f"{__name__}:study",
                    description=DESCRIPTIONS[name], raw=True, defaults={"study": name},
-                   overrides={k: "not accepted: this study varies it (no default)" for k in SWEPT[name]},
-                   words=(("steps = ", "--steps "), ("the high end", "--dh-max")))
+                   overrides={k: "not accepted: this study varies it (no default)" for k in SWEPT[name]})
 
 
 COMMANDS = [
