@@ -91,10 +91,12 @@ def test_the_message_scan_catches_cli_words():
 
 def test_library_messages_name_no_cli_option():
     """No library module names a CLI option in an error, warning or note (issue 12, item 16); the
-    command line rewords what it must (``lumpdyn.cli.common.option_words``, or its own checks)."""
+    command line rewords what it must (the words of its declaration, ``lumpdyn.workflows.options.Command.words``, or its own checks)."""
     offenders = []
     for pkg in LIBRARY:
         for path in sorted((SRC / pkg).rglob("*.py")):
+            if path.parent == SRC / "workflows" / "commands":  # the commands' declarations: the options'
+                continue  # own words, shared by both front ends (issue 18: one options description)
             offenders += [f"{path.relative_to(SRC)} {o}" for o in _offenders(path.read_text(encoding="utf-8"))]
     # the front ends (cli, panel: DESIGN.md) speak the command line's option names on purpose
     every = {p.relative_to(SRC).parts[0] for p in SRC.rglob("*.py") if p.parent != SRC} - {"data", "cli", "panel"}
