@@ -60,6 +60,9 @@ def serve(project_dir, host: str = LOCAL, port: int = 8050, browser: bool = True
             webbrowser.open(url)
         except Exception:  # noqa: BLE001 - no browser is not an error
             pass
+    resumed = app.panel_jobs.resume_interrupted()  # a sweep cut off by the last server's end goes on
+    if resumed and not json:
+        print(f"lumpdyn panel: resumed job {', '.join(map(str, resumed))}", flush=True)
     import signal
 
     def _stop(signum, frame):
@@ -72,6 +75,7 @@ def serve(project_dir, host: str = LOCAL, port: int = 8050, browser: bool = True
     except KeyboardInterrupt:
         pass
     finally:
+        app.panel_jobs.shutdown()  # the running job stops at a safe point, left to resume at the next start
         srv.server_close()
     if not json:
         print("lumpdyn panel: stopped", flush=True)
