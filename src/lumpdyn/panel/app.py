@@ -22,6 +22,19 @@ from lumpdyn.panel.modeltab import modal_rows, modal_table  # noqa: F401 - the t
 COOKIE = "lumpdyn_panel_token"
 
 
+def _preimport() -> None:
+    """Import once, before any request or job thread, the modules imported lazily from two threads at once:
+    pandas (Dash's plotly JSON encoder in a request thread, pyarrow in a sweep's job thread; the second
+    importer otherwise meets a half-made module: ``partially initialized module 'pandas'``)."""
+    import importlib
+
+    for name in ("pandas", "pyarrow.parquet"):
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass
+
+
 def make_app(project, token: str | None = None):
     """The Dash app of ``project`` (a :class:`~lumpdyn.panel.project.Project`); ``token`` (random by default)
     is required on every request.  Returns the app; its token is ``app.panel_token``."""
@@ -34,6 +47,7 @@ def make_app(project, token: str | None = None):
     from lumpdyn.workflows.files import dumps
 
     token = token or secrets.token_urlsafe(24)
+    _preimport()
 
     app = dash.Dash(__name__, title="lumpdyn panel", update_title=None, serve_locally=True,
                     suppress_callback_exceptions=True)  # the Test tab's controls are drawn when it is opened
@@ -103,7 +117,7 @@ def make_app(project, token: str | None = None):
         return html.Div([
             html.Header([html.H1("lumpdyn panel"), html.Span(f"project {project.folder}", className="project")],
                         className="top"),  # fmt: skip
-            dcc.Tabs([dcc.Tab(modeltab.tab(project), label="Model", value="model", id="tab-model"),
+            dcc.Tabs([dcc.Tab(modeltab.tab(project, token), label="Model", value="model", id="tab-model"),
                       dcc.Tab(testlab.tab(project), label="Test", value="test", id="tab-test")], value="model"),
         ])  # fmt: skip
 

@@ -122,8 +122,11 @@ class Jobs:
         progress = Progress(on_change=record)
 
         def body() -> None:
+            from lumpdyn.threads import blas_threads
+
             try:
-                result = work(progress)
+                with blas_threads(1):  # as the command line runs it: one core for the work, one for the page
+                    result = work(progress)
             except Cancelled as e:
                 if self._stopping:  # Ctrl-C: left running, resumed at the next start
                     self.project.update_job(job_id, done=int(progress.done), message=STOPPED)

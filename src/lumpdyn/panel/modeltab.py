@@ -421,7 +421,7 @@ def _parametric_options(files) -> list:
             + [{"label": f"sweep {s}", "value": f"sweep:{s}"} for s in files["specs"]])  # fmt: skip
 
 
-def tab(project):
+def tab(project, token: str = ""):
     """The Model tab's components, the menus and results as the project left them."""
     from dash import dcc, html
 
@@ -501,7 +501,7 @@ def tab(project):
         html.Div(_run_info(last), id="run-info", className="info", **{"data-testid": "run-info"}),
         html.Div("", id="error", className="error", **{"data-testid": "error"}),
         dcc.Loading(html.Div(_result_view(last, v["graphs"]), id="model-result")),
-        html.Div(_viewer_frame(last, v["graphs"]), id="mode-viewer", **{"data-testid": "mode-viewer"}),
+        html.Div(_viewer_frame(last, v["graphs"], token), id="mode-viewer", **{"data-testid": "mode-viewer"}),
         html.Div(id="parametric-result", **{"data-testid": "parametric-result"}),
     ], className="results-col")  # fmt: skip
     controls = html.Div([setup_box, solution_box, model_box, options_box, para_box], className="controls-col")
@@ -544,12 +544,15 @@ def _result_view(last, graphs: bool, run=None):
     return modal_table(res)
 
 
-def _viewer_frame(last, graphs: bool):
+def _viewer_frame(last, graphs: bool, token: str = ""):
+    """The mode viewer: a sandboxed frame (an opaque origin, so Chromium draws it in its own process and
+    compiling plotly.js there never stalls the page); the frame's requests carry the token themselves."""
     from dash import html
 
     if not last or not graphs or last["command"].removeprefix("model:").startswith("solve"):
         return None
-    return html.Iframe(src=f"/panel/viewer/{last['id']}", className="viewer", title="mode shapes")
+    return html.Iframe(src=f"/panel/viewer/{last['id']}?token={token}", className="viewer", title="mode shapes",
+                       sandbox="allow-scripts")  # fmt: skip
 
 
 # ------------------------------------------------------------------------ the callbacks
@@ -584,7 +587,7 @@ def run_page(project, values: dict):
     return run_id, project.run(run_id), result
 
 
-def viewer_html(fig: dict) -> str:
+def viewer_html(fig: dict, token: str = "") -> str:
     """A page of one mode viewer, drawn by the report's own script (``report.js``) with plotly.js."""
     from importlib import resources
 
@@ -597,7 +600,8 @@ def viewer_html(fig: dict) -> str:
             f"<style>{css} body{{margin:0;padding:4px;background:#fff}} figure{{margin:0}}</style></head><body>"
             "<figure class='figure modes' id='fig0' data-kind='modes'></figure>"
             f"<script type='application/json' id='lumpdyn-figures'>{block}</script>"
-            "<script src='/panel/plotly.min.js'></script><script src='/panel/report.js'></script></body></html>")
+            f"<script src='/panel/plotly.min.js?token={token}'></script>"
+            f"<script src='/panel/report.js?token={token}'></script></body></html>")
 
 
 def register(app, project, jobs) -> None:
@@ -627,7 +631,8 @@ def register(app, project, jobs) -> None:
             run_id, last, result = run_page(project, v)
         except LumpdynError as e:
             return dash.no_update, dash.no_update, _line(e), dash.no_update
-        return _result_view(last, v["graphs"], result), _viewer_frame(last, v["graphs"]), "", _run_info(last)
+        return (_result_view(last, v["graphs"], result), _viewer_frame(last, v["graphs"], app.panel_token), "",
+                _run_info(last))  # fmt: skip
 
     @app.callback(*page_outputs, Output("error", "children", allow_duplicate=True),
                   Output("setup-file", "options", allow_duplicate=True), Output("setup-info", "children"),
@@ -747,7 +752,7 @@ def register(app, project, jobs) -> None:
             fig = viewer_figure(Setup.from_dict(last["setup"], "the stored setup"))
         except LumpdynError as e:
             return Response(_line(e), status=400, mimetype="text/plain")
-        return Response(viewer_html(fig), mimetype="text/html")
+        return Response(viewer_html(fig, app.panel_token), mimetype="text/html")
 
     scripts = {}
 
