@@ -210,7 +210,10 @@ def test_a_study_job_writes_its_table_and_curves(tmp_path):
     jid = job.start("study", {"study": "tyres", "setup": setup.to_dict()})
     res = job.wait(jid, 300)
     assert res["state"] == "done", res
-    own = run_study(setup, "tyres")
+    from lumpdyn.threads import blas_threads
+
+    with blas_threads(1):  # as the job runs it (results depend on the BLAS thread count in the last bits)
+        own = run_study(setup, "tyres")
     assert res["result"]["rows"] == json.loads(json.dumps(own.to_dict()["rows"]))
     folder = project.folder / "studies" / "tyres"
     assert sorted(p.name for p in folder.iterdir()) == sorted(own.files)

@@ -55,12 +55,18 @@ class Project:
         self._lock = threading.Lock()
         try:
             with self._connect() as db:
+                db.execute("PRAGMA journal_mode=WAL")  # kept in the file: readers never wait for the writer
                 db.executescript(SCHEMA)
         except sqlite3.DatabaseError as e:
             raise InputError(f"project file {self.path}: {e}") from None
 
     def _connect(self):
-        return sqlite3.connect(self.path, timeout=10)
+        """A connection; ``synchronous=NORMAL`` in WAL mode: a commit is not flushed to the disk at once (a
+        run is stored in ~1 ms, not ~25), and a killed server still leaves a consistent file with every
+        committed run (only a power cut can lose the last ones)."""
+        db = sqlite3.connect(self.path, timeout=10)
+        db.execute("PRAGMA synchronous=NORMAL")
+        return db
 
     def inside(self, name: str, what: str = "file") -> Path:
         """The project file ``name`` (relative to the folder): refused outside it, or where it is missing."""
