@@ -113,10 +113,13 @@ def test_gold_front_spring_and_run_show_modal_front_gold(browser, panel, tmp_pat
     assert options.count() == len(own)
     assert options.nth(0).inner_text() == f"1: {own[0]['label']} ({own[0]['frequency_hz']:.3f} Hz)"
     viewer.locator(".plot .main-svg").first.wait_for(state="attached", timeout=120000)  # plotly drew it
-    page.wait_for_timeout(1500)
+    viewer.locator(".plot canvas").first.wait_for(state="attached", timeout=120000)  # the WebGL scene
+    page.wait_for_timeout(3000)
     assert not _errors(messages), messages
     shot = tmp_path / "panel-model.png"
-    page.screenshot(path=str(shot), full_page=True)
+    page.set_viewport_size({"width": 1280, "height": page.evaluate("document.documentElement.scrollHeight")})
+    page.wait_for_timeout(1000)
+    page.screenshot(path=str(shot))  # the frame drawn in its own process: a tall viewport, not full_page
     if SHOTS:
         Path(SHOTS).mkdir(parents=True, exist_ok=True)
         shutil.copy(shot, Path(SHOTS) / "panel-model.png")
@@ -182,7 +185,7 @@ def _cli_modal(*args):
     return [m["frequency_hz"] for m in json.loads(r.stdout)["modes"]]
 
 
-def test_setup_save_is_read_by_modal_config_and_setup_open_fills_the_menus(browser, panel):
+def test_setup_save_is_read_by_modal_config_and_setup_open_fills_the_menus(browser, panel, tmp_path):
     page, messages, _ = _open(browser, panel)
     page.get_by_test_id("front-spring").get_by_label("red").check()
     page.get_by_test_id("arb").get_by_label("both").check()
@@ -206,6 +209,20 @@ def test_setup_save_is_read_by_modal_config_and_setup_open_fills_the_menus(brows
     assert page.get_by_test_id("front-spring").get_by_label("blue").is_checked()  # the file's default
     _run(page)
     assert _table(page)[1] == _cli_modal("--config", str(panel.folder / "orange.toml"))
+    # upload a setup: the menus show it, and it is kept in the project; a broken one is one line, menus kept
+    up = tmp_path / "up.toml"
+    up.write_text('[model]\nfront = "red"\nbody = true\n')
+    page.get_by_test_id("setup-open").locator("input[type=file]").set_input_files(str(up))
+    _wait_text(page.get_by_test_id("setup-info"), ["opened the upload up.toml"])
+    assert page.get_by_test_id("front-spring").get_by_label("red").is_checked()
+    assert page.get_by_test_id("body").get_by_label("body").is_checked()
+    assert (panel.folder / "setups" / "up.toml").is_file()
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[model\nfront = 'gold'\n")
+    page.get_by_test_id("setup-open").locator("input[type=file]").set_input_files(str(bad))
+    err = _wait_text(page.get_by_test_id("error"), ["bad.toml", "not valid TOML"])
+    assert "\n" not in err.strip() and page.get_by_test_id("front-spring").get_by_label("red").is_checked()
+    assert not (panel.folder / "setups" / "bad.toml").exists()
     assert not _errors(messages), messages
     page.close()
 

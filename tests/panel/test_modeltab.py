@@ -244,3 +244,23 @@ def test_project_files_are_sorted_by_kind(tmp_path):
     shutil.copy(ROOT / "examples" / "two_dof.json", project.folder / "two.json")
     (project.folder / "junk.toml").write_text("not toml [")
     assert modeltab.project_files(project) == {"setups": ["s.toml"], "specs": ["spec.toml"], "models": ["two.json"]}
+
+
+def test_a_sobol_sweep_shows_its_indices_as_bars(tmp_path):
+    project = Project(tmp_path / "p")
+    spec = SPEC.replace('mode = "random"', 'mode = "sobol"').replace("samples = 512", "samples = 32")
+    (project.folder / "sobol.toml").write_text(spec)
+    jobs = Jobs(project)
+    job = jobs.wait(jobs.start("sweep", {"spec": "sobol.toml"}), 300)
+    assert job["state"] == "done", job
+    written = json.loads((sweep_folder(project, "sobol.toml") / "sobol.json").read_text())
+    assert job["result"]["sobol"] == written
+    fig = modeltab.sobol_figure(written)
+    cols = list(written["modes"])
+    assert {b["name"] for b in fig["data"]} == {"spring_front_n_per_m", "tyre_n_per_m"}
+    for bar in fig["data"]:
+        assert bar["y"] == [written["modes"][c][bar["name"]]["total_order"] for c in cols]
+    # the tyre stiffness (7 to 19 kN/m) drives every wheel-hop frequency, a 3 % front spring scatter hardly
+    tyre = dict(zip(cols, next(b["y"] for b in fig["data"] if b["name"] == "tyre_n_per_m")))
+    hop = [c for c in cols if "hop" in c]
+    assert hop and all(tyre[c] > 0.5 for c in hop)

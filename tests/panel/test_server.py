@@ -191,3 +191,19 @@ def test_json_prints_the_address_as_one_object(tmp_path):
         out, err = proc.communicate(timeout=60)
     assert doc["url"] == f"http://127.0.0.1:{doc['port']}/?token={doc['token']}" and doc["host"] == "127.0.0.1"
     assert proc.returncode == 0 and out == "" and "Traceback" not in err
+
+
+def test_the_model_tab_routes_need_the_token_and_serve_nothing_outside_the_project(panel):
+    for path in ("/panel/viewer/1", "/panel/report.js", "/panel/plotly.min.js", "/panel/file/x.png"):
+        status, body = get(panel, path, token=False)
+        assert status == 403 and "token" in body["error"], path
+    for path in ("/panel/file/../../../etc/passwd", "/panel/file/%2e%2e/%2e%2e/etc/hostname",
+                 f"/panel/file/{panel.folder.name}/../x.png", "/panel/file/lumpdyn-panel.sqlite"):
+        status, body = get(panel, path)
+        assert status == 404, (path, body)
+    status, body = get(panel, "/panel/viewer/999999")
+    assert status == 404
+    status, body = get(panel, "/panel/report.js")
+    from importlib import resources
+
+    assert status == 200 and body == (resources.files("lumpdyn.report") / "report.js").read_text(encoding="utf-8")

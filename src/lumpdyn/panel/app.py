@@ -117,8 +117,11 @@ def make_app(project, token: str | None = None):
         return html.Div([
             html.Header([html.H1("lumpdyn panel"), html.Span(f"project {project.folder}", className="project")],
                         className="top"),  # fmt: skip
-            dcc.Tabs([dcc.Tab(modeltab.tab(project, token), label="Model", value="model", id="tab-model"),
-                      dcc.Tab(testlab.tab(project), label="Test", value="test", id="tab-test")], value="model"),
+            dcc.Tabs([dcc.Tab(modeltab.tab(project, token), label="Model", value="model", id="tab-model",
+                              className="tab", selected_className="tab-selected"),
+                      dcc.Tab(testlab.tab(project), label="Test", value="test", id="tab-test", className="tab",
+                              selected_className="tab-selected")],
+                     value="model", className="tabs", parent_className="tabs-parent"),  # fmt: skip
         ])  # fmt: skip
 
     app.layout = layout
