@@ -337,3 +337,36 @@ def test_reload_restart_and_kill_show_the_project_as_left(browser, tmp_path):
     finally:
         code, err = panel.stop()
     assert code == 0 and "Traceback" not in err
+
+
+def test_a_study_runs_in_the_background_and_shows_its_curves(browser, tmp_path):
+    from .conftest import Panel
+
+    panel = Panel(tmp_path / "project")
+    try:
+        page, messages, _ = _open(browser, panel)
+        _run(page)  # the nominal car: the table beside the thesis's Table 4.2.1
+        head = page.get_by_test_id("modal-table").locator("thead th").all_inner_texts()
+        assert "Table 4.2.1 [Hz]" in head and "thesis description" in head
+        page.get_by_test_id("parametric").get_by_label("study springs").check()
+        page.get_by_test_id("parametric-start").click()
+        _wait_text(page.get_by_test_id("progress"), ["study springs", "done"], 300)
+        imgs = page.get_by_test_id("study-figures").locator("img")
+        imgs.first.wait_for(timeout=60000)
+        job = json.loads(subprocess.run([sys.executable, "-c", "import json,sys; from lumpdyn.panel.project import "
+                                         f"Project; print(json.dumps(Project({str(panel.folder)!r}).jobs()[0]))"],
+                                        capture_output=True, text=True, timeout=120).stdout)  # fmt: skip
+        assert job["state"] == "done" and imgs.count() == len(job["result"]["figures"]) > 0
+        page.wait_for_function("() => Array.from(document.querySelectorAll('[data-testid=study-figures] img'))"
+                               ".every(i => i.complete && i.naturalWidth > 0)", timeout=60000)  # fmt: skip
+        assert not _errors(messages), messages
+        page.set_viewport_size({"width": 1280, "height": page.evaluate("document.documentElement.scrollHeight")})
+        page.wait_for_timeout(1500)
+        shot = tmp_path / "panel-model-study.png"
+        page.screenshot(path=str(shot))
+        if SHOTS:
+            Path(SHOTS).mkdir(parents=True, exist_ok=True)
+            shutil.copy(shot, Path(SHOTS) / "panel-model-study.png")
+        page.close()
+    finally:
+        panel.stop()
