@@ -134,7 +134,7 @@ def page_of_setup(setup, project=None) -> dict:
 
 
 def fields_of_setup(setup) -> dict:
-    """The ``lumpdyn modal`` options (long names, API fields) of a Setup: the run's provenance."""
+    """What a stored run keeps of its Setup beside the page's values: the Setup's file text (provenance)."""
     from lumpdyn.workflows.setup import setup_text
 
     return {"setup": setup_text(setup)}
@@ -565,7 +565,11 @@ def _values(args) -> dict:
 
 
 def _line(e) -> str:
-    return str(e).splitlines()[0] if str(e) else type(e).__name__
+    """One line for the page: a library error's own; anything else with its type (never a traceback)."""
+    text = str(e).splitlines()[0] if str(e) else ""
+    if isinstance(e, LumpdynError):
+        return text or type(e).__name__
+    return f"{type(e).__name__}: {text}" if text else type(e).__name__
 
 
 def _clean_name(name: str, suffix: str = ".toml") -> str:
@@ -629,7 +633,7 @@ def register(app, project, jobs) -> None:
         v = _values(args)
         try:
             run_id, last, result = run_page(project, v)
-        except LumpdynError as e:
+        except Exception as e:  # noqa: BLE001 - a library error, or anything: one line in `error`
             return dash.no_update, dash.no_update, _line(e), dash.no_update
         return (_result_view(last, v["graphs"], result), _viewer_frame(last, v["graphs"], app.panel_token), "",
                 _run_info(last))  # fmt: skip
@@ -663,7 +667,7 @@ def register(app, project, jobs) -> None:
                     raise InputError("pick a setup file of the project first")
                 v = page_of_setup(read_setup(project.inside(name, "setup file")), project)
                 shown = f"opened {name}"
-        except LumpdynError as e:
+        except Exception as e:  # noqa: BLE001 - one line in `error`, the menus unchanged
             return *keep, _line(e), dash.no_update, ""
         project.put_state(STATE_KEY, v)
         return *to_outputs(v), "", _opts(project_files(project)["setups"]), shown
@@ -704,7 +708,7 @@ def register(app, project, jobs) -> None:
             else:
                 setup = setup_of_page(_values(args), project)
                 jobs.start("study", {"study": what, "setup": setup.to_dict()})
-        except LumpdynError as e:
+        except Exception as e:  # noqa: BLE001 - one line in `error`, no job started
             return _line(e)
         return ""
 
@@ -738,7 +742,7 @@ def register(app, project, jobs) -> None:
     def _report(n):
         try:
             return export_report(project), ""
-        except LumpdynError as e:
+        except Exception as e:  # noqa: BLE001 - one line in `error`, nothing written
             return "", _line(e)
 
     @server.route("/panel/viewer/<int:run_id>")
