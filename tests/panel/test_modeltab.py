@@ -112,6 +112,9 @@ def test_solutions_are_their_cli_commands(tmp_path):
     assert len(fig["data"]) == 8 and fig["data"][0]["y"][5] == pytest.approx(abs(frf.frf.H[0, 0, 5]))
     damped = modeltab.solve(modeltab.setup_of_page({**modeltab.defaults(), "solution": "complex"}), project)[1]
     assert damped.to_dict() == _cli_json("modal", "--damped")
+    physical = modeltab.solve(modeltab.setup_of_page({**modeltab.defaults(), "variant": "physical"}), project)[1]
+    assert [m["frequency_hz"] for m in physical.to_dict()["modes"]] == \
+        [m["frequency_hz"] for m in _cli_json("modal", "--model", "physical")["modes"]]  # fmt: skip
 
 
 def test_the_cache_answers_a_repeat_and_not_a_change(tmp_path):
