@@ -370,3 +370,39 @@ def test_a_study_runs_in_the_background_and_shows_its_curves(browser, tmp_path):
         page.close()
     finally:
         panel.stop()
+
+
+def test_the_frf_and_a_model_files_static_solution_in_the_page(browser, tmp_path):
+    from .conftest import Panel
+
+    folder = tmp_path / "project"
+    folder.mkdir()
+    shutil.copy(Path(__file__).parents[2] / "examples" / "two_dof.json", folder / "two.json")
+    panel = Panel(folder)
+    try:
+        page, messages, _ = _open(browser, panel)
+        page.get_by_test_id("solution").get_by_label("FRF").check()
+        _run(page)
+        page.get_by_test_id("frf-figure").locator(".main-svg").first.wait_for(state="attached", timeout=120000)
+        rows = page.get_by_test_id("frf-peaks").locator("tbody tr")
+        shown = [float(rows.nth(i).locator("td").nth(2).get_attribute("data-value")) for i in range(rows.count())]
+        r = subprocess.run([sys.executable, "-m", "lumpdyn.cli.main", "frf", "--input", "10", "--json"],
+                           capture_output=True, text=True, timeout=300)  # fmt: skip
+        assert shown == [p["frequency_hz"] for p in json.loads(r.stdout)["peaks"]]
+        # static: with the vehicle menus one line; with the model file its solution, graphs off: no viewer
+        page.get_by_test_id("solution").get_by_label("Static").check()
+        page.get_by_test_id("run").click()
+        _wait_text(page.get_by_test_id("error"), ["static solution needs a model file"])
+        page.get_by_test_id("model-file").get_by_label("two.json").check()
+        page.get_by_test_id("graphs").get_by_label("graphs").uncheck()
+        assert "solve --analysis static" in _run(page)
+        cells = page.get_by_test_id("modal-table").locator("tbody tr").first.locator("td")
+        r = subprocess.run([sys.executable, "-m", "lumpdyn.cli.main", "solve", str(folder / "two.json"), "--analysis",
+                            "static", "--json"], capture_output=True, text=True, timeout=300)  # fmt: skip
+        node, t = next(iter(json.loads(r.stdout)["translations_m"].items()))
+        assert cells.nth(0).inner_text() == node and float(cells.nth(3).get_attribute("data-value")) == t[2]
+        assert page.get_by_test_id("mode-viewer").locator("iframe").count() == 0
+        assert not _errors(messages), messages
+        page.close()
+    finally:
+        panel.stop()

@@ -267,3 +267,5 @@ def test_a_sobol_sweep_shows_its_indices_as_bars(tmp_path):
     tyre = dict(zip(cols, next(b["y"] for b in fig["data"] if b["name"] == "tyre_n_per_m")))
     hop = [c for c in cols if "hop" in c]
     assert hop and all(tyre[c] > 0.5 for c in hop)
+    shown = modeltab.job_view(job)  # what the page shows of the finished job: the bars
+    assert shown.children[1].children.figure == fig

@@ -538,8 +538,8 @@ def _result_view(last, graphs: bool, run=None):
                 except LumpdynError:
                     run = None
             if run is not None:
-                kids.insert(0, dcc.Graph(id="frf-figure", figure=frf_figure(run), config={"displaylogo": False},
-                                         **{"data-testid": "frf-figure"}))  # fmt: skip
+                kids.insert(0, html.Div(dcc.Graph(id="frf-figure", figure=frf_figure(run),
+                                                  config={"displaylogo": False}), **{"data-testid": "frf-figure"}))
         return html.Div(kids)
     return modal_table(res)
 
@@ -633,10 +633,10 @@ def register(app, project, jobs) -> None:
         v = _values(args)
         try:
             run_id, last, result = run_page(project, v)
+            view = _result_view(last, v["graphs"], result)
         except Exception as e:  # noqa: BLE001 - a library error, or anything: one line in `error`
             return dash.no_update, dash.no_update, _line(e), dash.no_update
-        return (_result_view(last, v["graphs"], result), _viewer_frame(last, v["graphs"], app.panel_token), "",
-                _run_info(last))  # fmt: skip
+        return view, _viewer_frame(last, v["graphs"], app.panel_token), "", _run_info(last)
 
     @app.callback(*page_outputs, Output("error", "children", allow_duplicate=True),
                   Output("setup-file", "options", allow_duplicate=True), Output("setup-info", "children"),
@@ -733,7 +733,7 @@ def register(app, project, jobs) -> None:
         key = f"{job['id']}:{job['state']}"
         result = dash.no_update
         if key != shown:
-            result = _job_view(job)
+            result = job_view(job)
         return (str(job["done"]), str(max(total, 1)), text, f"progress state-{job['state']}",
                 job["state"] != "running" or not job["live"], result, key)  # fmt: skip
 
@@ -784,7 +784,7 @@ def register(app, project, jobs) -> None:
         return Response(p.read_bytes(), mimetype="image/png")
 
 
-def _job_view(job):
+def job_view(job):
     """What a finished job shows: the study's curves (the PNGs it wrote), a sweep's Sobol' bars and summary."""
     from urllib.parse import quote
 
@@ -801,8 +801,8 @@ def _job_view(job):
     kids = [html.H3(f"sweep: {res.get('n_configs')} configurations in {res.get('n_chunks')} chunks "
                     f"({res.get('chunks_already_done', 0)} resumed), {res.get('folder')}/")]  # fmt: skip
     if res.get("sobol"):
-        kids.append(dcc.Graph(figure=sobol_figure(res["sobol"]), config={"displaylogo": False},
-                              **{"data-testid": "sobol"}))  # fmt: skip
+        kids.append(html.Div(dcc.Graph(figure=sobol_figure(res["sobol"]), config={"displaylogo": False}),
+                             **{"data-testid": "sobol"}))  # fmt: skip
     return html.Div(kids)
 
 
