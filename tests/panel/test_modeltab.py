@@ -269,3 +269,21 @@ def test_a_sobol_sweep_shows_its_indices_as_bars(tmp_path):
     assert hop and all(tyre[c] > 0.5 for c in hop)
     shown = modeltab.job_view(job)  # what the page shows of the finished job: the bars
     assert shown.children[1].children.figure == fig
+
+
+def test_the_mode_viewer_is_the_reports_figure_of_the_runs_modes():
+    from lumpdyn.report.model_sections import analyse_model, mode_viewer
+
+    modal = modeltab.setup_of_page({**modeltab.defaults(), "front": "gold"})
+    fig = modeltab.viewer_figure(modal)
+    run = modeltab.solve(modal)[1]
+    assert fig == mode_viewer(run.modes) and len(fig["modes"]) == len(run.to_dict()["modes"])
+    assert all(m["im"] is None for m in fig["modes"])  # real modes
+    complex_ = modeltab.setup_of_page({**modeltab.defaults(), "solution": "complex"})
+    cfig = modeltab.viewer_figure(complex_)
+    assert cfig == mode_viewer(*analyse_model(modeltab.solve(complex_)[1].built, None))
+    assert any(m["im"] is not None for m in cfig["modes"])  # the damped model's complex shapes
+    page = modeltab.viewer_html(fig, "T")
+    assert "/panel/plotly.min.js?token=T" in page and "/panel/report.js?token=T" in page
+    block = page.split("id='lumpdyn-figures'>")[1].split("</script>")[0]
+    assert json.loads(block)[0]["modes"][0]["title"] == fig["modes"][0]["title"]
