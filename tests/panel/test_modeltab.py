@@ -217,7 +217,11 @@ def test_a_study_job_writes_its_table_and_curves(tmp_path):
 
     with blas_threads(1):  # as the job runs it (results depend on the BLAS thread count in the last bits)
         own = run_study(setup, "tyres")
-    assert res["result"]["rows"] == json.loads(json.dumps(own.to_dict()["rows"]))
+    rows, expected = res["result"]["rows"], json.loads(json.dumps(own.to_dict()["rows"]))
+    assert [sorted(r) for r in rows] == [sorted(r) for r in expected]
+    for r, e in zip(rows, expected):  # equal to the last bits the eigen-solver's summation order allows
+        for k, v in e.items():
+            assert r[k] == (pytest.approx(v, rel=1e-12) if isinstance(v, float) else v), k
     folder = project.folder / "studies" / "tyres"
     assert sorted(p.name for p in folder.iterdir()) == sorted(own.files)
     assert res["result"]["figures"] and all((project.folder / f).is_file() for f in res["result"]["figures"])
