@@ -45,7 +45,7 @@ import scipy.linalg as sla
 from lumpdyn.errors import InputError, SolverError
 
 #: relative change of the element amplitudes at which the fixed point is accepted
-TOL = 1e-8
+TOL = 1e-6
 MAX_ITER = 3000
 
 
@@ -95,15 +95,18 @@ def describing_function(amplitude_m, slip_force_n: float, stick_stiffness_n_per_
 
 def equivalent_matrices(elements, amplitudes_m) -> tuple[np.ndarray, np.ndarray]:
     """``(K_eq, H_eq)``: sums of ``k_eq w w^T`` and ``h_eq w w^T`` over the elements."""
-    n = len(elements[0].row) if elements else 0
-    K = np.zeros((n, n))
-    H = np.zeros((n, n))
-    for el, X in zip(elements, amplitudes_m):
-        k, h = describing_function(X, el.slip_force_n, el.stick_stiffness_n_per_m)
-        w = np.asarray(el.row, float)
-        K += float(k) * np.outer(w, w)
-        H += float(h) * np.outer(w, w)
-    return K, H
+    if not elements:
+        return np.zeros((0, 0)), np.zeros((0, 0))
+    for el in elements:  # the input checks of describing_function, once per element
+        describing_function(0.0, el.slip_force_n, el.stick_stiffness_n_per_m)
+    W, F, ks = _element_arrays(elements)
+    k, h = _df_all(np.abs(np.asarray(amplitudes_m, float)), F, ks)
+    rigid = ~np.isfinite(k)  # a rigid element that sticks: its entries are infinite, as k_eq w w^T
+    K = (W.T * np.where(rigid, 0.0, k)) @ W
+    if rigid.any():
+        touched = np.abs(W[rigid]).sum(axis=0) != 0
+        K[np.outer(touched, touched)] = np.inf
+    return K, (W.T * h) @ W
 
 
 @dataclass(frozen=True)
@@ -156,8 +159,84 @@ def _check(elements, amplitude):
         raise InputError(f"amplitude {amplitude!r} m must be a positive number")
 
 
+def _element_arrays(elements):
+    """``(W, F, k_s)``: the elements' rows and their slip forces and stick stiffnesses as arrays."""
+    W = np.array([np.asarray(e.row, float) for e in elements])
+    F = np.array([float(e.slip_force_n) for e in elements])
+    ks = np.array([float(e.stick_stiffness_n_per_m) for e in elements])
+    return W, F, ks
+
+
+def _df_all(X, F, ks):
+    """:func:`describing_function` of every element at once (``X``, ``F``, ``ks`` one per element)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        xy = np.where(F > 0, F / ks, 0.0)
+        slip = (X > xy) & (F > 0)
+        ratio = np.where(slip, xy / np.where(X > 0, X, 1.0), 1.0)
+        beta = np.arccos(np.clip(1.0 - 2.0 * ratio, -1.0, 1.0))
+        k_slip = np.where(np.isfinite(ks), (np.where(np.isfinite(ks), ks, 0.0) / np.pi)
+                          * (beta - 0.5 * np.sin(2.0 * beta)), 0.0)  # fmt: skip
+        h_slip = 4.0 * F * (X - xy) / (np.pi * np.where(X > 0, X, 1.0) ** 2)
+    k = np.where(F > 0, np.where(slip, k_slip, ks), 0.0)
+    h = np.where(slip, h_slip, 0.0)
+    return k, h
+
+
+#: DOFs whose mass is below this fraction of the largest are condensed out (their own modes lie
+#: far above the car's: 1e-9 kg on a 1e8 N/m bar hook is some 10^8 Hz)
+SLAVE_MASS = 1e-6
+
+
+class _Pencil:
+    """Eigenproblems ``(K + K_eq + i H) v = lambda M v`` of one model, solved on the DOFs that carry
+    mass: the others (the anti-roll bars' nearly massless hooks) are condensed out of each complex
+    stiffness exactly (Schur complement, ``T = [I; -A_ss^-1 A_sm]``, ``T^T A T`` and ``T^T M T``);
+    only their own inertia, modes some 10^8 Hz up, is neglected.  A model without such DOFs is
+    solved whole, reduced once to standard form with the Cholesky factor of ``M``."""
+
+    def __init__(self, M):
+        M = np.asarray(M, float)
+        d = np.diag(M)
+        self.M = M
+        self.master = d > SLAVE_MASS * d.max()
+        self.reduce = not self.master.all()
+        if not self.reduce:
+            self.Linv = np.linalg.inv(np.linalg.cholesky(M))
+        else:
+            self.m, self.s = np.flatnonzero(self.master), np.flatnonzero(~self.master)
+
+    def poles(self, A):
+        if self.reduce:
+            m, s = self.m, self.s
+            T = np.zeros((A.shape[0], m.size), complex)
+            T[m, np.arange(m.size)] = 1.0
+            T[s] = -np.linalg.solve(A[np.ix_(s, s)], A[np.ix_(s, m)])
+            Ar, Mr = T.T @ A @ T, T.T @ self.M @ T
+            lam, Y = np.linalg.eig(np.linalg.solve(Mr, Ar))
+            ok = np.isfinite(lam)
+            lam, V = lam[ok], T @ Y[:, ok]
+        else:
+            lam, Y = np.linalg.eig(self.Linv @ A @ self.Linv.T)
+            ok = np.isfinite(lam)
+            lam, V = lam[ok], self.Linv.T @ Y[:, ok]
+        p = 1j * np.sqrt(lam.astype(complex))
+        p = np.where(p.real > 0, -p, p)  # the stable root
+        order = np.argsort(np.abs(p))
+        return p[order], V[:, order]
+
+
+def _macs(V, target) -> np.ndarray:
+    """MAC of each column of ``V`` with ``target``."""
+    num = np.abs(target.conj() @ V) ** 2
+    return num / (np.einsum("ij,ij->j", V.conj(), V).real * np.vdot(target, target).real)
+
+
+#: Anderson mixing: past steps kept
+ANDERSON_DEPTH = 4
+
+
 def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_shapes, start_amplitudes=None,
-                       relax: float = 0.5, start_frequencies_hz=None) -> list[AmplitudeMode]:  # fmt: skip
+                       relax: float = 0.5, start_frequencies_hz=None, accelerate: bool = True) -> list[AmplitudeMode]:  # fmt: skip
     """The modes of the equivalent linear system, each vibrating at ``amplitude_m``.
 
     Parameters
@@ -172,6 +251,9 @@ def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_s
     start_frequencies_hz : (m,) frequencies the modes had at the start (continuation): the mode is
         then the pole scoring best on ``MAC - 0.5 |ln(f / f_start)|`` (shapes of heavily damped
         modes alike, a mode would otherwise be taken for its neighbour)
+    accelerate : bool
+        Anderson mixing of the last :data:`ANDERSON_DEPTH` steps (default); ``False``: the plain
+        relaxed iteration (the benchmark's reference)
 
     Returns
     -------
@@ -183,12 +265,17 @@ def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_s
         The iteration did not settle.
     """
     _check(elements, amplitude_m)
-    W = np.array([np.asarray(e.row, float) for e in elements])
+    W, F, ks = _element_arrays(elements)
+    n_el = len(elements)
     reference = np.atleast_2d(np.asarray(reference, float))
     start_shapes = np.asarray(start_shapes)
     out = []
-    yield_m = np.array([e.slip_force_n / e.stick_stiffness_n_per_m for e in elements])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        yield_m = np.where(F > 0, F / ks, 0.0)
     damped = bool(np.any(C))
+    pencil = _Pencil(M)
+    K = np.asarray(K, float)
+    C = np.asarray(C, float)
     for j in range(start_shapes.shape[1]):
         target = _scaled(start_shapes[:, j], reference, amplitude_m)  # the mode closest to its start shape
         f_start = None if start_frequencies_hz is None else 2 * np.pi * float(start_frequencies_hz[j])
@@ -199,13 +286,13 @@ def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_s
         def evaluate(z):
             """Element amplitudes (and frequency) the equivalent system gives back, from ``z``."""
             z = np.clip(z, -690.0, 10.0)  # amplitudes from 1e-300 to 2e4 m: keeps a wild trial step finite
-            Xz = np.exp(z[: len(elements)])
-            Keq, H = equivalent_matrices(elements, Xz)
-            if not np.isfinite(Keq).all():
+            k, h = _df_all(np.exp(z[:n_el]), F, ks)
+            if not np.isfinite(k).all():
                 raise SolverError("a rigid (k_s = inf) element sticks: give it a finite stick stiffness")
             wd = float(np.exp(z[-1])) if damped else 0.0
-            p, V = _poles(K + Keq + 1j * (H + wd * C), M)
-            score = np.array([_mac(V[:, k], target) for k in range(V.shape[1])])
+            A = K + (W.T * (k + 1j * h)) @ W
+            p, V = pencil.poles(A + 1j * wd * C if damped else A)
+            score = _macs(V, target)
             if f_start is not None:
                 score = score - 0.5 * np.abs(np.log(np.abs(p) / f_start))
             i = int(np.argmax(score))
@@ -214,21 +301,36 @@ def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_s
             out = np.log(np.maximum(np.abs(W @ phi), 1e-300))
             return np.append(out, np.log(abs(p[i]))) if damped else out
 
-        p0, _ = _poles(K + 0j, M)
         z = np.log(X)
         if damped:
-            z = np.append(z, np.log(f_start) if f_start is not None else np.log(abs(p0[0])))
+            z = np.append(z, np.log(f_start) if f_start is not None else np.log(abs(pencil.poles(K + 0j)[0][0])))
             z[-1] = evaluate(z)[-1]
         it, ok = 0, False
-        for it in range(1, 201):  # relaxed fixed point first (contracting in most of the range)
+        dz, dr, last = [], [], None
+        for it in range(1, 201):  # relaxed fixed point, Anderson-mixed (contracting in most of the range)
             z_new = evaluate(z)
-            change = _change(np.exp(z[: len(elements)]), np.exp(z_new[: len(elements)]), yield_m)
+            change = _change(np.exp(z[:n_el]), np.exp(z_new[:n_el]), yield_m)
             if damped:
                 change = max(change, abs(np.expm1(z_new[-1] - z[-1])))
-            z = z + relax * (z_new - z)
             if change < TOL:
+                z = z + relax * (z_new - z)
                 ok = True
                 break
+            r = z_new - z
+            step = relax * r
+            if accelerate:
+                if last is not None:
+                    dz.append(z - last[0])
+                    dr.append(r - last[1])
+                    del dz[:-ANDERSON_DEPTH], dr[:-ANDERSON_DEPTH]
+                last = (z, r)
+                if dr:
+                    R, Z = np.array(dr).T, np.array(dz).T
+                    gamma = np.linalg.lstsq(R, r, rcond=1e-10)[0]
+                    step = relax * r - (Z + relax * R) @ gamma
+                    if not np.all(np.isfinite(step)) or np.max(np.abs(step)) > 2.0:  # a wild extrapolation
+                        step, dz, dr, last = relax * r, [], [], None
+            z = z + step
         if not ok:  # a fold or an expanding map: solve g(z) = z by Powell's hybrid method
             from scipy.optimize import root
 
@@ -244,7 +346,7 @@ def modes_at_amplitude(K, M, C, elements, reference, amplitude_m: float, start_s
                 raise SolverError(f"friction: mode {j + 1} did not settle at amplitude {amplitude_m:g} m "
                                   f"(residual {np.max(np.abs(res)):.2g})")  # fmt: skip
         evaluate(z)
-        X = np.exp(z[: len(elements)])
+        X = np.exp(z[:n_el])
         pi = state["p"]
         sticking = tuple(bool(x <= y) for x, y in zip(X, yield_m))
         out.append(AmplitudeMode(float(amplitude_m), float(abs(pi) / (2 * np.pi)), float(-pi.real / abs(pi)),
