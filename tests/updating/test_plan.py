@@ -51,3 +51,33 @@ def test_effective_independence_keeps_independent_rows():
 def test_plan_bad_input(cli, argv, words):
     code, out, err = cli("plan", *argv)
     assert code == 2 and out == "" and err.count("\n") == 1 and words in err
+
+
+@pytest.mark.parametrize("body, arb", [(False, "none"), (True, "both")])
+def test_physical_model_default_targets_one_mode_per_motion(cli, body, arb):
+    """The default rule (workflows.testing.default_targets): the lowest mode of each motion, no
+    torsion or in-plane 'other' modes; the physical model's second roll (or pitch) on the tyres'
+    contact springs is left out, so the 7 vertical motions suffice and the plan runs."""
+    from lumpdyn.vehicles.config import VehicleConfig
+    from lumpdyn.vehicles.dynamics.analysis import analyse
+    from lumpdyn.vehicles.losi5ive import build
+
+    vm = analyse(build(VehicleConfig(model="physical", body=body, arb=arb)))
+    labels = list(vm.labels)
+    assert labels.count("roll") == 2  # the suspension's roll and the car's roll on its tyres
+    obj = cli.json("plan", "--model", "physical", "--arb", arb, *(["--body"] if body else []))
+    got = [(m["label"], m["frequency_hz"]) for m in obj["target_modes"]]
+    names = [g[0] for g in got]
+    assert len(names) == len(set(names)) == 7
+    for lab, f in got:  # each the lowest mode of its motion
+        assert f == pytest.approx(min(fr for fr, la in zip(vm.frequencies_hz, labels) if la == lab))
+    assert not any("torsion" in n or n == "other" for n in names)
+    assert sum(n.split("+")[0] in ("bounce", "pitch", "roll") for n in names) == 3
+
+
+def test_thesis_model_default_targets_unchanged(cli):
+    """On the thesis's model every label is unique: the rule leaves the targets as they were."""
+    obj = cli.json("plan")
+    assert [m["label"] for m in obj["target_modes"]] == [
+        "bounce+pitch", "pitch", "roll", "front hop out-of-phase", "front hop in-phase",
+        "rear hop out-of-phase", "rear hop in-phase"]

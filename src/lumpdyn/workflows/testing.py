@@ -22,6 +22,35 @@ WHEEL_POINTS = ("1", "2", "3", "4")
 # ------------------------------------------------------------------------------- planning
 
 
+def default_targets(labels, candidates) -> list:
+    """The modes a shaker plan targets unless told: of the ``candidates`` (indices, ascending
+    frequency), the lowest mode of each motion, leaving out bar torsion and ``other`` modes.
+
+    A bar's torsion barely moves the plate and the wheels, and ``other`` (the physical model's
+    fore-aft and lateral motions on the tyres) is in-plane: vertical sensors hardly see either.  A
+    second mode of the same motion is that motion on stiffer springs (the physical model's 16 Hz
+    roll is the car rolling on its tyres' contact springs, the suspension's roll is at 2-3 Hz): at
+    most 7 independent motions reach vertical sensors on a rigid chassis and four wheels, and the
+    suspension's own are the test's targets.  Name any other mode with ``targets``.
+
+    Raises
+    ------
+    InputError
+        No candidate is left.
+    """
+    seen, out = set(), []
+    for i in candidates:
+        lab = labels[i]
+        if "torsion" in lab or lab == "other" or lab in seen:
+            continue
+        seen.add(lab)
+        out.append(int(i))
+    if not out:
+        raise InputError("no target mode: only bar torsion or in-plane ('other') modes in the band; "
+                         "name them with targets")  # fmt: skip
+    return out
+
+
 class PlanRun(RunResult):
     """Ranked shaker points and chosen sensors; ``extra``: ``labels``, ``frequencies_hz``, ``plan``."""
 
@@ -32,9 +61,8 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     Parameters
     ----------
     targets : list of str, optional
-        Target modes by label (default the sprung and hop modes; bar torsion modes, and the "other"
-        modes of the physical model, in-plane motions on the tyres that vertical sensors barely see,
-        only when named).
+        Target modes by label (default :func:`default_targets`: the lowest mode of each motion, bar
+        torsion and in-plane "other" modes left out; every mode of a label named is targeted).
     band : (lo, hi), optional
         Target modes in this band [Hz].
     candidates : path, optional
@@ -56,8 +84,10 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     geo = read_candidates(candidates) if candidates else None  # read before the model is built; a wrong delimiter named
     built = setup.model.build()
     vm = analyse(built)
-    wanted = list(targets) if targets else [lab for lab in vm.labels if "torsion" not in lab and lab != "other"]
-    idx = select_modes(vm.labels, vm.frequencies_hz, band, wanted)
+    if targets:
+        idx = select_modes(vm.labels, vm.frequencies_hz, band, list(targets))
+    else:
+        idx = default_targets(vm.labels, select_modes(vm.labels, vm.frequencies_hz, band, None))
     labels = [vm.labels[i] for i in idx]
     shapes = vm.modes.shapes[:, :, idx]
     model = vm.system.model
