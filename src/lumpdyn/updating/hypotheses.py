@@ -75,7 +75,8 @@ def _linear(name, hypothesis, built) -> Prediction:
     return Prediction(name, hypothesis, _by_motion(vm), front_rear_ratio=_front_rear(vm))
 
 
-def _damped_ratios(built) -> tuple:
+def damped_ratios(built) -> tuple:
+    """Bounce, pitch, roll damping ratios of the complex modes of ``built`` (its own damping)."""
     from lumpdyn.vehicles.dynamics.damped import analyse_damped
 
     dm = analyse_damped(built)
@@ -111,7 +112,7 @@ def predictions(quick: bool = False) -> list[Prediction]:
                        with_parameters(thesis, spring_rear_n_per_m=1.5 * rear)))  # fmt: skip
     phys = build(cfg.with_(model="physical"))
     p = _linear("physical model", "physical model, linear (no friction)", phys)
-    out.append(Prediction(p.name, p.hypothesis, p.frequency_hz, _damped_ratios(phys), p.front_rear_ratio))
+    out.append(Prediction(p.name, p.hypothesis, p.frequency_hz, damped_ratios(phys), p.front_rear_ratio))
     free_tyres = build_physical(cfg, data, contact=False)
     out.append(_linear("physical, tyres sliding", "physical model with the tyres sliding freely (no contact springs)",
                        free_tyres))  # fmt: skip

@@ -55,7 +55,15 @@ class PlanRun(RunResult):
     """Ranked shaker points and chosen sensors; ``extra``: ``labels``, ``frequencies_hz``, ``plan``."""
 
 
-def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) -> PlanRun:
+def hypotheses_section() -> dict:
+    """What tells the thesis's hypotheses apart and the damping against Test 4's
+    (:mod:`lumpdyn.updating.discriminators`), as the ``plan`` and ``update`` documents carry it."""
+    from lumpdyn.updating.discriminators import damping_comparison, discriminators
+
+    return {"discriminators": [d.to_dict() for d in discriminators()], "damping_comparison": damping_comparison()}
+
+
+def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None, hypotheses: bool = True) -> PlanRun:
     """Pre-test planning: rank shaker points for the target modes, choose ``n_sensors`` sensors.
 
     Parameters
@@ -69,6 +77,9 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
         Candidate shaker points (a points CSV in the test frame); default the load-cell points 9, 10.
     n_sensors : int, optional
         Sensors to place (default 8, the thesis's channels, or the number of target modes if larger).
+    hypotheses : bool
+        Add :func:`hypotheses_section` (``discriminators``, ``damping_comparison``; default): the
+        measurements that tell the hypotheses of Tests 1-4 apart, which a test plan should include.
     """
     import numpy as np
 
@@ -107,7 +118,8 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
         raise InputError(f"number of sensors {n}: must be at least 1")
     res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
                vm.frequencies_hz[idx], n)  # fmt: skip
-    return PlanRun({"config": built.config.to_dict(), **res.to_dict()},
+    doc = {"config": built.config.to_dict(), **res.to_dict(), **(hypotheses_section() if hypotheses else {})}
+    return PlanRun(doc,
                    {"labels": labels, "frequencies_hz": vm.frequencies_hz[idx], "plan": res, "built": built})  # fmt: skip
 
 
@@ -228,11 +240,12 @@ class UpdateRun(RunResult):
 
 def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: float = MIN_MAC,
                mac_weight: float = 0.0, regularisation: float = 0.0, frequency_std: float = 0.01,
-               on_solve=None) -> UpdateRun:
+               on_solve=None, hypotheses: bool = True) -> UpdateRun:
     """Fit the parameters ``names`` of ``setup``'s model to the modes of ``measured_path``.
 
     ``on_solve`` is called once per model solve (progress).  The result's ``extra["setup"]`` is the
-    updated Setup: ``setup`` with the fitted values in ``[set]``."""
+    updated Setup: ``setup`` with the fitted values in ``[set]``.  ``hypotheses`` adds
+    :func:`hypotheses_section` to the document (default)."""
     from lumpdyn.updating.fit import inertia_checks, pairing_checks, update
     from lumpdyn.updating.modes import read_modes
     from lumpdyn.updating.sensitivity import Evaluator
@@ -253,7 +266,7 @@ def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: 
     model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
     cautions = pairing_checks(res.pairs_before) + inertia_checks(model_values)
     doc = {"measured": str(measured_path), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),
-           "warnings": cautions}  # fmt: skip
+           "warnings": cautions, **(hypotheses_section() if hypotheses else {})}  # fmt: skip
     fitted = {p.name: p.fitted for p in res.parameters if p.fitted != p.initial}
     loose = [p.name for p in res.parameters if not p.determined and p.name in fitted]
     note = (f"lumpdyn update {measured_path}: updated {', '.join(res.values) or 'nothing'}"

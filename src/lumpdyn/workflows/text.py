@@ -181,6 +181,32 @@ def update_text(run) -> str:
         say(f"reference: {ref.get('table', 'thesis')} numerical column ({ref.get('model', '')}): "
             f"{', '.join(f'{float(f):.3f}' for f in ref['numerical_frequency_hz'])} Hz; this model before "
             f"updating: {before} Hz")  # fmt: skip
+    section = discriminator_text(run.doc)
+    if section:
+        say(section)
+    return "\n".join(lines)
+
+
+def discriminator_text(doc) -> str:
+    """The hypotheses section of ``plan`` and ``update`` (:func:`lumpdyn.workflows.testing.hypotheses_section`):
+    each measurement that tells the hypotheses of Tests 1-4 apart with the model's predictions, and
+    the damping of the models against Test 4's identified damping.  Empty without the section."""
+    if "discriminators" not in doc:
+        return ""
+    lines = ["", "Tests 1-4: the measurements that tell the hypotheses apart (docs/updating.md; Test 4's "
+             "configuration, chassis and both bars), with the models' predictions:"]  # fmt: skip
+    say = lines.append
+    for k, d in enumerate(doc["discriminators"]):
+        say(f"{k + 1}. {d['measurement']}: separates {d['separates']}")
+        width = max(len(p["hypothesis"]) for p in d["predictions"])
+        for p in d["predictions"]:
+            say(f"     {p['hypothesis']:<{width}}  {p['prediction']}")
+    rows = doc.get("damping_comparison") or []
+    if rows:
+        say("damping ratio against Test 4's identified damping [%] (bounce / pitch / roll):")
+        table = [[r["source"], *(None if r["damping_ratio"][m] is None else 100 * r["damping_ratio"][m]
+                                 for m in ("bounce", "pitch", "roll"))] for r in rows]  # fmt: skip
+        say(format_table(["source", "bounce", "pitch", "roll"], table, ["", ".2f", ".2f", ".2f"], align="<>>>"))
     return "\n".join(lines)
 
 
@@ -203,6 +229,9 @@ def plan_text(run) -> str:
             say(f"{'':>6} weak: {', '.join(d['weak_modes'])}")
     say(f"{len(res.sensors)} sensors by effective independence: {', '.join(res.sensors)}; "
           f"largest off-diagonal AutoMAC {res.automac_max:.3f}")  # fmt: skip
+    section = discriminator_text(run.doc)
+    if section:
+        say(section)
     return "\n".join(lines)
 
 
