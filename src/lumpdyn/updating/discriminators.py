@@ -294,3 +294,22 @@ def damping_comparison() -> list[dict]:
     for r in rows:
         r["damping_ratio"] = {m: (None if z is None or not np.isfinite(z) else float(z)) for m, z in r["damping_ratio"].items()}
     return rows
+
+
+def discriminators_markdown() -> str:
+    """:func:`discriminators` as the markdown table of docs/updating.md."""
+    lines = ["| measurement | what it separates | prediction |", "|---|---|---|"]
+    for d in discriminators():
+        pred = "; ".join(f"{h}: {p}" for h, p in d.predictions).replace("|", "/")
+        lines.append(f"| {d.measurement} | {d.separates} | {pred} |")
+    return "\n".join(lines)
+
+
+def damping_markdown() -> str:
+    """:func:`damping_comparison` as a markdown table (damping ratios in %)."""
+    lines = ["| source | bounce | pitch | roll |", "|---|---|---|---|"]
+    for r in damping_comparison():
+        z = r["damping_ratio"]
+        lines.append(f"| {r['source']} | " + " | ".join("-" if z[m] is None else f"{100 * z[m]:.2f}" for m in MOTIONS)
+                     + " |")
+    return "\n".join(lines)
