@@ -115,7 +115,9 @@ def _build(built, n_modes, ema, ema_options, ema_points, sweep, study, png, step
     progress.check()
     vm, damped = ms.analyse_model(built, n_modes)
     step("modal table")
-    sections = [ms.summary_section(built), ms.modal_section(vm, damped)]
+    from lumpdyn.report.damping_section import damping_section
+
+    sections = [ms.summary_section(built), ms.modal_section(vm, damped), damping_section()]
     if study is not None:
         from lumpdyn.report import study_sections
 

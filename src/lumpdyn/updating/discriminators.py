@@ -146,7 +146,8 @@ def motion_ratios() -> dict:
     return out
 
 
-def _friction_at_forces(forces) -> list:
+@lru_cache(maxsize=4)
+def _friction_at_forces(forces: tuple) -> list:
     """``[(force, {motion: SweepPoint}), ...]``: the physical car (no bar) with its strut friction
     at each force at point 10, one set of followed paths for all forces."""
     from lumpdyn.updating.rig import shaker_position
@@ -280,13 +281,18 @@ def damping_comparison() -> list[dict]:
     from lumpdyn.vehicles.config import VehicleConfig
     from lumpdyn.vehicles.losi5ive import build
 
-    ratios, preds, forces, meas, pdata, *_ = _computed()
+    from lumpdyn.updating.hypotheses import measured
+    from lumpdyn.vehicles.physical import load_physical
+
+    meas, pdata = measured(), load_physical()
+    forces = _friction_at_forces(FORCE_LEVELS_N)
     t4 = meas["Test 4"][1]
     rows = [{"source": "Test 4, identified (Table 5.3.4.1)", "damping_ratio": dict(zip(MOTIONS, map(float, t4)))}]
     thesis = damped_ratios(build(VehicleConfig(arb="both")))
     rows.append({"source": "thesis model, ASSUMED oil damping", "damping_ratio": dict(zip(MOTIONS, thesis))})
+    physical = damped_ratios(build(VehicleConfig(arb="both", model="physical")))
     rows.append({"source": "physical model, short-hole coil-over damping (linear)",
-                 "damping_ratio": dict(zip(MOTIONS, preds["physical model"].damping_ratio))})  # fmt: skip
+                 "damping_ratio": dict(zip(MOTIONS, physical))})  # fmt: skip
     F4 = pdata.test_force_n["Test 4"]
     by = dict(forces).get(float(F4), {})
     rows.append({"source": f"physical, strut friction {pdata.slip_force_n:g} N at Test 4's {F4:g} N (no bar)",
