@@ -57,10 +57,74 @@ def test_frequencies_fall_from_stuck_to_free_and_damping_peaks_between(built):
         assert z[i] > 10 * max(abs(z[0]), abs(z[-1]))
         assert mode[0].sticking and not mode[-1].sticking
         assert f[-1] < 0.5 * f[0]
-    # two modes fall strictly; the stuck bounce veers into the free pitch (front and rear struts
-    # slip at different amplitudes) and rises by a few per cent after its lowest point
+    # two modes fall strictly; the third rises once, by a few per cent, where its rear struts unlock
+    # (test_the_one_rise_is_the_rear_struts_unlocking_not_the_solver says why)
     assert sorted(rises)[1] <= 1e-6
     assert max(rises) < 0.03
+
+
+def _own_poles(cf, md):
+    """Poles of the equivalent system of one mode at its own element amplitudes (sorted by |p|)."""
+    import scipy.linalg as sla
+
+    from lumpdyn.fe.solution.friction import describing_function
+
+    A = cf.K.astype(complex)
+    for el, X in zip(cf.elements, md.element_amplitudes_m):
+        k, h = describing_function(X, el.slip_force_n, el.stick_stiffness_n_per_m)
+        A = A + (float(k) + 1j * float(h)) * np.outer(el.row, el.row)
+    lam, V = sla.eig(A, cf.M)
+    p = 1j * np.sqrt(lam.astype(complex))
+    p = np.where(p.real > 0, -p, p)
+    order = np.argsort(np.abs(p))
+    return p[order], V[:, order]
+
+
+def _mac(a, b):
+    return abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real)
+
+
+def test_the_one_rise_is_the_rear_struts_unlocking_not_the_solver(built):
+    """Physics, not a solver defect: where a followed mode's frequency rises, (1) a strut pair
+    unlocks between the two amplitudes (its equivalent stiffness falls tenfold), (2) the mode keeps its shape
+    (MAC > 0.95 with the point before: it is tracked by MAC), (3) it becomes a higher pole of its own
+    equivalent system (with the rear locked the car has one low mode, the front suspension's; once
+    the rear slips it has three, and the front-dominated shape is the highest of them, the free
+    pitch); after that step it rises only towards the free car's frequency, from below, while the
+    friction damping fades; and (4) every point is a fixed point of its equivalent system (the pole
+    there is the one reported)."""
+    from lumpdyn.fe.solution.friction import amplitude_sweep, describing_function
+    from lumpdyn.vehicles.friction import _control
+
+    cf = car_friction(built)
+    cf = replace(cf, C=0 * cf.C)
+    amps = np.geomspace(1e-8, 2.0, 40)
+    sweep = amplitude_sweep(cf.K, cf.M, cf.C, list(cf.elements), _control(cf), amps, 3)
+    seen = 0
+    for j in range(3):
+        path = [per[j] for per in sweep]
+        ranks = []
+        for md in path:
+            p, V = _own_poles(cf, md)
+            k = int(np.argmax([_mac(V[:, i], md.shape) for i in range(V.shape[1])]))
+            assert abs(p[k]) / (2 * np.pi) == pytest.approx(md.frequency_hz, rel=1e-5)  # (4)
+            ranks.append(k)
+        jumped = False
+        for a, b, ra, rb in zip(path, path[1:], ranks, ranks[1:]):
+            if b.frequency_hz <= a.frequency_hz * (1 + 1e-6):
+                continue
+            if rb != ra:  # the unlock
+                seen += 1
+                ka, kb = (np.array([describing_function(X, e.slip_force_n, e.stick_stiffness_n_per_m)[0]
+                                    for e, X in zip(cf.elements, md.element_amplitudes_m)]) for md in (a, b))  # fmt: skip
+                assert np.max(ka / kb) > 10  # (1): a strut's equivalent stiffness falls tenfold: it unlocks
+                assert _mac(a.shape, b.shape) > 0.95  # (2)
+                assert rb > ra  # (3)
+                jumped = True
+            else:  # after the unlock: the pole nears the free car's from below as the friction damping fades
+                assert jumped and b.damping_ratio < a.damping_ratio
+                assert b.frequency_hz <= path[-1].frequency_hz * (1 + 1e-5)  # 3e-6 over it near the end
+    assert seen >= 1  # the rise this test explains is there
 
 
 def test_force_level_orders_the_amplitudes(built):
