@@ -49,7 +49,18 @@ class Discriminator:
     def to_dict(self) -> dict:
         return {"measurement": self.measurement, "separates": self.separates,
                 "predictions": [{"hypothesis": h, "prediction": p} for h, p in self.predictions],
-                "values": self.values}  # fmt: skip
+                "values": _json_ready(self.values)}  # fmt: skip
+
+
+def _json_ready(v):
+    """``v`` with every non-finite float as None (JSON has no NaN)."""
+    if isinstance(v, dict):
+        return {k: _json_ready(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_json_ready(x) for x in v]
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v
 
 
 def _mode_index(vm, motion):
