@@ -166,3 +166,19 @@ def test_short_hole_loss():
 def test_thesis_model_is_the_default_and_unchanged(modes):
     assert VehicleConfig().model == "thesis"
     assert modes().frequencies_hz[:3] == pytest.approx([1.582, 2.088, 4.045], abs=6e-4)
+
+
+def test_with_parameters_keeps_the_preload_a_spring_rate_change_does_not_scale(data):
+    """The preload (N l'' + W (z_C - z_A): the weight's, not the spring's) is its own rod, so a
+    spring rate set by name gives the model rebuilt with that spring (gold for blue, front)."""
+    from lumpdyn.vehicles.config import VehicleConfig
+    from lumpdyn.vehicles.dynamics.analysis import analyse
+    from lumpdyn.vehicles.losi5ive import build
+    from lumpdyn.vehicles.parameters import with_parameters
+
+    blue = build(VehicleConfig(model="physical"))
+    gold = build(VehicleConfig(model="physical", front="gold"))
+    by_name = with_parameters(blue, spring_front_n_per_m=gold.values["spring_front_n_per_m"])
+    f_gold, f_named = analyse(gold).frequencies_hz, analyse(by_name).frequencies_hz
+    assert f_named == pytest.approx(f_gold, rel=1e-6)
+    assert not f_named[:3] == pytest.approx(analyse(blue).frequencies_hz[:3], rel=1e-3)  # it did change

@@ -293,8 +293,9 @@ def preload_terms(xyz: dict, corner: str, k: float, N: float, W: float) -> Prelo
 
 
 def _fold_preload(t, model, pd: VehicleData, values: dict) -> dict:
-    """Preload stiffness folded into each strut rod's axial stiffness (exact for the corner's one
-    DOF: ``k_eff = k (1 + preload / k l'^2)``); returns ``{corner: PreloadTerms}``."""
+    """Preload stiffness as a rod beside each strut's spring rod, of axial stiffness ``preload / l'^2``
+    (exact for the corner's one DOF: ``k_eff = k + preload / l'^2``), which no parameter scales;
+    returns ``({corner: PreloadTerms}, {rod row: 1.0})``."""
     forces = static_forces(model, pd, values)
     xyz = _xyz(t)
     terms = {}
@@ -304,12 +305,15 @@ def _fold_preload(t, model, pd: VehicleData, values: dict) -> dict:
         terms[corner] = preload_terms(xyz, corner, values[f"spring_{axle}_n_per_m"], N, W)
         n = corner_nodes(corner)
         by_nodes[(n["strut_top"], n["strut_bottom"])] = terms[corner]
-    cells = []
-    for row, kp, coef, cp in t._rod_cells:
+    for row, kp, coef, cp in list(t._rod_cells):
         pt = by_nodes[(int(t.rod[row][0]), int(t.rod[row][1]))]
-        cells.append((row, kp, coef * (1.0 + pt.ratio), cp))
-    t._rod_cells = cells
-    return terms, {row: 1.0 + by_nodes[(int(t.rod[row][0]), int(t.rod[row][1]))].ratio for row, *_ in cells}
+        # the preload's own rod beside the spring's: its stiffness preload / l'^2 does not scale with
+        # the spring rate (N and W are the weight's), so no parameter cell carries it
+        extra = list(t.rod[row])
+        extra[8] = coef * values[kp] * pt.ratio  # E with E A / L = k ratio
+        extra[11] = 0.0  # no dashpot: the strut's stays on the spring's rod (c / k)
+        t.rod.append(extra)
+    return terms, {row: 1.0 for row, *_ in t._rod_cells}
 
 
 def _keep_dashpots(model, t, values: dict, factors: dict):
