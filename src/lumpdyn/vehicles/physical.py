@@ -16,9 +16,10 @@ changes five things, each derived in docs/vehicle.md "The physical model":
 4. **Tyre contact**: lateral and longitudinal springs at the contact point on the wheel (ASSUMED
    ratios to the vertical stiffness, ``physical.toml``); the tyres then hold the car in x, y and
    yaw, and the barycentre's Bcs of the thesis are released.
-5. **Preload**: each strut carries its share of the weight; its geometric stiffness
-   ``(N/L)(I - e e^T)`` about the loaded equilibrium is added (an Els triple of ``N/L`` and a
-   parallel axial rod of ``-N/L``), with ``N`` from a linear static solve under gravity.
+5. **Preload**: each strut carries its share of the weight; the second derivative of the corner's
+   potential about the loaded equilibrium (:func:`preload_terms`) adds ``preload / l'^2`` as a rod
+   beside the strut's spring rod (no parameter scales it), with ``N`` from a linear static solve
+   under gravity.
 
 The dampers also get the short-hole loss (``physical.toml [damper]``): ``c = c_HP (1 + 3 pi d / 16 L)``.
 
