@@ -22,25 +22,64 @@ WHEEL_POINTS = ("1", "2", "3", "4")
 # ------------------------------------------------------------------------------- planning
 
 
+def default_targets(labels, candidates) -> list:
+    """The modes a shaker plan targets unless told: of the ``candidates`` (indices, ascending
+    frequency), the lowest mode of each motion, leaving out bar torsion and ``other`` modes.
+
+    A bar's torsion barely moves the plate and the wheels, and ``other`` (the physical model's
+    fore-aft and lateral motions on the tyres) is in-plane: vertical sensors hardly see either.  A
+    second mode of the same motion is that motion on stiffer springs (the physical model's 16 Hz
+    roll is the car rolling on its tyres' contact springs, the suspension's roll is at 2-3 Hz): at
+    most 7 independent motions reach vertical sensors on a rigid chassis and four wheels, and the
+    suspension's own are the test's targets.  Name any other mode with ``targets``.
+
+    Raises
+    ------
+    InputError
+        No candidate is left.
+    """
+    seen, out = set(), []
+    for i in candidates:
+        lab = labels[i]
+        if "torsion" in lab or lab == "other" or lab in seen:
+            continue
+        seen.add(lab)
+        out.append(int(i))
+    if not out:
+        raise InputError("no target mode: only bar torsion or in-plane ('other') modes in the band; "
+                         "name them with targets")  # fmt: skip
+    return out
+
+
 class PlanRun(RunResult):
     """Ranked shaker points and chosen sensors; ``extra``: ``labels``, ``frequencies_hz``, ``plan``."""
 
 
-def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) -> PlanRun:
+def hypotheses_section() -> dict:
+    """What tells the thesis's hypotheses apart and the damping against Test 4's
+    (:mod:`lumpdyn.updating.discriminators`), as the ``plan`` and ``update`` documents carry it."""
+    from lumpdyn.updating.discriminators import damping_comparison, discriminators
+
+    return {"discriminators": [d.to_dict() for d in discriminators()], "damping_comparison": damping_comparison()}
+
+
+def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None, hypotheses: bool = True) -> PlanRun:
     """Pre-test planning: rank shaker points for the target modes, choose ``n_sensors`` sensors.
 
     Parameters
     ----------
     targets : list of str, optional
-        Target modes by label (default the sprung and hop modes; bar torsion modes, and the "other"
-        modes of the physical model, in-plane motions on the tyres that vertical sensors barely see,
-        only when named).
+        Target modes by label (default :func:`default_targets`: the lowest mode of each motion, bar
+        torsion and in-plane "other" modes left out; every mode of a label named is targeted).
     band : (lo, hi), optional
         Target modes in this band [Hz].
     candidates : path, optional
         Candidate shaker points (a points CSV in the test frame); default the load-cell points 9, 10.
     n_sensors : int, optional
         Sensors to place (default 8, the thesis's channels, or the number of target modes if larger).
+    hypotheses : bool
+        Add :func:`hypotheses_section` (``discriminators``, ``damping_comparison``; default): the
+        measurements that tell the hypotheses of Tests 1-4 apart, which a test plan should include.
     """
     import numpy as np
 
@@ -56,8 +95,10 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     geo = read_candidates(candidates) if candidates else None  # read before the model is built; a wrong delimiter named
     built = setup.model.build()
     vm = analyse(built)
-    wanted = list(targets) if targets else [lab for lab in vm.labels if "torsion" not in lab and lab != "other"]
-    idx = select_modes(vm.labels, vm.frequencies_hz, band, wanted)
+    if targets:
+        idx = select_modes(vm.labels, vm.frequencies_hz, band, list(targets))
+    else:
+        idx = default_targets(vm.labels, select_modes(vm.labels, vm.frequencies_hz, band, None))
     labels = [vm.labels[i] for i in idx]
     shapes = vm.modes.shapes[:, :, idx]
     model = vm.system.model
@@ -77,7 +118,8 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
         raise InputError(f"number of sensors {n}: must be at least 1")
     res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
                vm.frequencies_hz[idx], n)  # fmt: skip
-    return PlanRun({"config": built.config.to_dict(), **res.to_dict()},
+    doc = {"config": built.config.to_dict(), **res.to_dict(), **(hypotheses_section() if hypotheses else {})}
+    return PlanRun(doc,
                    {"labels": labels, "frequencies_hz": vm.frequencies_hz[idx], "plan": res, "built": built})  # fmt: skip
 
 
@@ -198,11 +240,12 @@ class UpdateRun(RunResult):
 
 def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: float = MIN_MAC,
                mac_weight: float = 0.0, regularisation: float = 0.0, frequency_std: float = 0.01,
-               on_solve=None) -> UpdateRun:
+               on_solve=None, hypotheses: bool = True) -> UpdateRun:
     """Fit the parameters ``names`` of ``setup``'s model to the modes of ``measured_path``.
 
     ``on_solve`` is called once per model solve (progress).  The result's ``extra["setup"]`` is the
-    updated Setup: ``setup`` with the fitted values in ``[set]``."""
+    updated Setup: ``setup`` with the fitted values in ``[set]``.  ``hypotheses`` adds
+    :func:`hypotheses_section` to the document (default)."""
     from lumpdyn.updating.fit import inertia_checks, pairing_checks, update
     from lumpdyn.updating.modes import read_modes
     from lumpdyn.updating.sensitivity import Evaluator
@@ -223,7 +266,7 @@ def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: 
     model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
     cautions = pairing_checks(res.pairs_before) + inertia_checks(model_values)
     doc = {"measured": str(measured_path), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),
-           "warnings": cautions}  # fmt: skip
+           "warnings": cautions, **(hypotheses_section() if hypotheses else {})}  # fmt: skip
     fitted = {p.name: p.fitted for p in res.parameters if p.fitted != p.initial}
     loose = [p.name for p in res.parameters if not p.determined and p.name in fitted]
     note = (f"lumpdyn update {measured_path}: updated {', '.join(res.values) or 'nothing'}"
