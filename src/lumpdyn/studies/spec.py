@@ -43,11 +43,11 @@ DISTRIBUTIONS = ("uniform", "normal", "lognormal")
 #: [base] keys and their types: the Setup file's configuration keys, and what a sweep solves
 BASE_KEYS = {"body": bool, "arb": str, "front": str, "rear": str, "stiffness_source": str, "tyre": str,
              "dh_m": float, "ride_height": str, "strut": str, "modes": int, "damped": bool, "damping": dict,
-             "vehicle": str}  # fmt: skip
+             "vehicle": str, "model": str}  # fmt: skip
 #: older [base] spellings (the option names), read with a deprecation note
 OLD_BASE_KEYS = {"dh": "dh_m", "stiffness": "stiffness_source"}
 #: the [base] keys that are VehicleConfig fields (absent ones take its defaults: they live there only)
-CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source")
+CONFIG_KEYS = ("body", "arb", "front", "rear", "tyre", "dh_m", "ride_height", "strut", "stiffness_source", "model")
 SWEEP_KEYS = ("mode", "samples", "seed", "chunk_size", "parameter")
 PARAMETER_KEYS = ("name", "values", "range", "bounds", "steps", "distribution", "mean", "std", "relative_std")
 #: parameter kinds that must stay positive (damping may be zero, geometry may be negative)

@@ -100,19 +100,17 @@ def axle_ratios(built) -> dict:
 
 def _ratio_builds():
     """The linear hypotheses whose mode shapes differ: ``[(name, built), ...]``."""
-    import warnings
-
+    from lumpdyn._warnings import ignored
     from lumpdyn.vehicles.config import VehicleConfig
     from lumpdyn.vehicles.data import load
     from lumpdyn.vehicles.losi5ive import build
-    from lumpdyn.vehicles.parameters import with_parameters
+    from lumpdyn.vehicles.parameters import PhysicalWarning, with_parameters
     from lumpdyn.vehicles.physical import build_physical
 
     cfg = VehicleConfig(arb="both").validated(load())
     thesis = build(cfg)
     v = thesis.values
-    with warnings.catch_warnings():  # Iyy -35 % breaks the inertia triangle: the hypothesis says so itself
-        warnings.simplefilter("ignore")
+    with ignored(PhysicalWarning):  # Iyy -35 % breaks the inertia triangle: the hypothesis says so itself
         iyy = with_parameters(thesis, chassis_iyy_kg_m2=0.65 * v["chassis_iyy_kg_m2"])
     return [("thesis model", thesis), ("Iyy -35 %", iyy),
             ("rear springs x1.5", with_parameters(thesis, spring_rear_n_per_m=1.5 * v["spring_rear_n_per_m"])),

@@ -97,6 +97,8 @@ def predictions(quick: bool = False) -> list[Prediction]:
     from lumpdyn.vehicles.dynamics.analysis import analyse
     from lumpdyn.vehicles.losi5ive import build
     from lumpdyn.vehicles.parameters import with_parameters
+    from lumpdyn._warnings import ignored
+    from lumpdyn.vehicles.parameters import PhysicalWarning
     from lumpdyn.vehicles.physical import build_physical, load_physical
 
     data = load()
@@ -105,8 +107,9 @@ def predictions(quick: bool = False) -> list[Prediction]:
     out = [_linear("thesis model", "none (the thesis's model)", thesis)]
     out.append(_linear("axial struts", "strut model: one spring along the strut", build(cfg.with_(strut="axial"))))
     iyy = thesis.values["chassis_iyy_kg_m2"]
-    out.append(_linear("Iyy -35 %", "inertia: the pitch inertia 35 % lower (Test 4 update)",
-                       with_parameters(thesis, chassis_iyy_kg_m2=0.65 * iyy)))  # fmt: skip
+    with ignored(PhysicalWarning):  # Iyy -35 % breaks the inertia triangle: the pendulum discriminator says so
+        low_iyy = with_parameters(thesis, chassis_iyy_kg_m2=0.65 * iyy)
+    out.append(_linear("Iyy -35 %", "inertia: the pitch inertia 35 % lower (Test 4 update)", low_iyy))
     rear = thesis.values["spring_rear_n_per_m"]
     out.append(_linear("rear springs x1.5", "spring rates: rear springs 50 % stiffer",
                        with_parameters(thesis, spring_rear_n_per_m=1.5 * rear)))  # fmt: skip

@@ -76,6 +76,8 @@ def model_options(section=None) -> list:
     ]
 
 
+MODEL = Option("model", "the thesis's model (default: chapter-4 tables) or the physical one (axial struts, held bars, "
+               "double wishbones, tyre contact, preload; docs/vehicle.md)", type=str.lower, metavar="{thesis,physical}")
 PARAMETER_OPTIONS = [
     Option("set", "set a model parameter for this run [SI], repeatable; names: `lumpdyn sweep --list-parameters` "
            "(e.g. spring_front_n_per_m, chassis_iyy_kg_m2, geometry.wheelbase_m), and with --rig-point "
@@ -85,8 +87,7 @@ PARAMETER_OPTIONS = [
            "after its [set] (default none)", metavar="SETUP.toml", path="in"),
     Option("rig-point", "attach the shaker rig (stinger + moving mass, data/rig.toml) at point 9 or 10 (default "
            "none: the free car)", choices=("9", "10")),
-    Option("model", "the thesis's model (default: chapter-4 tables) or the physical one (axial struts, held bars, "
-           "double wishbones, tyre contact, preload; docs/vehicle.md)", type=str.lower, metavar="{thesis,physical}"),
+    MODEL,
 ]
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from lumpdyn.errors import InputError
-from lumpdyn.workflows.commands.shared import JSON, model_options
+from lumpdyn.workflows.commands.shared import JSON, MODEL, model_options
 from lumpdyn.workflows.options import Command, CommandRun, Option, finite_float, fraction, lines, number_type, positive_int, wrote
 
 #: options a study varies itself, per study: giving them is an error (dest -> option text)
@@ -111,7 +111,7 @@ def sweep(a) -> CommandRun:
 
 
 def _study(name) -> Command:
-    options = [*model_options()]
+    options = [*model_options(), MODEL]
     if name == "dh":
         options += [
             Option("dh-min", "lowest dh [m] (default 0: the ring nut in its highest position)", type=finite_float,
