@@ -19,7 +19,7 @@ from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.identification.lsfd import _real_basis
 from lumpdyn.ema.identification.nls import _inverse_gram, _lines, _project, _refined, refine
 from lumpdyn.ema.identification.plscf import band_slice
-from lumpdyn.ema.identification.noise import LEVERAGE_FLOOR, PRECISION, Noise, noise_model  # noqa: F401 (their home before)
+from lumpdyn.ema.identification.noise import LEVERAGE_FLOOR, PRECISION, Noise, line_to_line, noise_model  # noqa: F401 (their home before)
 from lumpdyn.ema.identification.select import Selection, candidates, select_auto
 from lumpdyn.ema.identification.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
@@ -274,8 +274,16 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         noise = _noise_of(frf, lam, band, residuals, noise)
         lam, origin = settle(lam, origin)
     tried = []  # recalled poles not kept: their windows are passed over (RECALL_MISSES in a row)
+    white = False  # the second look: windows judged against the misfit's line-to-line noise
     for k in range(max_rounds):  # recall, one pole at a time
-        new = recall(frf, lam, noise, band, residuals=residuals, exclude=tried)
+        new = recall(frf, lam, _noise_of(frf, lam, band, residuals, noise, white=True) if white else noise,
+                     band, residuals=residuals, exclude=tried)
+        if new is None and not white and lam.size:
+            # the noise estimated from the misfit takes a mode the model lacks for noise where a
+            # kept pole stands for two close modes (the weaker one's misfit rises with the
+            # response): look again against the noise of the misfit's line-to-line part
+            white = True
+            continue
         if new is None:
             break
         trial = settle(np.r_[lam, new], np.r_[origin, -2 - k], watch=-2 - k)
@@ -284,7 +292,10 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
             if len(tried) >= RECALL_MISSES:
                 break
             continue
-        lam, origin, tried = trial[0], trial[1], []
+        lam, origin, tried, white = trial[0], trial[1], [], False
+        # the noise from the model with the recalled pole: a noise estimated before a strong mode
+        # was recalled holds that mode's misfit, and hides a weaker one (issue 17: order 30)
+        noise = _noise_of(frf, lam, band, residuals, noise)
     mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
     lam, origin = lam[mode], origin[mode]
     if lam.size == 0:
@@ -380,17 +391,20 @@ def _fits_better(frf, lam, before, band, residuals, noise) -> bool:
     return chi2[1] - chi2[0] > (lam.size - before.size) * bic_penalty(f.size, rhs.shape[1])
 
 
-def _noise_of(frf, lam, band, residuals, noise=None):
-    """Noise from the fit of the poles ``lam``, weighted with ``noise`` where given (else uniform)."""
+def _noise_of(frf, lam, band, residuals, noise=None, white=False):
+    """Noise from the fit of the poles ``lam``, weighted with ``noise`` where given (else uniform).
+    ``white``: from the misfit's line-to-line part only (:func:`lumpdyn.ema.identification.noise.line_to_line`):
+    the misfit of a mode the poles lack is then not taken for noise."""
     f, rhs = _lines(frf, band)
     wt = _row_weights(noise, rhs.shape)
     if lam.size == 0:
-        return noise_model(rhs, np.zeros_like(rhs), 2 * residuals)
+        return noise_model(line_to_line(rhs) if white else rhs, np.zeros_like(rhs), 2 * residuals)
     with threadpool_limits(1):
         _, misfit, hat = _gains(f, rhs, lam, frf.kind, residuals, wt, leverage=True)
     misfit = misfit / wt
-    return with_coherence(noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals, leverage=hat),
-                          frf, band)
+    model = rhs - misfit
+    return with_coherence(noise_model(line_to_line(misfit) if white else misfit, model,
+                                      2 * lam.size + 2 * residuals, leverage=hat), frf, band)
 
 
 def with_coherence(noise: Noise, frf: FRFData, band) -> Noise:

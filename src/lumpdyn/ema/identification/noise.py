@@ -89,6 +89,27 @@ def noise_model(misfit, model, n_col, leverage=None) -> Noise:
     return Noise(var, level, 1.0 / np.sqrt(rel / np.mean(rel)), free)
 
 
+def line_to_line(misfit) -> np.ndarray:
+    """The part of a misfit (real parts stacked over imaginary parts, (2 n_f, n_frf)) that changes
+    from line to line: ``(e_k - (e_(k-1) + e_(k+1)) / 2) / sqrt(1.5)`` (at the two end lines
+    ``(e_0 - e_1) / sqrt(2)``), scaled so that noise independent from line to line keeps its
+    variance.  A misfit smooth over several lines (a mode the model lacks, a few lines wide or
+    more) is mostly taken out: a noise model fitted to this part does not take the misfit of a
+    missing mode for noise."""
+    n_f = misfit.shape[0] // 2
+    out = np.empty_like(misfit)
+    for half in (slice(0, n_f), slice(n_f, 2 * n_f)):
+        x = misfit[half]
+        d = out[half]
+        if n_f < 3:
+            d[...] = x
+            continue
+        d[1:-1] = (x[1:-1] - 0.5 * (x[:-2] + x[2:])) / np.sqrt(1.5)
+        d[0] = (x[0] - x[1]) / np.sqrt(2)
+        d[-1] = (x[-1] - x[-2]) / np.sqrt(2)
+    return out
+
+
 def _nnls2(u, g, y):
     """Per column, ``(a, b) >= 0`` minimising ``|a u + b g - y|^2`` (arrays (n, n_col)).
 
