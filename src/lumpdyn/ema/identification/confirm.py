@@ -295,7 +295,9 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         lam, origin, tried, white = trial[0], trial[1], [], False
         # the noise from the model with the recalled pole: a noise estimated before a strong mode
         # was recalled holds that mode's misfit, and hides a weaker one (issue 17: order 30)
+        # (and the poles refined again with its weights)
         noise = _noise_of(frf, lam, band, residuals, noise)
+        lam, origin = settle(lam, origin)
     mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
     lam, origin = lam[mode], origin[mode]
     if lam.size == 0:
@@ -331,9 +333,11 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
     """Poles (mask) that repeat a higher-peaked neighbour: within half a half-power half-bandwidth
     with residue vectors of MAC >= ``threshold``, or a skirt (a half-bandwidth at least four times
     the sharp pole's, within three of the sharp pole's half-bandwidths of it).  For FRFs estimated
-    through a window (:func:`window_resolution_hz`) also within the window's resolution with alike
-    residue vectors: the estimate cannot tell two such peaks apart, and a leakage-biased peak
-    (not one pole's shape) is fitted by two."""
+    through a window (:func:`window_resolution_hz`) the reach is that half half-bandwidth plus the
+    window's resolution, with alike residue vectors: the estimate smears each peak over the
+    resolution, cannot tell two such peaks apart, and a leakage-biased peak (not one pole's
+    shape) is fitted by two (the ``leakage`` class, seed 0, order 100: 8.997 Hz beside 9.433 Hz,
+    2.3 lines apart, residue MAC 0.998)."""
     live = np.flatnonzero(keep)
     out = np.zeros(lam.size, dtype=bool)
     if live.size < 2:
@@ -346,7 +350,9 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
     strength = np.sqrt(np.sum(np.abs(vec) ** 2, axis=0)) / np.maximum(sig, 1e-300)  # peak height
     wide = np.maximum(sig[:, None], sig[None, :])
     gap = np.abs(lam[live][:, None] - lam[live][None, :])
-    near = (gap <= 0.5 * wide) | (np.abs(gap) <= 2 * np.pi * window_resolution_hz(frf))
+    # a windowed estimate smears each peak over the window's resolution: two alike poles within
+    # half a half-bandwidth of each other plus that resolution are one estimated peak
+    near = gap <= 0.5 * wide + 2 * np.pi * window_resolution_hz(frf)
     fgap = np.abs(lam[live].imag[:, None] - lam[live].imag[None, :])
     sharp = np.minimum(sig[:, None], sig[None, :])
     skirt = (fgap <= 3 * sharp) & (wide >= 4 * sharp)
