@@ -41,13 +41,15 @@ def test_an_order_too_high_is_capped_and_said_before_the_diagram(tmp_path, capsy
 
 
 @pytest.mark.parametrize("inp, kind, suffix", [("10", "receptance", "csv"), ("10", "accelerance", "uff"),
-                                               ("9", "mobility", "csv"), ("9", "receptance", "uff")])
+                                               ("9", "mobility", "csv"), ("9", "receptance", "uff"),
+                                               ("9", "accelerance", "uff")])
 def test_the_model_s_own_damped_frfs_with_defaults(cli, tmp_path, inp, kind, suffix):
     """``lumpdyn frf`` (noise-free, modes 13-97 % damped) through ``ema identify`` with no option:
-    every mode within 0.5 % in frequency and 10 % in damping, none invented (the receptance CSV
-    exited 2 before issue 17).  At load-cell point 9 the rear hop out-of-phase mode (22.6 %,
-    0.2 Hz from the in-phase one, some 1e-4 of the body modes' receptance peaks) is not found:
-    it is left out of the check, not counted as found."""
+    all seven modes within 0.5 % in frequency and 10 % in damping, none invented (the receptance
+    CSV exited 2 before issue 17).  At load-cell point 9 this includes the rear hop out-of-phase
+    mode (22.6 %, 0.2 Hz from the in-phase one, some 1e-4 of the body modes' receptance peaks),
+    missed with no warning before session 6: its poles are stable in frequency and damping over
+    the orders but not in their vector, and noise-free FRFs were selected on all three."""
     from lumpdyn.vehicles.dynamics.damped import analyse_damped
     from lumpdyn.vehicles.losi5ive import build
 
@@ -58,14 +60,13 @@ def test_the_model_s_own_damped_frfs_with_defaults(cli, tmp_path, inp, kind, suf
     modes = json.loads(out)["modes"]
     f = np.array([m["frequency_hz"] for m in modes])
     z = np.array([m["damping_ratio"] for m in modes])
-    rows = [r for r in analyse_damped(build()).rows()
-            if not (inp == "9" and r["label"] == "rear hop out-of-phase")]
+    rows = list(analyse_damped(build()).rows())
     used = set()
     for r in rows:
         k = int(np.argmin(np.abs(f / r["frequency_hz"] - 1) + np.abs(z / r["damping_ratio"] - 1)))
         assert f[k] == pytest.approx(r["frequency_hz"], rel=5e-3) and z[k] == pytest.approx(r["damping_ratio"], rel=0.1), (r, f, z)
         used.add(k)
-    assert len(used) == len(rows) == len(modes)  # none invented
+    assert len(used) == len(rows) == len(modes) == 7  # none missed, none invented
     assert "widened to 99 %" in err
 
 

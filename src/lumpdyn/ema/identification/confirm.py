@@ -199,7 +199,10 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
     """Physical poles: diagram candidates confirmed against the FRFs, refined by NLS, recalled.
 
     Noise-free FRFs (a model's; :attr:`Noise.noise_free`) leave a noise test nothing to weigh:
-    their poles are exact in the diagram, and :func:`lumpdyn.ema.identification.select.select_auto` selects them.
+    their poles are exact in the diagram, and :func:`lumpdyn.ema.identification.select.select_auto` selects them,
+    from the poles stable in frequency and damping (``letters="sd"``): the vector of a mode some
+    1e-4 of the strongest peaks (the vehicle model's rear hop out-of-phase mode at load-cell point 9)
+    is not stable from order to order while its pole is, to 0.1 % in frequency.
 
     1. :func:`lumpdyn.ema.identification.select.candidates` (clusters of poles that stay within their own
        bandwidth over part of the orders; over-selects);
@@ -235,7 +238,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         cand = _first(cand, max(1, n_lines // 2 - 2))
     keep, noise = confirm(frf, cand.pole, band, residuals=residuals)
     if noise.noise_free:  # nothing for a noise test to weigh: the diagram's clusters are exact
-        return select_auto(diagram)
+        return select_auto(diagram, letters="sd")  # a weak mode's vector is not stable, its pole is
     lam, origin = cand.pole[keep], np.flatnonzero(keep)
 
     # duplicates out first, by the diagram's shape vectors: refining two poles of one mode goes astray
