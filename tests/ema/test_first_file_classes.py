@@ -115,14 +115,51 @@ def test_hann_damping_bias_matches_an_estimate_with_many_averages():
     np.testing.assert_allclose(back[1:], zeta[1:], rtol=1e-3)
 
 
-def test_the_issue_s_close_pair_with_the_lower_mode_weaker():
-    """20-35 Hz of a 0.5-70 Hz set, 27.39 Hz (1.0 %) excited 5x less than 27.60 Hz (1.2 %), order
-    150 (the issue's case: one mode at 27.59 Hz before): both found, within 0.3 % and 10 %.  The
-    weak mode's MAC (0.935 worst over seeds 0-2) is short of twice its noise limit, and at orders 30,
-    100 and 300 it is missed (docs/ema.md): only the mode set at order 150 is checked here."""
-    case = hard_case("narrow_low", seed=7)
-    res = _identify(case, 150)
-    t = case.truth
-    assert len(res) == t.frequency_hz.size, res.frequency_hz
-    assert np.all(np.abs(res.frequency_hz / t.frequency_hz - 1) < 3e-3)
-    assert np.all(np.abs(res.damping_ratio / t.damping_ratio - 1) < 0.1), res.damping_ratio
+@pytest.mark.parametrize("order", [30, 100, 150, 300])
+@pytest.mark.parametrize("seed", [1, 2, 7])
+def test_the_issue_s_close_pair_with_the_lower_mode_weaker(order, seed):
+    """20-35 Hz of a 0.5-70 Hz set, 27.39 Hz (1.0 %) excited 5x less than 27.60 Hz (1.2 %), at
+    the issue's order 150 and at 30, 100 and 300: both found, within the targets (MAC within
+    twice the limit).  Before session 6: seed 1's weak shape MAC 0.935 at orders 100 and 150
+    (limit 0.976), seed 2's weak mode missed at 100 and 300, seed 7's at 30.  The noise the
+    recall judged the misfit against was estimated from a model that had not recalled the pair
+    yet, and took its misfit for noise; now each order gives the same modes."""
+    case = hard_case("narrow_low", seed=seed)
+    _check(case, _identify(case, order))
+
+
+@pytest.mark.parametrize("name, seed", [("close", 7), ("narrow", 1), ("receptance", 7), ("mobility", 7),
+                                        ("many_lines", 7)])
+def test_the_close_pair_at_order_30(name, seed):
+    """At order 30 (15 orders) the diagram holds one or two of the seven modes; the others are
+    recalled one at a time.  The noise was estimated once, from the two-pole model (6x the true
+    level), so the 5x weaker 27.60 Hz partner of 27.39 Hz never stood out: missed in every seed
+    before session 6 (narrow seed 1 also lost 27.39 Hz, its misfit taken for noise proportional
+    to the response until the line-to-line look).  Now the noise is re-estimated after each
+    recalled pole, and the modes are those of orders 100 and 300."""
+    case = hard_case(name, seed=seed)
+    _check(case, _identify(case, 30))
+
+
+def test_leakage_class_no_second_pole_within_the_window_s_resolution():
+    """Seed 0 at order 100 gave 8.997 Hz beside 9.433 Hz (9.41 Hz, 3 %): 2.3 lines apart, residue
+    MAC 0.998, beyond the Hann main lobe's half-width alone; within half a half-bandwidth plus it."""
+    case = hard_case("leakage", seed=0)
+    _check(case, _identify(case, 100), case.damping_bias)
+
+
+def test_line_to_line_noise_keeps_white_noise_and_drops_a_smooth_misfit():
+    """``noise.line_to_line``: independent noise keeps its variance (within its scatter over 20,000
+    lines); a Lorentzian misfit 10 lines wide loses all but a few % of its energy."""
+    from lumpdyn.ema.identification.noise import line_to_line
+
+    rng = np.random.default_rng(3)
+    n = 20000
+    e = rng.standard_normal((2 * n, 2))
+    d = line_to_line(e)
+    assert d.shape == e.shape
+    np.testing.assert_allclose(np.mean(d**2, axis=0), 1.0, atol=0.05)
+    k = np.arange(400.0)
+    peak = 1.0 / (1.0 + 1j * (k - 200) / 5.0)  # half-power half-width 5 lines
+    smooth = np.r_[peak.real, peak.imag][:, None]
+    assert np.sum(line_to_line(smooth) ** 2) < 0.03 * np.sum(smooth**2)
