@@ -140,7 +140,7 @@ def bic_penalty(n_lines: int, n_frf: int) -> float:
 
 
 def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool = True,
-           widths=(3, 9, 27), penalty: float | None = None, exclude=()):
+           widths=(3, 9, 27), penalty: float | None = None, exclude=(), second_look: bool = False):
     """Where the fitted poles leave more than noise in the FRFs: a starting pole there, or None.
 
     The noise-weighted misfit of every line, summed over the FRFs, is compared with its
@@ -150,6 +150,13 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
     pole at the window's line of largest misfit with a damping ratio of its half-width.  Windows
     holding a line within two lines of a frequency of ``exclude`` [Hz] (where a recalled pole
     was tried and not kept) are passed over.
+
+    ``second_look``: where no window stands out, the same misfit is judged again against the
+    noise of its line-to-line part (:func:`lumpdyn.ema.identification.noise.line_to_line`, the
+    noise model fitted to it).  A noise estimated from the misfit takes the misfit of a mode the
+    model lacks for noise, in proportion to the response where a kept pole stands for two close
+    modes (the weaker one's misfit rises with the peak); the line-to-line part keeps the noise and
+    leaves out a misfit smooth over the mode's bandwidth.
 
     Returns
     -------
@@ -163,13 +170,28 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
     wt = _row_weights(noise, rhs.shape)
     with threadpool_limits(1):
         misfit = _gains(f, rhs, lam, frf.kind, residuals, wt)[1] if lam.size else rhs * wt
-    e = np.sum(misfit[:n_f] ** 2 + misfit[n_f:] ** 2, axis=1)  # per line, in noise units
-    dof = 1 - (2 * lam.size + 2 * residuals) / (2 * n_f)
-    excess = e - 2 * n_frf * dof
+    n_col = 2 * lam.size + 2 * residuals
     pen = bic_penalty(n_f, n_frf) if penalty is None else float(penalty)
+    tried = [int(np.searchsorted(f, x)) for x in np.atleast_1d(np.asarray(exclude, dtype=float))]
+    where = _window(f, misfit, n_col, pen, widths, tried)
+    if where is None and second_look and lam.size:
+        raw = misfit / wt  # (the lines' leverage left out: it lowers the misfit, never raises it)
+        white = with_coherence(noise_model(line_to_line(raw), rhs - raw, n_col), frf, band_hz)
+        where = _window(f, raw * _row_weights(white, rhs.shape), n_col, pen, widths, tried)
+    if where is None or where[1] >= 1:  # a window wider than its frequency: no oscillating pole there
+        return None
+    wn = 2 * np.pi * where[0]
+    return complex(-where[1] * wn, wn * np.sqrt(1 - where[1] ** 2))
+
+
+def _window(f, misfit, n_col, pen, widths, tried):
+    """The window test of :func:`recall` on a noise-normalised misfit (2 n_f, n_frf): ``(frequency
+    [Hz], damping ratio [-])`` of the window whose excess is largest and above ``pen``, or None."""
+    n_f, n_frf = f.size, misfit.shape[1]
+    e = np.sum(misfit[:n_f] ** 2 + misfit[n_f:] ** 2, axis=1)  # per line, in noise units
+    excess = e - 2 * n_frf * (1 - n_col / (2 * n_f))
     best, where = pen, None
     c = np.r_[0.0, np.cumsum(excess)]
-    tried = [int(np.searchsorted(f, x)) for x in np.atleast_1d(np.asarray(exclude, dtype=float))]
     for w in widths:
         if w >= n_f:
             continue
@@ -182,10 +204,7 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
             best = s[k]
             line = k + int(np.argmax(e[k : k + w]))
             where = (f[line], max(0.5 * w * (f[1] - f[0]) / f[line], 1e-4))
-    if where is None or where[1] >= 1:  # a window wider than its frequency: no oscillating pole there
-        return None
-    wn = 2 * np.pi * where[0]
-    return complex(-where[1] * wn, wn * np.sqrt(1 - where[1] ** 2))
+    return where
 
 
 #: recalled poles not kept in a row before the recall stops: a window whose excess a pole cannot
@@ -277,16 +296,8 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         noise = _noise_of(frf, lam, band, residuals, noise)
         lam, origin = settle(lam, origin)
     tried = []  # recalled poles not kept: their windows are passed over (RECALL_MISSES in a row)
-    white = False  # the second look: windows judged against the misfit's line-to-line noise
-    for k in range(max_rounds):  # recall, one pole at a time
-        new = recall(frf, lam, _noise_of(frf, lam, band, residuals, noise, white=True) if white else noise,
-                     band, residuals=residuals, exclude=tried)
-        if new is None and not white and lam.size:
-            # the noise estimated from the misfit takes a mode the model lacks for noise where a
-            # kept pole stands for two close modes (the weaker one's misfit rises with the
-            # response): look again against the noise of the misfit's line-to-line part
-            white = True
-            continue
+    for k in range(max_rounds):  # recall, one pole at a time (a second look: the close pair's weaker mode)
+        new = recall(frf, lam, noise, band, residuals=residuals, exclude=tried, second_look=True)
         if new is None:
             break
         trial = settle(np.r_[lam, new], np.r_[origin, -2 - k], watch=-2 - k)
@@ -295,7 +306,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
             if len(tried) >= RECALL_MISSES:
                 break
             continue
-        lam, origin, tried, white = trial[0], trial[1], [], False
+        lam, origin, tried = trial[0], trial[1], []
         # the noise from the model with the recalled pole: a noise estimated before a strong mode
         # was recalled holds that mode's misfit, and hides a weaker one (issue 17: order 30)
         # (and the poles refined again with its weights)
@@ -400,20 +411,17 @@ def _fits_better(frf, lam, before, band, residuals, noise) -> bool:
     return chi2[1] - chi2[0] > (lam.size - before.size) * bic_penalty(f.size, rhs.shape[1])
 
 
-def _noise_of(frf, lam, band, residuals, noise=None, white=False):
-    """Noise from the fit of the poles ``lam``, weighted with ``noise`` where given (else uniform).
-    ``white``: from the misfit's line-to-line part only (:func:`lumpdyn.ema.identification.noise.line_to_line`):
-    the misfit of a mode the poles lack is then not taken for noise."""
+def _noise_of(frf, lam, band, residuals, noise=None):
+    """Noise from the fit of the poles ``lam``, weighted with ``noise`` where given (else uniform)."""
     f, rhs = _lines(frf, band)
     wt = _row_weights(noise, rhs.shape)
     if lam.size == 0:
-        return noise_model(line_to_line(rhs) if white else rhs, np.zeros_like(rhs), 2 * residuals)
+        return noise_model(rhs, np.zeros_like(rhs), 2 * residuals)
     with threadpool_limits(1):
         _, misfit, hat = _gains(f, rhs, lam, frf.kind, residuals, wt, leverage=True)
     misfit = misfit / wt
-    model = rhs - misfit
-    return with_coherence(noise_model(line_to_line(misfit) if white else misfit, model,
-                                      2 * lam.size + 2 * residuals, leverage=hat), frf, band)
+    return with_coherence(noise_model(misfit, rhs - misfit, 2 * lam.size + 2 * residuals, leverage=hat),
+                          frf, band)
 
 
 def with_coherence(noise: Noise, frf: FRFData, band) -> Noise:
