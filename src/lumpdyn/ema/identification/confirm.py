@@ -296,6 +296,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         noise = _noise_of(frf, lam, band, residuals, noise)
         lam, origin = settle(lam, origin)
     tried = []  # recalled poles not kept: their windows are passed over (RECALL_MISSES in a row)
+    recalled = False
     for k in range(max_rounds):  # recall, one pole at a time (a second look: the close pair's weaker mode)
         new = recall(frf, lam, noise, band, residuals=residuals, exclude=tried, second_look=True)
         if new is None:
@@ -309,8 +310,9 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         lam, origin, tried = trial[0], trial[1], []
         # the noise from the model with the recalled pole: a noise estimated before a strong mode
         # was recalled holds that mode's misfit, and hides a weaker one (issue 17: order 30)
-        # (and the poles refined again with its weights)
         noise = _noise_of(frf, lam, band, residuals, noise)
+        recalled = True
+    if recalled:  # the poles refined with the weights of the last noise (they had the older ones')
         lam, origin = settle(lam, origin)
     mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
     lam, origin = lam[mode], origin[mode]
