@@ -296,22 +296,25 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         noise = _noise_of(frf, lam, band, residuals, noise)
         lam, origin = settle(lam, origin)
     tried = []  # recalled poles not kept: their windows are passed over (RECALL_MISSES in a row)
-    recalled = False
-    for k in range(max_rounds):  # recall, one pole at a time (a second look: the close pair's weaker mode)
-        new = recall(frf, lam, noise, band, residuals=residuals, exclude=tried, second_look=True)
+    recalled = stale = False
+    for k in range(2 * max_rounds):  # recall, one pole at a time (a second look: the close pair's weaker mode)
+        new = (None if len(tried) >= RECALL_MISSES else
+               recall(frf, lam, noise, band, residuals=residuals, exclude=tried, second_look=True))
         if new is None:
-            break
+            if not stale:
+                break
+            # the noise again, from the model with the recalled poles, and the recall again: the
+            # noise estimated before strong modes were recalled holds their misfit and hides a
+            # weaker mode (issue 17: at order 30 the diagram holds two of the close set's seven
+            # modes; the two-pole fit's noise, 6x the true level, hid the close pair's partner)
+            noise, stale, tried = _noise_of(frf, lam, band, residuals, noise), False, []
+            continue
         trial = settle(np.r_[lam, new], np.r_[origin, -2 - k], watch=-2 - k)
         if -2 - k not in trial[1] or not _fits_better(frf, trial[0], lam, band, residuals, noise):
             tried.append(abs(new) / (2 * np.pi))
-            if len(tried) >= RECALL_MISSES:
-                break
             continue
         lam, origin, tried = trial[0], trial[1], []
-        # the noise from the model with the recalled pole: a noise estimated before a strong mode
-        # was recalled holds that mode's misfit, and hides a weaker one (issue 17: order 30)
-        noise = _noise_of(frf, lam, band, residuals, noise)
-        recalled = True
+        recalled = stale = True
     if recalled:  # the poles refined with the weights of the last noise (they had the older ones')
         lam, origin = settle(lam, origin)
     mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
