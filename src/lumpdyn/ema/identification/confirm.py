@@ -18,7 +18,7 @@ from lumpdyn.ema.data import FRFData
 from lumpdyn.ema.identification.lsfd import _real_basis
 from lumpdyn.ema.identification.nls import _inverse_gram, _lines, _project, _refined, refine
 from lumpdyn.ema.identification.plscf import band_slice
-from lumpdyn.ema.identification.noise import LEVERAGE_FLOOR, PRECISION, Noise, noise_model  # noqa: F401 (their home before)
+from lumpdyn.ema.identification.noise import LEVERAGE_FLOOR, PRECISION, Noise, line_to_line, noise_model  # noqa: F401 (their home before)
 from lumpdyn.ema.identification.select import Selection, candidates, select_auto
 from lumpdyn.ema.identification.stabilization import StabilizationDiagram
 from lumpdyn.errors import InputError
@@ -140,7 +140,7 @@ def bic_penalty(n_lines: int, n_frf: int) -> float:
 
 
 def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool = True,
-           widths=(3, 9, 27), penalty: float | None = None, exclude=()):
+           widths=(3, 9, 27), penalty: float | None = None, exclude=(), second_look: bool = False):
     """Where the fitted poles leave more than noise in the FRFs: a starting pole there, or None.
 
     The noise-weighted misfit of every line, summed over the FRFs, is compared with its
@@ -150,6 +150,13 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
     pole at the window's line of largest misfit with a damping ratio of its half-width.  Windows
     holding a line within two lines of a frequency of ``exclude`` [Hz] (where a recalled pole
     was tried and not kept) are passed over.
+
+    ``second_look``: where no window stands out, the same misfit is judged again against the
+    noise of its line-to-line part (:func:`lumpdyn.ema.identification.noise.line_to_line`, the
+    noise model fitted to it).  A noise estimated from the misfit takes the misfit of a mode the
+    model lacks for noise, in proportion to the response where a kept pole stands for two close
+    modes (the weaker one's misfit rises with the peak); the line-to-line part keeps the noise and
+    leaves out a misfit smooth over the mode's bandwidth.
 
     Returns
     -------
@@ -163,13 +170,28 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
     wt = _row_weights(noise, rhs.shape)
     with blas_threads(1):
         misfit = _gains(f, rhs, lam, frf.kind, residuals, wt)[1] if lam.size else rhs * wt
-    e = np.sum(misfit[:n_f] ** 2 + misfit[n_f:] ** 2, axis=1)  # per line, in noise units
-    dof = 1 - (2 * lam.size + 2 * residuals) / (2 * n_f)
-    excess = e - 2 * n_frf * dof
+    n_col = 2 * lam.size + 2 * residuals
     pen = bic_penalty(n_f, n_frf) if penalty is None else float(penalty)
+    tried = [int(np.searchsorted(f, x)) for x in np.atleast_1d(np.asarray(exclude, dtype=float))]
+    where = _window(f, misfit, n_col, pen, widths, tried)
+    if where is None and second_look and lam.size:
+        raw = misfit / wt  # (the lines' leverage left out: it lowers the misfit, never raises it)
+        white = with_coherence(noise_model(line_to_line(raw), rhs - raw, n_col), frf, band_hz)
+        where = _window(f, raw * _row_weights(white, rhs.shape), n_col, pen, widths, tried)
+    if where is None or where[1] >= 1:  # a window wider than its frequency: no oscillating pole there
+        return None
+    wn = 2 * np.pi * where[0]
+    return complex(-where[1] * wn, wn * np.sqrt(1 - where[1] ** 2))
+
+
+def _window(f, misfit, n_col, pen, widths, tried):
+    """The window test of :func:`recall` on a noise-normalised misfit (2 n_f, n_frf): ``(frequency
+    [Hz], damping ratio [-])`` of the window whose excess is largest and above ``pen``, or None."""
+    n_f, n_frf = f.size, misfit.shape[1]
+    e = np.sum(misfit[:n_f] ** 2 + misfit[n_f:] ** 2, axis=1)  # per line, in noise units
+    excess = e - 2 * n_frf * (1 - n_col / (2 * n_f))
     best, where = pen, None
     c = np.r_[0.0, np.cumsum(excess)]
-    tried = [int(np.searchsorted(f, x)) for x in np.atleast_1d(np.asarray(exclude, dtype=float))]
     for w in widths:
         if w >= n_f:
             continue
@@ -182,10 +204,7 @@ def recall(frf: FRFData, poles, noise: Noise, band_hz=None, *, residuals: bool =
             best = s[k]
             line = k + int(np.argmax(e[k : k + w]))
             where = (f[line], max(0.5 * w * (f[1] - f[0]) / f[line], 1e-4))
-    if where is None or where[1] >= 1:  # a window wider than its frequency: no oscillating pole there
-        return None
-    wn = 2 * np.pi * where[0]
-    return complex(-where[1] * wn, wn * np.sqrt(1 - where[1] ** 2))
+    return where
 
 
 #: recalled poles not kept in a row before the recall stops: a window whose excess a pole cannot
@@ -199,7 +218,10 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
     """Physical poles: diagram candidates confirmed against the FRFs, refined by NLS, recalled.
 
     Noise-free FRFs (a model's; :attr:`Noise.noise_free`) leave a noise test nothing to weigh:
-    their poles are exact in the diagram, and :func:`lumpdyn.ema.identification.select.select_auto` selects them.
+    their poles are exact in the diagram, and :func:`lumpdyn.ema.identification.select.select_auto` selects them,
+    from the poles stable in frequency and damping (``letters="sd"``): the vector of a mode some
+    1e-4 of the strongest peaks (the vehicle model's rear hop out-of-phase mode at load-cell point 9)
+    is not stable from order to order while its pole is, to 0.1 % in frequency.
 
     1. :func:`lumpdyn.ema.identification.select.candidates` (clusters of poles that stay within their own
        bandwidth over part of the orders; over-selects);
@@ -235,7 +257,7 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         cand = _first(cand, max(1, n_lines // 2 - 2))
     keep, noise = confirm(frf, cand.pole, band, residuals=residuals)
     if noise.noise_free:  # nothing for a noise test to weigh: the diagram's clusters are exact
-        return select_auto(diagram)
+        return select_auto(diagram, letters="sd")  # a weak mode's vector is not stable, its pole is
     lam, origin = cand.pole[keep], np.flatnonzero(keep)
 
     # duplicates out first, by the diagram's shape vectors: refining two poles of one mode goes astray
@@ -274,17 +296,27 @@ def select_confirmed(frf: FRFData, diagram: StabilizationDiagram, *, residuals: 
         noise = _noise_of(frf, lam, band, residuals, noise)
         lam, origin = settle(lam, origin)
     tried = []  # recalled poles not kept: their windows are passed over (RECALL_MISSES in a row)
-    for k in range(max_rounds):  # recall, one pole at a time
-        new = recall(frf, lam, noise, band, residuals=residuals, exclude=tried)
+    recalled = stale = False
+    for k in range(2 * max_rounds):  # recall, one pole at a time (a second look: the close pair's weaker mode)
+        new = (None if len(tried) >= RECALL_MISSES else
+               recall(frf, lam, noise, band, residuals=residuals, exclude=tried, second_look=True))
         if new is None:
-            break
+            if not stale:
+                break
+            # the noise again, from the model with the recalled poles, and the recall again: the
+            # noise estimated before strong modes were recalled holds their misfit and hides a
+            # weaker mode (issue 17: at order 30 the diagram holds two of the close set's seven
+            # modes; the two-pole fit's noise, 6x the true level, hid the close pair's partner)
+            noise, stale, tried = _noise_of(frf, lam, band, residuals, noise), False, []
+            continue
         trial = settle(np.r_[lam, new], np.r_[origin, -2 - k], watch=-2 - k)
         if -2 - k not in trial[1] or not _fits_better(frf, trial[0], lam, band, residuals, noise):
             tried.append(abs(new) / (2 * np.pi))
-            if len(tried) >= RECALL_MISSES:
-                break
             continue
         lam, origin, tried = trial[0], trial[1], []
+        recalled = stale = True
+    if recalled:  # the poles refined with the weights of the last noise (they had the older ones')
+        lam, origin = settle(lam, origin)
     mode = ~computational(lam)  # edge terms stay in the fit, but are not modes
     lam, origin = lam[mode], origin[mode]
     if lam.size == 0:
@@ -320,9 +352,11 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
     """Poles (mask) that repeat a higher-peaked neighbour: within half a half-power half-bandwidth
     with residue vectors of MAC >= ``threshold``, or a skirt (a half-bandwidth at least four times
     the sharp pole's, within three of the sharp pole's half-bandwidths of it).  For FRFs estimated
-    through a window (:func:`window_resolution_hz`) also within the window's resolution with alike
-    residue vectors: the estimate cannot tell two such peaks apart, and a leakage-biased peak
-    (not one pole's shape) is fitted by two."""
+    through a window (:func:`window_resolution_hz`) the reach is that half half-bandwidth plus the
+    window's resolution, with alike residue vectors: the estimate smears each peak over the
+    resolution, cannot tell two such peaks apart, and a leakage-biased peak (not one pole's
+    shape) is fitted by two (the ``leakage`` class, seed 0, order 100: 8.997 Hz beside 9.433 Hz,
+    2.3 lines apart, residue MAC 0.998)."""
     live = np.flatnonzero(keep)
     out = np.zeros(lam.size, dtype=bool)
     if live.size < 2:
@@ -335,7 +369,9 @@ def _duplicates(frf, lam, band, residuals, keep, threshold, vectors=None):
     strength = np.sqrt(np.sum(np.abs(vec) ** 2, axis=0)) / np.maximum(sig, 1e-300)  # peak height
     wide = np.maximum(sig[:, None], sig[None, :])
     gap = np.abs(lam[live][:, None] - lam[live][None, :])
-    near = (gap <= 0.5 * wide) | (np.abs(gap) <= 2 * np.pi * window_resolution_hz(frf))
+    # a windowed estimate smears each peak over the window's resolution: two alike poles within
+    # half a half-bandwidth of each other plus that resolution are one estimated peak
+    near = gap <= 0.5 * wide + 2 * np.pi * window_resolution_hz(frf)
     fgap = np.abs(lam[live].imag[:, None] - lam[live].imag[None, :])
     sharp = np.minimum(sig[:, None], sig[None, :])
     skirt = (fgap <= 3 * sharp) & (wide >= 4 * sharp)
