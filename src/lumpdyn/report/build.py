@@ -39,18 +39,24 @@ def _folder(path, what: str) -> None:
         raise InputError(f"{what} {path}: cannot be read (permission denied)")
 
 
-def check_folders(sweep=None, study=None) -> None:
+#: what messages call the report's inputs (``names=``: a front end passes its option names instead)
+NAMES = {"sweep": "sweep folder", "study": "study folder"}
+
+
+def check_folders(sweep=None, study=None, names: dict | None = None) -> None:
     """Refuse, in one line and before any work, a ``sweep`` or ``study`` folder that is missing,
-    not a folder or unreadable (what is inside is checked when it is read).
+    not a folder or unreadable (what is inside is checked when it is read); ``names``: what the
+    messages call them (:data:`NAMES`).
 
     Raises
     ------
     InputError
     """
+    names = {**NAMES, **(names or {})}
     if sweep is not None:
-        _folder(sweep, "sweep folder")
+        _folder(sweep, names["sweep"])
     if study is not None:
-        _folder(study, "study folder")
+        _folder(study, names["study"])
 
 
 def _png_bytes(fig) -> bytes:
@@ -60,7 +66,7 @@ def _png_bytes(fig) -> bytes:
 
 
 def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=None, sweep=None, study=None,
-                 png: bool = False, quiet: bool | None = None, progress=None) -> Report:
+                 png: bool = False, quiet: bool | None = None, progress=None, names: dict | None = None) -> Report:
     """Compute every section of the report.
 
     Parameters
@@ -78,6 +84,8 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
     sweep, study : path-like, optional
         A sweep folder (Parquet chunks, optional ``sobol.json``); a study folder (``springs.csv``,
         ``dh.csv``, ``tyres.csv``).
+    names : dict, optional
+        What messages call ``sweep`` and ``study`` (:data:`NAMES`; a front end passes its option names).
     png : bool
         Also render the figures as PNG (matplotlib).
     progress : lumpdyn.progress.Progress, optional
@@ -92,7 +100,7 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
     Report
     """
     steps = 3 + bool(ema) * 2 + (sweep is not None) + (study is not None) + bool(png)
-    args = (built, n_modes, ema, ema_options, ema_points, sweep, study, png, steps)
+    args = (built, n_modes, ema, ema_options, ema_points, sweep, study, png, steps, {**NAMES, **(names or {})})
     if quiet is not None and progress is None:  # deprecated (the CLI still passes it): the old terminal bar
         from lumpdyn._progress import progress as terminal
 
@@ -101,7 +109,7 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
     return _build(*args, as_progress(progress, description="report"))
 
 
-def _build(built, n_modes, ema, ema_options, ema_points, sweep, study, png, steps, progress) -> Report:
+def _build(built, n_modes, ema, ema_options, ema_points, sweep, study, png, steps, names, progress) -> Report:
     from lumpdyn.report import model_sections as ms
 
     def step(name: str) -> None:  # one unit per step; a cancel is honoured before the next
@@ -120,12 +128,12 @@ def _build(built, n_modes, ema, ema_options, ema_points, sweep, study, png, step
         from lumpdyn.report import study_sections
 
         step("study")
-        sections.append(study_sections.study_section(study, pngs if png else None))
+        sections.append(study_sections.study_section(study, pngs if png else None, names["study"]))
     if sweep is not None:
         from lumpdyn.report import study_sections
 
         step("sweep")
-        sections.append(study_sections.sweep_section(sweep, pngs if png else None))
+        sections.append(study_sections.sweep_section(sweep, pngs if png else None, names["sweep"]))
     if ema:
         from lumpdyn.report import ema_sections
 

@@ -128,8 +128,9 @@ def _read_csv(path: Path) -> dict:
     return cols
 
 
-def read_study(directory) -> list:
-    """Every study table in ``directory`` (``springs.csv``, ``dh.csv``, ``tyres.csv``).
+def read_study(directory, name: str = "study folder") -> list:
+    """Every study table in ``directory`` (``springs.csv``, ``dh.csv``, ``tyres.csv``); ``name`` is what a
+    message calls the folder.
 
     Raises
     ------
@@ -140,13 +141,13 @@ def read_study(directory) -> list:
     tables = [_split(n, _read_csv(d / f"{n}.csv"), str(d / f"{n}.csv")) for n in STUDY_FILES
               if (d / f"{n}.csv").is_file()]  # fmt: skip
     if not tables:
-        raise InputError(f"study folder {directory}: holds none of {', '.join(n + '.csv' for n in STUDY_FILES)}")
+        raise InputError(f"{name} {directory}: holds none of {', '.join(n + '.csv' for n in STUDY_FILES)}")
     return tables
 
 
-def read_sweep(directory) -> ResultTable:
+def read_sweep(directory, name: str = "sweep folder") -> ResultTable:
     """All Parquet chunks of the sweep folder ``directory`` as one table, by ``config_id`` (each id
-    once).  The chunks are the folder's own ``*.parquet`` files (``lumpdyn sweep --out`` writes
+    once; ``name`` is what a message calls the folder).  The chunks are the folder's own ``*.parquet`` files (``lumpdyn sweep --out`` writes
     ``chunk-NNNNNN.parquet`` and ``manifest.json`` there); sub-folders are not searched.
 
     Raises
@@ -156,9 +157,9 @@ def read_sweep(directory) -> ResultTable:
     """
     from lumpdyn.studies.store import read_manifest, results
 
-    table = results(directory)  # the one Parquet reader of sweep results
+    table = results(directory, f"{name} {directory}")  # the one Parquet reader of sweep results
     cols = {n: table.column(n).to_numpy(zero_copy_only=False) for n in table.column_names}
-    manifest = read_manifest(directory)
+    manifest = read_manifest(directory, f"{name} {directory}")
     names = manifest.get("parameters") if isinstance(manifest, dict) else None
     meta = {k: manifest[k] for k in ("mode", "config", "n_configs") if isinstance(manifest, dict) and k in manifest}
     return _split("sweep", cols, str(Path(directory)), names if isinstance(names, list) else None, meta)

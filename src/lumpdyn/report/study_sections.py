@@ -179,10 +179,10 @@ def _curve_figures(section, table, pngs, prefix: str) -> None:
             pngs[f"{prefix}_{pname}.png"] = png_curves(spec, title)
 
 
-def study_section(directory, pngs=None) -> Section:
-    """Frequency curves of every study table in ``directory``."""
+def study_section(directory, pngs=None, name: str = "study folder") -> Section:
+    """Frequency curves of every study table in ``directory`` (``name``: what a message calls it)."""
     s = Section("Study", "study")
-    for table in read_study(directory):
+    for table in read_study(directory, name):
         s.note(f"{table.source}: {table.n_rows} configurations, {len(table.frequencies)} tracked modes.")
         _curve_figures(s, table, pngs, f"study_{table.name}")
     return s
@@ -236,10 +236,11 @@ def png_sobol(indices: dict) -> bytes:
     return buf.getvalue()
 
 
-def sweep_section(directory, pngs=None) -> Section:
-    """Frequency curves of a sweep and, when ``sobol.json`` is there, its Sobol indices."""
+def sweep_section(directory, pngs=None, name: str = "sweep folder") -> Section:
+    """Frequency curves of a sweep and, when ``sobol.json`` is there, its Sobol indices (``name``: what
+    a message calls the folder)."""
     s = Section("Sweep", "sweep")
-    table = read_sweep(directory)
+    table = read_sweep(directory, name)
     meta = table.meta or {}
     s.note(f"{table.source}: {table.n_rows} configurations" + (f" ({meta['mode']} sweep)" if "mode" in meta else "")
            + f", parameters {', '.join(label(p) for p in table.parameters)}, {len(table.frequencies)} tracked modes"

@@ -35,7 +35,7 @@ def run_serial(evaluator, chunks: dict, on_result, progress=None) -> None:
 
 
 def run_dask(evaluator, chunks: dict, on_result, workers: int | None = None, scheduler: str | None = None,
-             timeout_s: float = 10.0, progress=None) -> None:  # fmt: skip
+             timeout_s: float = 10.0, progress=None, scheduler_name: str = "Dask scheduler") -> None:  # fmt: skip
     """Solve ``chunks`` on Dask: a new local cluster of ``workers`` processes (one thread each), or
     the cluster whose scheduler listens at ``scheduler`` (``tcp://HOST:PORT``).
 
@@ -62,7 +62,7 @@ def run_dask(evaluator, chunks: dict, on_result, workers: int | None = None, sch
         try:
             client = Client(scheduler, timeout=timeout_s)
         except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(f"Dask scheduler {scheduler}: cannot connect ({exc})") from None
+            raise InputError(f"{scheduler_name} {scheduler}: cannot connect ({exc})") from None
     try:
         ev = client.scatter(evaluator, broadcast=True)
         futures = [client.submit(_task, ev, cid, chunks[cid], pure=False) for cid in sorted(chunks)]
@@ -85,12 +85,13 @@ def run_dask(evaluator, chunks: dict, on_result, workers: int | None = None, sch
 
 
 def run(evaluator, chunks: dict, on_result, workers: int | None = None, scheduler: str | None = None,
-        progress=None) -> str:  # fmt: skip
-    """Serial without ``workers`` and ``scheduler``, else Dask; returns what ran (for the summary)."""
+        progress=None, scheduler_name: str = "Dask scheduler") -> str:  # fmt: skip
+    """Serial without ``workers`` and ``scheduler``, else Dask; returns what ran (for the summary);
+    ``scheduler_name`` is what a message calls ``scheduler``."""
     if workers is None and scheduler is None:
         run_serial(evaluator, chunks, on_result, progress)
         return "serial"
-    run_dask(evaluator, chunks, on_result, workers, scheduler, progress=progress)
+    run_dask(evaluator, chunks, on_result, workers, scheduler, progress=progress, scheduler_name=scheduler_name)
     return f"dask {scheduler}" if scheduler else f"dask local, {workers} workers"
 
 

@@ -25,6 +25,9 @@ from lumpdyn._files import atomic_write_text, write_atomic
 from lumpdyn.errors import DataFileError, InputError
 
 MANIFEST = "manifest.json"
+#: what messages call the arguments (``names=``: a front end passes its option names instead):
+#: the results folder, the way to resume it, the Dask scheduler
+NAMES = {"out": "results folder", "resume": "resume them (resume=True)", "scheduler": "Dask scheduler"}
 CHUNK_RE = re.compile(r"^chunk-(\d{6})\.parquet$")
 
 
@@ -45,22 +48,24 @@ class ResultStore:
         holds results (a chunk) is refused.  An empty or new folder is fine either way.
     """
 
-    def __init__(self, directory, manifest: dict, resume: bool = False):
+    def __init__(self, directory, manifest: dict, resume: bool = False, *, names: dict | None = None):
         self.directory = Path(directory)
         d = self.directory
+        names = {**NAMES, **(names or {})}
+        folder = names["out"]
         if d.exists() and not d.is_dir():
-            raise InputError(f"results folder {d}: exists and is not a folder")
+            raise InputError(f"{folder} {d}: exists and is not a folder")
         held = d.is_dir() and any(CHUNK_RE.match(p.name) for p in d.iterdir())
         if held and not resume:
-            raise InputError(f"results folder {d}: it already holds sweep results; resume them (resume=True) or "
-                             "choose an empty folder")
+            raise InputError(f"{folder} {d}: it already holds sweep results; {names['resume']} or choose an empty "
+                             "folder")
         if held or (resume and (d / MANIFEST).exists()):
             try:
                 old = json.loads((d / MANIFEST).read_text())
             except (OSError, ValueError):
-                raise InputError(f"results folder {d}: cannot resume, {MANIFEST} is missing or unreadable") from None
+                raise InputError(f"{folder} {d}: cannot resume, {MANIFEST} is missing or unreadable") from None
             if old.get("spec_digest") != manifest["spec_digest"]:
-                raise InputError(f"results folder {d}: cannot resume, the results come from a different spec")
+                raise InputError(f"{folder} {d}: cannot resume, the results come from a different spec")
         if resume and d.is_dir():  # a run killed while writing leaves a temporary file behind
             for p in d.glob(".chunk-*.tmp"):
                 p.unlink(missing_ok=True)

@@ -90,7 +90,7 @@ def prepare(spec: SweepSpec, method: str = "fast") -> Prepared:
 
 
 def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: str | None = None,
-              resume: bool = False, on_progress=None, *, progress=None) -> dict:  # fmt: skip
+              resume: bool = False, on_progress=None, *, progress=None, names: dict | None = None) -> dict:  # fmt: skip
     """Solve the missing chunks into ``out`` and return a summary (one JSON-ready dict).
 
     Parameters
@@ -103,6 +103,9 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
         Counts configurations (``total`` = the sweep's, the ones already in the folder counted
         done); cancel it to stop between chunks (:class:`~lumpdyn.errors.Cancelled`, whole
         chunks kept, resumable).
+    names : dict, optional
+        What messages call ``out``, the way to resume and ``scheduler`` (keys of
+        :data:`lumpdyn.studies.store.NAMES`; a front end passes its option names).
     on_progress : callable(n_configs_done), optional
         Deprecated: ``progress=``.
 
@@ -113,7 +116,8 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
         continues the folder.
     """
     progress = as_progress(progress, legacy=on_progress, legacy_name="on_progress", description="sweep")
-    store = ResultStore(out, prepared.manifest(), resume=resume)
+    said = dict(names or {})  # what messages call the arguments (``names`` is the parameters' below)
+    store = ResultStore(out, prepared.manifest(), resume=resume, names=said)
     done = store.done()
     todo = {cid: prepared.chunk(cid) for cid in range(prepared.n_chunks) if cid not in done}
     n_done = int(sum(prepared.chunk(c).shape[0] for c in done if c < prepared.n_chunks))
@@ -137,7 +141,8 @@ def run_sweep(prepared: Prepared, out, workers: int | None = None, scheduler: st
 
     t0 = time.perf_counter()
     # a cancel (Cancelled) leaves the chunks written so far, each whole, and the manifest the first one wrote
-    where = (executors.run(prepared.evaluator, todo, on_result, workers, scheduler, progress)
+    where = (executors.run(prepared.evaluator, todo, on_result, workers, scheduler, progress,
+                           said.get("scheduler", "Dask scheduler"))
              if todo else "nothing to do")  # fmt: skip
     wall = time.perf_counter() - t0
     store.write_manifest()

@@ -72,7 +72,8 @@ def read_model(path):
     return model, tuple(unit_warnings(model))
 
 
-def run_solve(model_source, analysis: str = "modal", n_modes: int | None = 20, lumped: bool = False) -> SolveRun:
+def run_solve(model_source, analysis: str = "modal", n_modes: int | None = 20, lumped: bool = False, *,
+              modes_name: str = "the number of modes") -> SolveRun:
     """Solve a model file (or a :class:`~lumpdyn.fe.Model`): ``analysis`` static, modal or complex.
 
     ``n_modes`` None solves every mode; ``lumped`` takes lumped beam mass (modal analyses)."""
@@ -82,7 +83,7 @@ def run_solve(model_source, analysis: str = "modal", n_modes: int | None = 20, l
     if analysis == "static":
         res = solve_static(model)
     elif analysis == "modal":
-        res = solve_modal(model, n_modes, lumped=lumped)
+        res = solve_modal(model, n_modes, lumped=lumped, modes_name=modes_name)
     else:
         res = solve_complex(model, n_modes, lumped=lumped)
     return SolveRun(results_dict(analysis, res), model, res, notes)

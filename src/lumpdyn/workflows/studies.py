@@ -79,12 +79,15 @@ def prepare_sweep(spec_path, method: str = "fast"):
     return prepare(read_spec(spec_path), method)
 
 
-def run_sweep(prepared, out, workers=None, scheduler=None, resume: bool = False, on_progress=None) -> SweepRun:
-    """Solve a prepared sweep into the results folder ``out`` (Parquet chunks, Sobol' indices)."""
+def run_sweep(prepared, out, workers=None, scheduler=None, resume: bool = False, on_progress=None,
+              names: dict | None = None) -> SweepRun:
+    """Solve a prepared sweep into the results folder ``out`` (Parquet chunks, Sobol' indices); ``names``:
+    what messages call the folder, the way to resume and the scheduler (:data:`lumpdyn.studies.store.NAMES`)."""
     from lumpdyn.studies.sweep import run_sweep as run
 
-    check_sweep_folder(out, resume)
-    summary = run(prepared, out, workers=workers, scheduler=scheduler, resume=resume, on_progress=on_progress)
+    check_sweep_folder(out, resume, (names or {}).get("out", "results folder"))
+    summary = run(prepared, out, workers=workers, scheduler=scheduler, resume=resume, on_progress=on_progress,
+                  names=names)
     summary["written"] = sorted(str(p) for p in Path(out).iterdir() if SWEEP_FILES.match(p.name)
                                 and not p.name.startswith("."))  # fmt: skip
     return SweepRun(summary)

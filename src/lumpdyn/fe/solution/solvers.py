@@ -180,7 +180,8 @@ def _n_modes(n_modes, available: int) -> int:
     return min(n, available)
 
 
-def solve_modal(model, n_modes: int | None = None, lumped: bool = False) -> ModalResult:
+def solve_modal(model, n_modes: int | None = None, lumped: bool = False, *,
+                modes_name: str = "the number of modes") -> ModalResult:
     """Real modal analysis ``(K - omega^2 M) phi = 0`` with massless DOFs condensed exactly.
 
     Parameters
@@ -190,6 +191,8 @@ def solve_modal(model, n_modes: int | None = None, lumped: bool = False) -> Moda
         Number of lowest modes (all when omitted).
     lumped : bool
         Lumped beam masses.
+    modes_name : str
+        What the message asking for ``n_modes`` calls it (a front end passes its option).
 
     Returns
     -------
@@ -204,7 +207,7 @@ def solve_modal(model, n_modes: int | None = None, lumped: bool = False) -> Moda
     if system.M.nnz == 0:
         raise SolverError("the model has no mass (Mss empty and every beam massless)")
     if n > DENSE_LIMIT:
-        return _modal_sparse(system, n_modes)
+        return _modal_sparse(system, n_modes, modes_name)
     cond = condense(system)
     na = cond.K.shape[0]
     k = _n_modes(n_modes, na)
@@ -257,13 +260,13 @@ def _lowest_modes(K: np.ndarray, M: np.ndarray, k: int) -> np.ndarray:
     return X / np.sqrt(mm)
 
 
-def _modal_sparse(system: System, n_modes) -> ModalResult:
+def _modal_sparse(system: System, n_modes, modes_name: str = "the number of modes") -> ModalResult:
     """Shift-invert Lanczos on the condensed system: massless DOFs condensed per component."""
     from lumpdyn.fe.solution.system import _empty_rows, massless_blocks
 
     n = system.n_q
     if n_modes is None:
-        raise InputError(f"this model has {n} free DOFs (above {DENSE_LIMIT}): give the number of modes")
+        raise InputError(f"this model has {n} free DOFs (above {DENSE_LIMIT}): give {modes_name}")
     K, M = system.K.tocsr(), system.M.tocsr()
     mscale = max(np.abs(M.diagonal()).max(initial=0.0), 1e-300)
     massless = _empty_rows(M, mscale)

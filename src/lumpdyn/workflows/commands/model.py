@@ -176,7 +176,7 @@ def solve(a) -> CommandRun:
     for text in notes:
         warnings.warn(f"{a.model}: {text}", UserWarning, stacklevel=1)
     with progress(a, f"{a.analysis} analysis", 1) as bar:
-        run = run_solve(model, a.analysis, n_modes, a.lumped)
+        run = run_solve(model, a.analysis, n_modes, a.lumped, modes_name="--modes N")
         bar.update(1)
     return CommandRun(run.to_dict(), lambda: solve_text(run, a.model), run=run)
 
@@ -205,7 +205,6 @@ MODAL_OPTIONS = [
 
 COMMANDS = [
     Command("solve", "solve a model file (JSON or TOML with LUPOS tables)", entry=f"{__name__}:solve",
-            words=(("give the number of modes", "give --modes N"),),
             description="Solve a model file: linear static, real modal or complex modal analysis. Static solutions "
             "are checked: a mechanism under load is refused (naming the DOFs that move), and the reactions must "
             "balance the loads.", options=[

@@ -11,6 +11,8 @@ SWEPT = {"springs": {"front": "--front", "rear": "--rear"}, "dh": {"dh": "--dh",
          "tyres": {"tyre": "--tyre"}}
 #: the fewest dh values a study can have (:func:`lumpdyn.studies.catalogue.dh_values` needs two)
 MIN_DH_STEPS = 2
+#: what the sweep's messages call its arguments (lumpdyn.studies.store.NAMES): the options
+SWEEP_NAMES = {"out": "--out", "resume": "use --resume", "scheduler": "--scheduler"}
 dh_steps = number_type(f"an integer, at least {MIN_DH_STEPS}", lambda v: v >= MIN_DH_STEPS, int)
 DESCRIPTIONS = {
     "springs": "Every front/rear catalogue spring pair of Table 3.1.7 (thesis sections 4.2-4.9, Figures "
@@ -87,7 +89,7 @@ def sweep(a) -> CommandRun:
     if a.out is None:
         raise InputError("--out DIR is required")
     output_dir(a.out, "--out")  # before any work: a sweep can run for minutes
-    check_sweep_folder(a.out, a.resume, "--out")
+    check_sweep_folder(a.out, a.resume, SWEEP_NAMES["out"])
     if model_keys(a):
         raise InputError("model options go in the spec's [base] table (on the command line: --list-parameters only)")
     prepared = prepare_sweep(a.spec, a.method)
@@ -95,7 +97,7 @@ def sweep(a) -> CommandRun:
         warnings.warn(prepared.evaluator.note, stacklevel=1)
     with progress(a, "sweep", prepared.values.shape[0], "config") as bar:
         s = run_sweep(prepared, a.out, workers=a.workers, scheduler=a.scheduler, resume=a.resume,
-                      on_progress=bar.update).to_dict()  # fmt: skip
+                      on_progress=bar.update, names=SWEEP_NAMES).to_dict()  # fmt: skip
 
     def text():
         rate = f", {s['configs_per_s']:.0f} configs/s" if s["configs_per_s"] else ""
@@ -155,6 +157,5 @@ COMMANDS = [
         "mode product|zip|random|sobol and the parameters) and write Parquet chunks under --out, one column per "
         "parameter and per tracked mode (LABEL_frequency_hz). `lumpdyn sweep --list-parameters [model options]` "
         "prints every parameter name.",
-        words=(("results folder", "--out"), ("resume them (resume=True)", "use --resume"), ("Dask scheduler", "--scheduler"),
-               ("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters` lists them"))),
+        words=(("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters` lists them"),)),
 ]

@@ -101,7 +101,8 @@ def report(a) -> CommandRun:
     setup = setup_from_args(a, modes=a.modes)
     run = run_report(setup, a.ema, a.order or 150, a.band, a.sensors, a.sweep, a.study, png is not None,
                      bool(a.json), method=a.method,
-                     damping_max=None if a.damping_max is None else a.damping_max / 100)  # fmt: skip
+                     damping_max=None if a.damping_max is None else a.damping_max / 100,
+                     names={"sweep": "--sweep", "study": "--study"})  # fmt: skip
     rep = run.report
     for name, data in rep.pngs.items():
         outs.add(png / name, data, "--png")
@@ -183,5 +184,5 @@ COMMANDS = [
         "model summary, the modal table beside the thesis's, animated 3D mode shapes, and, where given, a study's "
         "or sweep's frequency curves and Sobol indices and a test's stabilization diagram, FRF synthesis, shapes, "
         "MAC and comparison with the model.",
-        words=(("sweep folder", "--sweep"), ("study folder", "--study"), ("EMA test", "--ema"))),
+        words=(("EMA test", "--ema"),)),
 ]
