@@ -172,7 +172,8 @@ def _relative_std(S: np.ndarray) -> np.ndarray:
 
 def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_of=None, min_mac: float = 0.6,
            mac_weight: float = 0.0, regularisation: float = 0.0, frequency_std: float = DEFAULT_FREQUENCY_STD,
-           max_nfev: int = 60, *, progress=None) -> UpdateResult:  # fmt: skip
+           max_nfev: int = 60, *, progress=None,
+           regularisation_name: str = "a regularisation weight (regularisation > 0)") -> UpdateResult:  # fmt: skip
     """Update parameters ``names`` of the model of ``evaluator`` against ``measured`` modes.
 
     Parameters
@@ -193,7 +194,8 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
     mac_weight : float
         Weight of the ``1 - MAC`` residuals (0: frequencies only).
     regularisation : float
-        Tikhonov weight ``alpha`` on ``x - x0``; required when more parameters than pairs.
+        Tikhonov weight ``alpha`` on ``x - x0``; required when more parameters than pairs
+        (``regularisation_name``: what the message asking for it calls it).
     frequency_std : float
         Relative frequency uncertainty used where the measured file gives no ``frequency_std_hz``.
     progress : lumpdyn.progress.Progress, optional
@@ -226,13 +228,13 @@ def update(evaluator: Evaluator, measured, sensors, names, bounds=None, labels_o
     evaluator.on_solve = solved
     try:
         return _update(evaluator, measured, sensors, names, bounds, labels_of, min_mac, mac_weight, regularisation,
-                       frequency_std, max_nfev, progress)  # fmt: skip
+                       frequency_std, max_nfev, progress, regularisation_name)  # fmt: skip
     finally:
         evaluator.on_solve = hook
 
 
 def _update(evaluator, measured, sensors, names, bounds, labels_of, min_mac, mac_weight, regularisation,
-            frequency_std, max_nfev, progress) -> UpdateResult:  # fmt: skip
+            frequency_std, max_nfev, progress, regularisation_name) -> UpdateResult:  # fmt: skip
     progress.stage("start")
     names = list(dict.fromkeys(names))
     if not names:
@@ -255,8 +257,8 @@ def _update(evaluator, measured, sensors, names, bounds, labels_of, min_mac, mac
     problem.active_rows = active
     sigma = _sigma(measured, frequency_std)[rows]
     if len(names) > rows.size and regularisation <= 0:
-        raise InputError(f"{len(names)} parameters but {rows.size} paired modes: give a regularisation weight "
-                         "(regularisation > 0) or fewer parameters")  # fmt: skip
+        raise InputError(f"{len(names)} parameters but {rows.size} paired modes: give {regularisation_name} "
+                         "or fewer parameters")  # fmt: skip
     # relative units: the start value, or for a start of 0 the largest bound (the range allowed)
     scale = np.array([abs(start[n]) if start[n] != 0 else (max(abs(a), abs(b)) or 1.0)
                       for n, a, b in zip(names, lo, hi)])  # fmt: skip

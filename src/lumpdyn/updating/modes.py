@@ -63,7 +63,7 @@ class SensorLayout:
         return rigid_interpolate(model.geo[:, 1:4], shapes, self.xyz, self.directions, sensor_nodes=rows)
 
 
-def _geometry(sensors, data):
+def _geometry(sensors, data, name: str = "sensor set"):
     from lumpdyn.ema.io.geometry import read_points_csv
 
     named = data.sensor_set(sensors)  # the vehicle file's sets ([vehicle.sensor_sets])
@@ -71,16 +71,16 @@ def _geometry(sensors, data):
         return read_points_csv(data.file("points")), list(named)
     path = Path(str(sensors))
     if not path.is_file():
-        raise InputError(f"sensor set {sensors}: neither {' nor '.join(data.sensor_sets)} nor a points CSV file")
+        raise InputError(f"{name} {sensors}: neither {' nor '.join(data.sensor_sets)} nor a points CSV file")
     geo = read_points_csv(path)
     groups = geo.meta.get("group", ("",) * geo.n_points)
     points = [p for p, g in zip(geo.point_ids, groups) if g.lower() != "load cell"]
     if not points:
-        raise InputError(f"sensor set {sensors}: the file lists no sensor point")
+        raise InputError(f"{name} {sensors}: the file lists no sensor point")
     return geo, points
 
 
-def layout(built, sensors="test3", frame=None) -> SensorLayout:
+def layout(built, sensors="test3", frame=None, name: str = "sensor set") -> SensorLayout:
     """Place a sensor set on a built vehicle.
 
     Parameters
@@ -90,12 +90,14 @@ def layout(built, sensors="test3", frame=None) -> SensorLayout:
     frame : Geometry, optional
         Geometry whose ``wheel`` points define the test frame (default: the sensor file itself,
         or the thesis points for the named sets).
+    name : str
+        What a message calls ``sensors`` (a front end passes its option).
 
     Returns
     -------
     SensorLayout
     """
-    geo, points = _geometry(sensors, built.data)
+    geo, points = _geometry(sensors, built.data, name)
     return place(built, geo, points, frame)
 
 

@@ -66,8 +66,14 @@ class Plan:
         }
 
 
-def select_modes(labels, frequencies_hz, band=None, wanted=None) -> np.ndarray:
-    """Indices of the target modes: inside ``band`` [Hz] and with a label in ``wanted``."""
+#: what messages call the arguments (``names=``: a front end passes its option names instead): the
+#: target modes asked by label, the number of sensors, the way to choose fewer target modes
+NAMES = {"targets": "target mode", "sensors": "number of sensors", "fewer": "(by label or band)"}
+
+
+def select_modes(labels, frequencies_hz, band=None, wanted=None, name: str = NAMES["targets"]) -> np.ndarray:
+    """Indices of the target modes: inside ``band`` [Hz] and with a label in ``wanted`` (``name``: what
+    a message calls ``wanted``)."""
     f = np.asarray(frequencies_hz, float)
     keep = np.ones(f.size, dtype=bool)
     if band is not None:
@@ -78,7 +84,7 @@ def select_modes(labels, frequencies_hz, band=None, wanted=None) -> np.ndarray:
     if wanted:
         unknown = [w for w in wanted if w not in labels]
         if unknown:
-            raise InputError(f"target mode {unknown[0]!r} is not a mode of the model ({', '.join(labels)})")
+            raise InputError(f"{name} {unknown[0]!r} is not a mode of the model ({', '.join(labels)})")
         keep &= np.array([lab in wanted for lab in labels])
     idx = np.flatnonzero(keep)
     if idx.size == 0:
@@ -117,19 +123,21 @@ def shaker_ranking(points, phi_points, phi_reference, labels) -> list:
     return sorted(out, key=lambda d: -d["score"])
 
 
-def effective_independence(phi, n: int) -> np.ndarray:
-    """Rows of ``phi`` (p, k) kept by effective independence, ``n >= k`` of them, in original order."""
+def effective_independence(phi, n: int, names: dict | None = None) -> np.ndarray:
+    """Rows of ``phi`` (p, k) kept by effective independence, ``n >= k`` of them, in original order
+    (``names``: what messages call ``n`` and the target modes' choice, :data:`NAMES`)."""
+    names = {**NAMES, **(names or {})}
     Phi = np.asarray(phi, float)
     p, k = Phi.shape
     if not k <= n <= p:
-        raise InputError(f"number of sensors {n}: need between {k} (the number of target modes) and {p} "
+        raise InputError(f"{names['sensors']} {n}: need between {k} (the number of target modes) and {p} "
                          "(the candidates)")  # fmt: skip
     keep = np.arange(p)
     rank = np.linalg.matrix_rank(Phi, tol=1e-9 * np.linalg.norm(Phi, 2))
     if rank < k:
         raise InputError(f"the candidate sensors see only {rank} independent motions but there are {k} target "
                          "modes (vertical sensors on a rigid chassis and four wheels see at most 7); choose fewer "
-                         "target modes (by label or band)")  # fmt: skip
+                         f"target modes {names['fewer']}")  # fmt: skip
     while keep.size > n:
         F = Phi[keep]
         E = np.einsum("ij,jk,ik->i", F, np.linalg.pinv(F.T @ F), F)
@@ -137,13 +145,15 @@ def effective_independence(phi, n: int) -> np.ndarray:
     return keep
 
 
-def plan(points, phi_points, phi_reference, sensor_labels, phi_sensors, labels, frequencies_hz, n_sensors) -> Plan:
+def plan(points, phi_points, phi_reference, sensor_labels, phi_sensors, labels, frequencies_hz, n_sensors,
+         names: dict | None = None) -> Plan:
     """Shaker ranking and EfI sensor choice for the target modes (arrays as in :func:`shaker_ranking`).
 
-    ``phi_sensors`` (s, k) are the target shapes at the candidate sensor DOFs ``sensor_labels``.
+    ``phi_sensors`` (s, k) are the target shapes at the candidate sensor DOFs ``sensor_labels``;
+    ``names`` what messages call the arguments (:data:`NAMES`).
     """
     ranking = shaker_ranking(points, phi_points, phi_reference, labels)
-    keep = effective_independence(phi_sensors, n_sensors)
+    keep = effective_independence(phi_sensors, n_sensors, names)
     chosen = np.asarray(phi_sensors)[keep]
     return Plan(tuple(labels), np.asarray(frequencies_hz, float), ranking, tuple(sensor_labels[i] for i in keep),
                 mac(chosen, chosen))  # fmt: skip

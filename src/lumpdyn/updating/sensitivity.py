@@ -61,14 +61,17 @@ class Evaluator:
         Shaker point of the rig (``"9"``/``"10"``), None for no rig.
     rig_values : mapping, optional
         Rig parameter values other than the defaults.
+    rig_name : str
+        What a message calls ``rig_point`` (a front end passes its option).
     """
 
-    def __init__(self, base, n_modes: int, rig_point=None, rig_values=None):
+    def __init__(self, base, n_modes: int, rig_point=None, rig_values=None, rig_name: str = "rig_point"):
         from lumpdyn.updating.rig import RIG_PARAMETERS, defaults
 
         self.base = base
         self.n_modes = int(n_modes)
         self.rig_point = None if rig_point is None else str(rig_point)
+        self.rig_name = rig_name
         self._rig_names = RIG_PARAMETERS
         self.rig_values = {**defaults(base.data)["values"], **dict(rig_values or {})} if self.rig_point else {}
         self._derivatives: dict = {}
@@ -79,7 +82,7 @@ class Evaluator:
         if name in self.rig_values:
             return float(self.rig_values[name])
         if name in self._rig_names:
-            raise InputError(f"parameter {name} needs the test rig attached at shaker point 9 or 10 (rig_point)")
+            raise InputError(f"parameter {name} needs the test rig attached at shaker point 9 or 10 ({self.rig_name})")
         if name in self.base.values:
             return float(self.base.values[name])
         from lumpdyn.vehicles.parameters import data_paths, require_free
@@ -93,7 +96,8 @@ class Evaluator:
     def _built(self, values: dict):
         rig = {k: v for k, v in values.items() if k in self._rig_names}
         if rig and not self.rig_point:
-            raise InputError(f"parameter {next(iter(rig))} needs the test rig attached at shaker point 9 or 10 (rig_point)")
+            raise InputError(f"parameter {next(iter(rig))} needs the test rig attached at shaker point 9 or 10 "
+                             f"({self.rig_name})")
         built = with_values(self.base, {k: v for k, v in values.items() if k not in self._rig_names}, check=False)
         if self.rig_point:
             from lumpdyn.updating.rig import attach

@@ -81,11 +81,12 @@ class DampedRun:
                    list(d["unpaired_real_modes"]), dict(d.get("set", {})))  # fmt: skip
 
 
-def run_modal(setup, sensors=None) -> ModalRun:
+def run_modal(setup, sensors=None, sensors_name: str = "sensor set") -> ModalRun:
     """Real modal analysis of ``setup``'s model (``setup.solution.modes`` modes, default 7 to 9).
 
     ``sensors`` (a sensor set name or a points file) gives each mode's shape at those points, in the
-    form identified modes take (:func:`lumpdyn.updating.modes.model_modes`)."""
+    form identified modes take (:func:`lumpdyn.updating.modes.model_modes`); ``sensors_name`` is what a
+    message calls it."""
     from lumpdyn.vehicles.dynamics.analysis import analyse
 
     built = setup.model.build()
@@ -94,7 +95,7 @@ def run_modal(setup, sensors=None) -> ModalRun:
     if sensors:
         from lumpdyn.updating.modes import layout, model_modes
 
-        rows = model_modes(vm, layout(built, sensors))["modes"]
+        rows = model_modes(vm, layout(built, sensors, name=sensors_name))["modes"]
     ref = vm.reference()
     short = None
     if ref:
@@ -104,8 +105,9 @@ def run_modal(setup, sensors=None) -> ModalRun:
                     dict(setup.model.values), short, vm, built)  # fmt: skip
 
 
-def run_damped(setup, sensors=None) -> DampedRun:
-    """Complex modes of the damped model (``setup.model.damping`` over the data file's ASSUMED values)."""
+def run_damped(setup, sensors=None, sensors_name: str = "sensor set") -> DampedRun:
+    """Complex modes of the damped model (``setup.model.damping`` over the data file's ASSUMED values);
+    ``sensors`` as :func:`run_modal`'s."""
     from lumpdyn.vehicles.dynamics.damped import analyse_damped, damping_values
 
     built = setup.model.build()
@@ -114,7 +116,7 @@ def run_damped(setup, sensors=None) -> DampedRun:
     if sensors:  # complex shapes at the sensors, in the form `ema identify --json` writes
         from lumpdyn.updating.modes import damped_model_modes, layout
 
-        rows = damped_model_modes(dm, layout(built, sensors))["modes"]
+        rows = damped_model_modes(dm, layout(built, sensors, name=sensors_name))["modes"]
     return DampedRun(built.config.to_dict(), built.model.summary(), damping_values(built), rows, list(dm.missing),
                      dict(setup.model.values), dm, built)  # fmt: skip
 

@@ -26,7 +26,7 @@ class PlanRun(RunResult):
     """Ranked shaker points and chosen sensors; ``extra``: ``labels``, ``frequencies_hz``, ``plan``."""
 
 
-def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) -> PlanRun:
+def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None, names: dict | None = None) -> PlanRun:
     """Pre-test planning: rank shaker points for the target modes, choose ``n_sensors`` sensors.
 
     Parameters
@@ -41,12 +41,15 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
         Candidate shaker points (a points CSV in the test frame); default the load-cell points 9, 10.
     n_sensors : int, optional
         Sensors to place (default 8, the thesis's channels, or the number of target modes if larger).
+    names : dict, optional
+        What messages call ``targets``, ``n_sensors`` and the way to choose fewer target modes
+        (:data:`lumpdyn.updating.planning.NAMES`; a front end passes its option names).
     """
     import numpy as np
 
     from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.updating.modes import SENSOR_SETS, place
-    from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
+    from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, NAMES, plan, select_modes
     from lumpdyn.vehicles.dynamics.analysis import analyse
 
     if band is not None and not band[0] < band[1]:
@@ -57,15 +60,16 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     built = setup.model.build()
     vm = analyse(built)
     wanted = list(targets) if targets else [lab for lab in vm.labels if "torsion" not in lab and lab != "other"]
-    idx = select_modes(vm.labels, vm.frequencies_hz, band, wanted)
+    names = {**NAMES, **(names or {})}
+    idx = select_modes(vm.labels, vm.frequencies_hz, band, wanted, names["targets"])
     labels = [vm.labels[i] for i in idx]
     shapes = vm.modes.shapes[:, :, idx]
     model = vm.system.model
     thesis = thesis_points()
     if geo is not None:
-        cands, names = place(built, geo, list(geo.point_ids), frame=thesis), list(geo.point_ids)
+        cands, points = place(built, geo, list(geo.point_ids), frame=thesis), list(geo.point_ids)
     else:
-        cands, names = place(built, thesis, list(DEFAULT_SHAKER_POINTS)), list(DEFAULT_SHAKER_POINTS)
+        cands, points = place(built, thesis, list(DEFAULT_SHAKER_POINTS)), list(DEFAULT_SHAKER_POINTS)
     groups = dict(zip(thesis.point_ids, thesis.meta["group"]))
     sensor_pts = list(SENSOR_SETS["test3"])
     chassis = place(built, thesis, [p for p in sensor_pts if groups[p] == "chassis"])
@@ -74,9 +78,9 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None) ->
     phi_ref = np.vstack([phi_c, chassis.response(model, shapes)])
     n = max(8, len(labels)) if n_sensors is None else n_sensors
     if n < 1:
-        raise InputError(f"number of sensors {n}: must be at least 1")
-    res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
-               vm.frequencies_hz[idx], n)  # fmt: skip
+        raise InputError(f"{names['sensors']} {n}: must be at least 1")
+    res = plan(points, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
+               vm.frequencies_hz[idx], n, names)  # fmt: skip
     return PlanRun({"config": built.config.to_dict(), **res.to_dict()},
                    {"labels": labels, "frequencies_hz": vm.frequencies_hz[idx], "plan": res, "built": built})  # fmt: skip
 
@@ -154,14 +158,14 @@ def mac_png(run: CorrelationRun) -> bytes:
 # ------------------------------------------------------------------------------- updating
 
 
-def update_sensors(base, measured, sensors):
+def update_sensors(base, measured, sensors, name: str = "sensor set"):
     """Sensor layout of the measured points on ``base`` (test3 where the modes have no shapes and are
     paired by label); ``sensors`` a sensor set name, a points CSV or None (the thesis's points)."""
     from lumpdyn.ema.io.geometry import parse_dof, read_points_csv, thesis_points
     from lumpdyn.updating.modes import layout, place
 
     if measured.shapes is None:
-        return layout(base, sensors or "test3")
+        return layout(base, sensors or "test3", name=name)
     geo = thesis_points() if sensors in (None, "test1", "test3") else read_points_csv(sensors)
     bad = [lab for lab in measured.points if abs(parse_dof(lab)[1]) != 3]
     if bad:
@@ -196,12 +200,18 @@ class UpdateRun(RunResult):
     Setup, which ``lumpdyn modal --config`` reads back)."""
 
 
+#: what run_update's messages call its arguments (``said=``: a front end passes its option names)
+UPDATE_NAMES = {"sensors": "sensor set", "rig_point": "rig_point",
+                "regularisation": "a regularisation weight (regularisation > 0)"}
+
+
 def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: float = MIN_MAC,
                mac_weight: float = 0.0, regularisation: float = 0.0, frequency_std: float = 0.01,
-               on_solve=None) -> UpdateRun:
+               on_solve=None, said: dict | None = None) -> UpdateRun:
     """Fit the parameters ``names`` of ``setup``'s model to the modes of ``measured_path``.
 
-    ``on_solve`` is called once per model solve (progress).  The result's ``extra["setup"]`` is the
+    ``on_solve`` is called once per model solve (progress); ``said``: what messages call ``sensors``,
+    the rig point and ``regularisation`` (keys of :data:`UPDATE_NAMES`; a front end passes its options).  The result's ``extra["setup"]`` is the
     updated Setup: ``setup`` with the fitted values in ``[set]``."""
     from lumpdyn.updating.fit import inertia_checks, pairing_checks, update
     from lumpdyn.updating.modes import read_modes
@@ -213,13 +223,14 @@ def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: 
     base = setup.model.base()
     rig_point, rig = setup.model.rig_point, setup.model.rig_values()
     n_modes = setup.solution.modes or default_mode_count(base)
-    ev = Evaluator(base, n_modes, rig_point, rig)
-    lay = update_sensors(base, measured, sensors)
+    said = {**UPDATE_NAMES, **(said or {})}
+    ev = Evaluator(base, n_modes, rig_point, rig, rig_name=said["rig_point"])
+    lay = update_sensors(base, measured, sensors, said["sensors"])
     if on_solve is not None:
         ev.on_solve = on_solve
     res = update(ev, measured, lay, names, bounds or {}, labels_of=lambda s: analyse(s.built, n_modes).labels,
                  min_mac=min_mac, mac_weight=mac_weight, regularisation=regularisation,
-                 frequency_std=frequency_std)  # fmt: skip
+                 frequency_std=frequency_std, regularisation_name=said["regularisation"])  # fmt: skip
     model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
     cautions = pairing_checks(res.pairs_before) + inertia_checks(model_values)
     doc = {"measured": str(measured_path), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),

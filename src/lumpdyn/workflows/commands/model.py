@@ -36,7 +36,7 @@ def modal(a) -> CommandRun:
         raise InputError("--damping changes the damped analysis only; add --damped")
     if a.friction is not None:
         return _friction(a, setup)
-    res = (run_damped if a.damped else run_modal)(setup, a.sensors)
+    res = (run_damped if a.damped else run_modal)(setup, a.sensors, "--sensors")
     if png is not None:
         for name, data in mode_pngs(res.modes.real if a.damped else res.modes).items():
             outs.add(png / name, data, "--png")

@@ -9,10 +9,10 @@ from lumpdyn.workflows.options import Option, lazy
 ARB = ("none", "front", "rear", "both")
 STRUT = ("axial", "decomposed")
 JSON = Option("json", "print one JSON object", flag=True)
-#: the updating and parameter layers' words for what the command line calls an option (modal, plan, update)
-MODEL_WORDS = (("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters` lists them"),
-               ("(rig_point)", "(--rig-point)"), ("sensor set ", "--sensors "),
-               ("a regularisation weight (regularisation > 0)", "--regularisation ALPHA > 0"))
+#: the parameter layer's words for what the command line calls an option (modal, plan, update): an unknown
+#: parameter name is refused deep in the model build (vehicles.parameters, studies), reached from --set, a
+#: setup file, --parameters; the other options' names are passed down by the entries (names=, said=)
+MODEL_WORDS = (("list_parameters(built) lists them", "`lumpdyn sweep --list-parameters` lists them"),)
 
 
 def _data():

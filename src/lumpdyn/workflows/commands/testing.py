@@ -24,7 +24,8 @@ def plan(a) -> CommandRun:
     candidates = input_file(a.candidates, "--candidates", (".csv",)) if a.candidates else None
     wanted = [w.strip() for w in a.targets.split(",") if w.strip()] if a.targets else None
     setup = setup_from_args(a)
-    run = run_plan(setup, wanted, a.band, candidates, a.sensor_count)
+    run = run_plan(setup, wanted, a.band, candidates, a.sensor_count,
+                   {"targets": "--targets:", "sensors": "--sensor-count", "fewer": "with --targets or --band"})
 
     def text():
         from lumpdyn.workflows.text import plan_text
@@ -54,7 +55,8 @@ def update(a) -> CommandRun:
     with progress(a, "updating", None, "solve") as bar:
         run = run_update(setup, measured, names, bounds, sensors, min_mac=a.min_mac, mac_weight=a.mac_weight,
                          regularisation=a.regularisation, frequency_std=a.frequency_std / 100.0,
-                         on_solve=lambda: bar.update(1))  # fmt: skip
+                         on_solve=lambda: bar.update(1), said={"sensors": "--sensors", "rig_point": "--rig-point",
+                         "regularisation": "--regularisation ALPHA > 0"})  # fmt: skip
     out = run.to_dict()
     if out_dir is not None:
         toml = out_dir / "updated.toml"
@@ -135,8 +137,7 @@ COMMANDS = [
         "(a point near a node line of a mode is flagged with that mode) and choose N accelerometer positions by "
         "effective independence. Without --candidates: the thesis's load-cell points 9 and 10 (Table 5.2.2). See "
         "docs/updating.md.",
-        words=(*MODEL_WORDS, ("target mode ", "--targets: "), ("number of sensors ", "--sensor-count "),
-               ("(by label or band)", "with --targets or --band"))),
+        words=MODEL_WORDS),
     Command("update", "update model parameters against measured modes (bounded least squares)", [
         Option("measured", "modes as `lumpdyn ema identify --json` or `lumpdyn modal --sensors S --json` write them",
                metavar="MEASURED.json", positional=True, path="in"),
