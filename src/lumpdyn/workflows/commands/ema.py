@@ -105,6 +105,7 @@ def _read(a) -> list:
 
 
 def identify(a) -> CommandRun:
+    from lumpdyn._warnings import recorded
     from lumpdyn.ema.identification.identify import STAGES, AcquisitionWarning, OrderWarning
     from lumpdyn.workflows.commands.shared import progress
     from lumpdyn.workflows.ema import modes_uff, run_identify, stabilization_png, summed, synthesis_uff
@@ -130,26 +131,19 @@ def identify(a) -> CommandRun:
         sets = _read(a)
     band_words = (("band [", "--band ["),) if a.band else ()  # the library names the band it was given
     shown = []  # warned before the work (an order capped): printed at once, not again below
-    with warnings.catch_warnings(), reworded(band_words), progress(a, "identify", STAGES, "stage") as bar:
-        warnings.simplefilter("ignore", AcquisitionWarning)  # said below, as one line each
-        warnings.filterwarnings("always", category=OrderWarning)
-        _show = warnings.showwarning
 
-        def early(message, category, *rest, **kw):
-            if issubclass(category, OrderWarning):
-                shown.append(str(message))
-                print(f"lumpdyn: warning: {reword(str(message), WORDS)}", file=sys.stderr, flush=True)
-            else:
-                _show(message, category, *rest, **kw)
+    def early(message, category):  # this call's own warnings only (lumpdyn._warnings.recorded: per thread)
+        if issubclass(category, OrderWarning):
+            shown.append(str(message))
+            print(f"lumpdyn: warning: {reword(str(message), WORDS)}", file=sys.stderr, flush=True)
+        # an AcquisitionWarning is one of result.warnings: said below, as one line each
 
-        warnings.showwarning = early
-        try:
-            run = run_identify(sets, a.band, a.order, min_mpc=a.min_mpc, rig_tolerance=a.rig_tolerance / 100.0,
-                               select=select, rig_frequencies_hz=rig, method=a.method, fit_kind=a.fit_kind or "auto",
-                               damping_range="auto" if a.damping_max is None else (0.0, a.damping_max / 100.0),
-                               on_progress=bar.update, files=a.files)  # fmt: skip
-        finally:
-            warnings.showwarning = _show
+    with recorded((OrderWarning, AcquisitionWarning), early), reworded(band_words), \
+            progress(a, "identify", STAGES, "stage") as bar:
+        run = run_identify(sets, a.band, a.order, min_mpc=a.min_mpc, rig_tolerance=a.rig_tolerance / 100.0,
+                           select=select, rig_frequencies_hz=rig, method=a.method, fit_kind=a.fit_kind or "auto",
+                           damping_range="auto" if a.damping_max is None else (0.0, a.damping_max / 100.0),
+                           on_progress=bar.update, files=a.files)  # fmt: skip
     result = run.result
     if synthesis and result.lsfd is None:
         raise InputError("--synthesis: no modal model was fitted (LSFD did not run)")
