@@ -134,6 +134,21 @@ def test_every_command_is_declared_once_and_its_help_is_the_parsers():
         assert shown[name] == cli_main._command_help(name)[name], name
 
 
+def test_top_level_help_lists_the_declarations_help_without_importing_them():
+    """``lumpdyn --help`` lists each command with the literal table HELP (issue 18: 0.166 s against
+    0.134 s once the declarations were imported for it); the table is each declaration's own help."""
+    from lumpdyn.workflows.commands import HELP, ORDER, commands
+
+    assert list(HELP) == list(ORDER)
+    assert HELP == {name: commands()[name].help for name in ORDER}
+    code = ("import sys\nfrom lumpdyn.cli.main import main\ntry:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+            "print(sorted(m for m in sys.modules if m.startswith('lumpdyn.workflows.commands.')))")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip().splitlines()[-1] == "[]"  # the list printed, no declaration imported
+    assert HELP["modal"] in p.stdout
+
+
 def _all_parsers():
     """Every command's and sub-command's parser, each registered in full."""
     import argparse

@@ -16,7 +16,7 @@ import warnings
 
 from lumpdyn import __version__
 from lumpdyn.errors import LumpdynError
-from lumpdyn.workflows.commands import ORDER, commands, subcommands
+from lumpdyn.workflows.commands import HELP, ORDER, commands, subcommands
 from lumpdyn.workflows.options import Parser, UsageError, add_options, lazy
 
 #: the top-level commands, in help order (``panel`` is this package's own: cli/panel.py)
@@ -27,8 +27,9 @@ EXIT_INTERRUPTED = 130
 
 
 def _command_help(name: str) -> dict:
-    """``{name: one-line help}`` of a top-level command (read from its declaration)."""
-    return {name: PANEL_HELP if name == "panel" else commands()[name].help}
+    """``{name: one-line help}`` of a top-level command (the literal table the declarations are checked
+    against: listing the commands imports none of them)."""
+    return {name: PANEL_HELP if name == "panel" else HELP[name]}
 
 
 def _value(x):

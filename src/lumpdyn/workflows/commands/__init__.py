@@ -13,6 +13,22 @@ import importlib
 MODULES = ("model", "springs", "ema", "studies", "testing")
 #: top-level commands, in help order
 ORDER = ("solve", "springs", "modal", "halfcar", "scale", "ema", "frf", "study", "sweep", "plan", "update", "report")
+#: each top-level command's one-line help, as its declaration says it (``lumpdyn --help`` lists these without
+#: importing a declaration; tests/test_cli_main.py checks the table against the declarations)
+HELP = {
+    "solve": "solve a model file (JSON or TOML with LUPOS tables)",
+    "springs": "coil springs: theory, FE coil, tension tests (thesis chapter 2)",
+    "modal": "real modal analysis of the Losi 5ive-T model, with mode names",
+    "halfcar": "the 4-DOF check model of thesis section 5.3.1",
+    "scale": "mass properties and scale laws against full-size vehicles (chapter 1)",
+    "ema": "experimental modal analysis of measured FRFs",
+    "frf": "model FRFs at the shaker-test points (force at point 9/10, or road input), CSV or UFF 58",
+    "study": "the parametric studies of chapter 4: springs, ring-nut dh, tyres",
+    "sweep": "parametric sweep (product, zip, Monte-Carlo, Sobol') of the Losi 5ive-T model from a TOML spec",
+    "plan": "pre-test planning: rank shaker points, choose accelerometer positions",
+    "update": "update model parameters against measured modes (bounded least squares)",
+    "report": "one self-contained HTML report (model, modes, test, sweep, study)",
+}
 
 _REGISTRY: dict = {}
 
