@@ -280,7 +280,7 @@ def test_frf_estimate_with_a_dead_force_channel_gives_no_band_advice(tmp_path, c
     np.savetxt(src, np.column_stack([t, 0 * t, np.sin(40 * t)]), delimiter=",", header="time_s,1+Z,2+Z", comments="")
     code, _, err = cli("ema", "frf", src, "--reference", "1+Z", "--kind", "accelerance",
                        "--out", tmp_path / "frf.csv")
-    one_line_error(code, err, "singular", "force channel")
+    one_line_error(code, err, "singular", "; check the force channels")
     assert "band" not in err
 
 

@@ -116,8 +116,11 @@ def test_correlated_inputs_are_refused():
     force = np.random.default_rng(7).standard_normal((1, N))
     x, y = simulate(force)
     td = time_data(np.vstack([x, 2 * x]), y)
-    with pytest.raises(SolverError, match="singular"):
+    with pytest.raises(SolverError, match="singular.*; choose a band$"):
         estimate_frf(td, ["F0", "F1"], nperseg=4096)
+    # a front end passes its own advice (issue 18: the library says the option, no rewording)
+    with pytest.raises(SolverError, match="singular.*; check the inputs$"):
+        estimate_frf(td, ["F0", "F1"], nperseg=4096, names={"singular": "check the inputs"})
 
 
 def test_welch_spectra_are_hermitian_and_keep_parseval():

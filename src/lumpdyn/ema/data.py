@@ -39,6 +39,12 @@ def kind_read_as(kind: str | None) -> str | None:
 #: ``FRFData.meta`` key set (True) by the readers on FRFs read from a transmissibility (:func:`kind_read_as`):
 #: the writers then label them per base acceleration again, not per newton
 READ_AS_ACCELERANCE = "transmissibility"
+#: what the FRF readers' messages call what a file leaves unsaid (``names=`` of the readers: a front end
+#: passes its options instead): the kind, the estimate a time file needs, df/f0, df given to a file with
+#: a frequency column
+READ_NAMES = {"kind": "the FRF kind", "time": "estimate the FRFs from it first",
+              "df": "the line spacing (df) and the first line (f0)",
+              "df_given": "a line spacing (df) is for files without one"}
 
 
 def read_as_meta(kind: str | None) -> dict:

@@ -111,7 +111,16 @@ def spectra(x, y, sample_rate_hz: float, *, nperseg: int, overlap: float = 0.5, 
     return Spectra(np.fft.rfftfreq(nperseg, 1.0 / sample_rate_hz), gxx, gyx, gyy, n)
 
 
-def frf_from_spectra(sp: Spectra, method: str = "H1") -> tuple[np.ndarray, np.ndarray]:
+#: what the estimator's messages advise (``names=``: a front end passes its own words): how to give the
+#: kind (signals in volts, or the kind itself), what to do about singular input spectra
+NAMES = {"kind": "(convert volts with volts_to_si), or pass kind=", "singular": "choose a band"}
+
+
+def _said(names, key: str) -> str:
+    return (names or {}).get(key, NAMES[key])
+
+
+def frf_from_spectra(sp: Spectra, method: str = "H1", names: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """FRF estimate and coherence from spectral matrices.
 
     Parameters
@@ -135,7 +144,8 @@ def frf_from_spectra(sp: Spectra, method: str = "H1") -> tuple[np.ndarray, np.nd
     bad = ~(cond < 1e10)
     if np.any(bad):
         raise SolverError(f"input spectra are singular at {np.count_nonzero(bad)} lines from "
-                          f"{f[bad][0]:g} Hz (no excitation there, or correlated inputs); choose a band")
+                          f"{f[bad][0]:g} Hz (no excitation there, or correlated inputs); "
+                          f"{_said(names, 'singular')}")
     h1 = np.linalg.solve(np.swapaxes(sp.gxx, 1, 2), np.swapaxes(sp.gyx, 1, 2))  # (n_f, n_in, n_out)
     h1 = np.swapaxes(h1, 1, 2)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -193,7 +203,8 @@ def channel_rows(data: TimeData, names, what: str = "reference", quantities=("fo
 
 
 def estimate_frf(data: TimeData, references, responses=None, *, method: str = "H1", nperseg=None,
-                 df_hz=None, overlap: float = 0.5, window="hann", band_hz=None, kind=None) -> FRFData:
+                 df_hz=None, overlap: float = 0.5, window="hann", band_hz=None, kind=None,
+                 names: dict | None = None) -> FRFData:
     """FRFs with coherence from time histories, by H1, H2 or Hv.
 
     Parameters
@@ -220,6 +231,8 @@ def estimate_frf(data: TimeData, references, responses=None, *, method: str = "H
         Lines kept [Hz]; default from the first non-zero line to Nyquist.
     kind : str, optional
         FRF kind when the channel quantities do not tell.
+    names : dict, optional
+        What messages advise (:data:`NAMES`; a front end passes its options).
 
     Returns
     -------
@@ -240,7 +253,7 @@ def estimate_frf(data: TimeData, references, responses=None, *, method: str = "H
     found = _KIND_OF.get(q_out.pop()) if len(q_out) == 1 and q_in == {"force"} else None
     if kind is None and found is None:
         raise InputError("cannot tell the FRF kind: references must be forces and all responses one of "
-                         "displacement/velocity/acceleration (convert volts with volts_to_si), or pass kind=")
+                         f"displacement/velocity/acceleration {_said(names, 'kind')}")
     if kind is not None and found is not None and kind != found:
         raise InputError(f"channel quantities give {found} FRFs, not {kind}")
     kind = kind or found
@@ -255,7 +268,7 @@ def estimate_frf(data: TimeData, references, responses=None, *, method: str = "H
     if np.count_nonzero(keep) < 2:
         raise InputError(f"band {lo:g}-{hi:g} Hz holds fewer than two lines of 0-{f[-1]:g} Hz")
     sp = Spectra(f[keep], sp.gxx[keep], sp.gyx[keep], sp.gyy[keep], sp.n_averages)
-    h, coh = frf_from_spectra(sp, method)
+    h, coh = frf_from_spectra(sp, method, names)
     meta = {"method": method, "n_averages": sp.n_averages, "nperseg": int(nperseg), "window": str(window),
             "source": data.meta.get("source", "time data")}
     return FRFData(sp.frequency_hz, h, [labels[i] for i in oi], refs, kind, coh, meta)

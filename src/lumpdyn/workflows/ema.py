@@ -113,14 +113,15 @@ class EstimateRun(DocResult):
 
 
 def run_estimate(data, references, estimator: str = "H1", nperseg=None, overlap: float = 0.5, window: str = "hann",
-                 kind=None) -> EstimateRun:
-    """FRFs and coherence of time histories ``data`` (H1, H2 or Hv; Welch-averaged)."""
+                 kind=None, names: dict | None = None) -> EstimateRun:
+    """FRFs and coherence of time histories ``data`` (H1, H2 or Hv; Welch-averaged); ``names``: what
+    the estimator's messages advise (:data:`lumpdyn.ema.estimate.NAMES`)."""
     import numpy as np
 
     from lumpdyn.ema.estimate import estimate_frf
 
     frf = estimate_frf(data, references, method=estimator, nperseg=nperseg, overlap=overlap,
-                       window="hann" if window == "hann" else "boxcar", kind=kind)  # fmt: skip
+                       window="hann" if window == "hann" else "boxcar", kind=kind, names=names)  # fmt: skip
     f = frf.frequency_hz
     doc = {"estimator": estimator, "kind": frf.kind, "references": list(frf.references),
            "outputs": list(frf.outputs), "sample_rate_hz": data.sample_rate_hz, "n_samples": data.n_samples,

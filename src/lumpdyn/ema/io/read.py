@@ -8,7 +8,7 @@ from lumpdyn.ema.data import FRFData, combine_frf
 from lumpdyn.errors import DataFileError
 
 
-def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
+def read_frf(path, *, kind: str | None = None, names: dict | None = None, **options) -> FRFData:
     """Read FRFs from a file, choosing the reader by extension.
 
     Parameters
@@ -23,6 +23,9 @@ def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
     **options
         For text files: ``df_hz``, ``f0_hz`` (files without a frequency column), ``outputs``
         (one label) and ``reference``, passed on to :func:`~lumpdyn.ema.io.textfrf.read_frf_table`.
+    names : dict, optional
+        What messages call what a file leaves unsaid (:data:`lumpdyn.ema.data.READ_NAMES`; a front
+        end passes its options), passed on to the format's reader.
 
     Returns
     -------
@@ -39,18 +42,19 @@ def read_frf(path, *, kind: str | None = None, **options) -> FRFData:
     if ext in (".uff", ".unv"):  # each reader imported where its format is read (process start of `ema identify`)
         from lumpdyn.ema.io import uff
 
-        return uff.read_uff_frf(path, kind=kind)
+        return uff.read_uff_frf(path, kind=kind, names=names)
     from lumpdyn.ema.io import tabular, textfrf
 
     if ext == ".csv" and tabular.is_frf_csv(path):
-        return tabular.read_frf_csv(path, kind=kind)  # lumpdyn's own CSV: its header names every FRF
+        return tabular.read_frf_csv(path, kind=kind, names=names)  # lumpdyn's own CSV: its header names every FRF
     if ext == ".npz":
         return tabular.read_frf_npz(path)
     if ext in TEXT_SUFFIXES:
         outputs = options.pop("outputs", None)
         if outputs is not None and len(outputs) != 1:
             raise DataFileError(f"{path}: {len(outputs)} output labels for one text file")
-        return textfrf.read_frf_table(path, kind=kind, output=outputs[0] if outputs else None, **options)
+        return textfrf.read_frf_table(path, kind=kind, output=outputs[0] if outputs else None, names=names,
+                                      **options)
     raise DataFileError(f"{path}: unknown FRF file type {ext!r} (expected .uff, .unv, .csv, .npz, "
                         f"{', '.join(s for s in TEXT_SUFFIXES if s != '.csv')})")
 

@@ -33,8 +33,8 @@ import numpy as np
 from lumpdyn._files import package_data, write_atomic
 from lumpdyn.ema.io._textio import CsvTable, read_text
 from lumpdyn.ema.io._units import STANDARD_GRAVITY, QUANTITY_OF, UnitsError, parse_units  # noqa: F401 (STANDARD_GRAVITY re-exported)
-from lumpdyn.ema.data import (FRF_KINDS, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData, kind_read_as,
-                              read_as_meta)
+from lumpdyn.ema.data import (FRF_KINDS, READ_AS_ACCELERANCE, READ_NAMES, TRANSMISSIBILITY, FRFData, TimeData,
+                              kind_read_as, read_as_meta)
 from lumpdyn.errors import DataFileError, InputError
 
 _SENSED = ("acceleration", "velocity", "displacement", "force")  # what a channel table's transducers measure
@@ -227,7 +227,7 @@ def is_frf_csv(path) -> bool:
     return re.split(r"[,;]", head.strip(), 1)[0].strip().strip('"').lower() in ("frequency_hz", "time_s") or not head
 
 
-def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
+def read_frf_csv(path, *, kind: str | None = None, names: dict | None = None) -> FRFData:
     """Read FRFs from CSV (see the module notes).
 
     Parameters
@@ -237,6 +237,8 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
         FRF kind; other comments are ignored.
     kind : str, optional
         FRF kind where the file has no ``# kind:`` line; a contradiction raises.
+    names : dict, optional
+        What messages call ``kind`` and the estimate a time file needs (:data:`lumpdyn.ema.data.READ_NAMES`).
 
     Returns
     -------
@@ -246,7 +248,7 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
     """
     text, dialect = _frf_csv_text(path)
     try:
-        return _read_frf_csv(path, kind, text, dialect)
+        return _read_frf_csv(path, kind, text, dialect, {**READ_NAMES, **(names or {})})
     except DataFileError as exc:
         if dialect == "comma-separated" and not re.search(r"\brow\b|column|values", str(exc)):
             raise
@@ -255,7 +257,7 @@ def read_frf_csv(path, *, kind: str | None = None) -> FRFData:
         raise DataFileError(f"{exc} (read as {dialect})") from None
 
 
-def _read_frf_csv(path, kind, text, dialect) -> FRFData:
+def _read_frf_csv(path, kind, text, dialect, names: dict = READ_NAMES) -> FRFData:
     table = CsvTable(path, text)
     found = list(dict.fromkeys(m.group(1).lower() for m in map(_KIND_LINE.match, table.comments) if m))
     if len(found) > 1:
@@ -266,13 +268,13 @@ def _read_frf_csv(path, kind, text, dialect) -> FRFData:
     header = table.header
     if header[0] == "time_s":
         raise DataFileError(f"{path}: holds time histories (its first column is time_s), not FRFs; "
-                            "estimate the FRFs from it first")
+                            f"{names['time']}")
     given = kind or (found[0] if found else None)
     kind = kind_read_as(given)
     if kind not in FRF_KINDS:
         what = "the file does not say it" if kind is None else repr(kind)
         raise DataFileError(f"{path}: FRF kind unknown ({what}); add a '# kind: accelerance' line "
-                            f"or give the FRF kind, one of {', '.join(FRF_KINDS)} (or {TRANSMISSIBILITY})")
+                            f"or give {names['kind']}, one of {', '.join(FRF_KINDS)} (or {TRANSMISSIBILITY})")
     if header[0] != "frequency_hz":
         raise DataFileError(f"{path}: first column must be 'frequency_hz'")
     cols: dict[tuple[str, str], dict[str, int]] = {}

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from lumpdyn._files import read_bytes
-from lumpdyn.ema.data import FRF_KINDS, FRFData, kind_read_as, read_as_meta
+from lumpdyn.ema.data import FRF_KINDS, READ_NAMES, FRFData, kind_read_as, read_as_meta
 from lumpdyn.ema.io._units import FRF_OF_MOTION, UnitsError, parse_units
 from lumpdyn.errors import DataFileError, InputError
 
@@ -209,7 +209,7 @@ def _parse_fast(texts, delim, decimal) -> np.ndarray | None:
 
 
 def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None, f0_hz: float | None = None,
-                   output: str | None = None, reference: str | None = None) -> FRFData:
+                   output: str | None = None, reference: str | None = None, names: dict | None = None) -> FRFData:
     """Read FRFs of one reference from an analyser's text export (see the module notes).
 
     Parameters
@@ -224,6 +224,8 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
     output, reference : str, optional
         Labels of the response (one FRF) and of the reference, where the header names none
         (``Ref Chan:Resp Chan  1:2``); the file stem and ``ref`` by default.
+    names : dict, optional
+        What messages call ``kind``, ``df_hz``/``f0_hz`` (:data:`lumpdyn.ema.data.READ_NAMES`).
 
     Returns
     -------
@@ -233,6 +235,7 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
         ``units`` and ``scale_to_si``.
     """
     path = Path(path)
+    told = {**READ_NAMES, **(names or {})}  # what messages call the options
     raw = read_bytes(path)
     if b"\x00" in raw[:4096]:
         raise DataFileError(f"{path}: a binary file, not a text FRF export (expected lines of numbers)")
@@ -257,7 +260,7 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
         raise DataFileError(f"{path}: line {late[0]}: {late[1].strip()[:40]!r} where a row of numbers was expected "
                             f"(the data start at line {rows[0][0]}, read as {dialect})")
     a = _parse_rows(path, rows, delim, decimal, dialect)
-    columns, h, f = _columns(path, a, header, delim, dialect, df_hz, f0_hz)
+    columns, h, f = _columns(path, a, header, delim, dialect, df_hz, f0_hz, told)
     f = f * _frequency_scale(header, delim) if "frequency," in columns else f
     units = [u for line in header for u in _units_in(line, delim)]
     frf_units = [u for u in units if u.quantity in FRF_OF_MOTION.values()]
@@ -283,7 +286,7 @@ def read_frf_table(path, *, kind: str | None = None, df_hz: float | None = None,
     given = found_kind or kind
     if given not in FRF_KINDS:
         raise DataFileError(f"{path}: the file does not state its units (no label such as g/N or (m/s^2)/N "
-                            f"{'in its ' + str(len(header)) + '-line header' if header else 'and no header'}); give the FRF kind, one of {', '.join(FRF_KINDS)}")
+                            f"{'in its ' + str(len(header)) + '-line header' if header else 'and no header'}); give {told['kind']}, one of {', '.join(FRF_KINDS)}")
     scale = 1.0 if stated is None else stated.scale
     ref, resp = _channels(header)
     n_frf = h.shape[0]
@@ -322,7 +325,7 @@ def _channels(header) -> tuple[str | None, str | None]:
     return ref, resp
 
 
-def _columns(path, a, header, delim, dialect, df_hz, f0_hz):
+def _columns(path, a, header, delim, dialect, df_hz, f0_hz, said=READ_NAMES):
     """What the columns are, the FRFs (n_frf, n_f) and the frequency axis [Hz]."""
     n_col = a.shape[1]
     complex_cols = [j for j in range(n_col) if np.iscomplexobj(a) and np.any(a[:, j].imag != 0)]
@@ -341,7 +344,7 @@ def _columns(path, a, header, delim, dialect, df_hz, f0_hz):
                                     "complex value per line, or a frequency column then complex values)")
             if df_hz is None:
                 raise DataFileError(f"{path}: one complex value per line and no frequency column: the file has no "
-                                    "frequency axis; give the line spacing (df) and the first line (f0)")
+                                    f"frequency axis; give {said['df']}")
             f = (0.0 if f0_hz is None else f0_hz) + df_hz * np.arange(a.shape[0])
             return "complex value", a[:, 0][None, :], f
         return cols, h, _checked_axis(path, f, dialect)
@@ -352,7 +355,7 @@ def _columns(path, a, header, delim, dialect, df_hz, f0_hz):
                             "or one complex value per line")
     f = _checked_axis(path, a[:, 0], dialect)
     if df_hz is not None:
-        raise DataFileError(f"{path}: the file has a frequency column; a line spacing (df) is for files without one")
+        raise DataFileError(f"{path}: the file has a frequency column; {said['df_given']}")
     polar = bool(_MAG_PH[0].search(words) and _MAG_PH[1].search(words))
     if re.search(r"\bdb\b", words, re.I):
         raise DataFileError(f"{path}: magnitude in dB: expected a linear magnitude (or real and imaginary parts)")

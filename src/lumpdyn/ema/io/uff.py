@@ -25,8 +25,8 @@ from lumpdyn.ema.io._uffio import (
     write_sets,
 )
 from lumpdyn.ema.io._units import FRF_OF_MOTION, MOTIONS
-from lumpdyn.ema.data import (FRF_KINDS, QUANTITIES, READ_AS_ACCELERANCE, TRANSMISSIBILITY, FRFData, TimeData,
-                              kind_read_as, read_as_meta)
+from lumpdyn.ema.data import (FRF_KINDS, QUANTITIES, READ_AS_ACCELERANCE, READ_NAMES, TRANSMISSIBILITY, FRFData,
+                              TimeData, kind_read_as, read_as_meta)
 from lumpdyn.ema.io.geometry import GLOBAL, CoordinateSystem, Geometry, frame_from_points
 from lumpdyn.ema.io.uff55 import UFFModes, read_uff_modes, write_uff55
 from lumpdyn.errors import DataFileError, InputError
@@ -110,7 +110,7 @@ def _input_meta(path, records, kind: str, told: str) -> dict:
     return meta
 
 
-def read_uff_frf(path, *, kind: str | None = None) -> FRFData:
+def read_uff_frf(path, *, kind: str | None = None, names: dict | None = None) -> FRFData:
     """Read the FRFs (and coherences) of a UFF file into one :class:`FRFData`.
 
     Parameters
@@ -121,6 +121,8 @@ def read_uff_frf(path, *, kind: str | None = None) -> FRFData:
     kind : str, optional
         ``receptance``/``mobility``/``accelerance``, used only when the file's specific data
         types and units do not tell; a contradiction raises.
+    names : dict, optional
+        What messages call ``kind`` (key ``"kind"`` of :data:`lumpdyn.ema.data.READ_NAMES`).
 
     Returns
     -------
@@ -141,18 +143,18 @@ def read_uff_frf(path, *, kind: str | None = None) -> FRFData:
     """
     skipped, functions = Counter(), Counter()
     with explaining(skipped):
-        out = _read_frf(path, kind, skipped, functions)
+        out = _read_frf(path, kind, skipped, functions, {**READ_NAMES, **(names or {})})
     return noted(out, path, skipped, functions)
 
 
-def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
+def _read_frf(path, kind, skipped: Counter, functions: Counter, names: dict = READ_NAMES) -> FRFData:
     every = read_sets(path, {58}, skipped)
     sets = [d for d in every if int(d["func_type"]) in (FUNC_FRF, FUNC_COHERENCE)]
     functions.update(int(d["func_type"]) for d in every if int(d["func_type"]) not in (FUNC_FRF, FUNC_COHERENCE))
     frfs = [d for d in sets if int(d["func_type"]) == FUNC_FRF]
     if not frfs:
         raise DataFileError(f"{path}: no FRF datasets (UFF 58, function type 4) in the file"
-                            + _holds_instead(path, functions))
+                            + _holds_instead(path, functions, time_name=names["time"]))
     kinds, told = set(), set()
     h, c = {}, {}
     for d in frfs:
@@ -177,7 +179,7 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
     kind = kind_read_as(given)
     if kind not in FRF_KINDS:
         raise DataFileError(f"{path}: the file does not say whether its FRFs are receptance, mobility or "
-                            "accelerance; give the FRF kind")
+                            f"accelerance; give {names['kind']}")
     outs = list(dict.fromkeys(o for o, _ in h))
     refs = list(dict.fromkeys(r for _, r in h))
     f = next(iter(h.values()))[0]
@@ -202,11 +204,11 @@ def _read_frf(path, kind, skipped: Counter, functions: Counter) -> FRFData:
         raise DataFileError(f"{path}: {exc}") from None
 
 
-def _holds_instead(path, functions: Counter, wanted: str = "an FRF") -> str:
-    """What a file without FRFs holds instead, for the refusal: other functions, geometry, or nothing."""
+def _holds_instead(path, functions: Counter, wanted: str = "an FRF", time_name: str = READ_NAMES["time"]) -> str:
+    """What a file without FRFs holds instead, for the refusal: other functions, geometry, or nothing
+    (``time_name``: what to do with time histories)."""
     if functions.get(FUNC_TIME) and wanted == "an FRF":
-        return (f"; it holds {functions[FUNC_TIME]} time histories (function type 1): estimate the FRFs from it "
-                "first")
+        return f"; it holds {functions[FUNC_TIME]} time histories (function type 1): {time_name}"
     if functions:
         what = ", ".join(f"{n} {_FUNCTIONS.get(t, 'function')} (function type {t})" for t, n in sorted(functions.items()))
         return f"; it holds {what}, not {wanted}"

@@ -14,17 +14,16 @@ FRF_KINDS = ("receptance", "mobility", "accelerance")  #: as lumpdyn.fe.kinds.FR
 #: the identification's words for what the command line calls an option
 WORDS = (("the upper bound of damping_range", "--damping-max"), ("fit_kind='receptance'", "--fit-kind receptance"),
          ("fit_kind='mobility'", "--fit-kind mobility"))
-#: the readers' words for the FRF kind they were not told (files that do not say it)
-READ_WORDS = (("give the FRF kind", "give --kind"), ("estimate the FRFs from it first", "estimate the FRFs from it "
-              "first (lumpdyn ema frf)"), ("give the line spacing (df) and the first line (f0)", "give --df (and --f0)"),
-              ("a line spacing (df) is for files without one", "--df and --f0 are for files without one"))
+#: what the readers' messages call what a file leaves unsaid (lumpdyn.ema.data.READ_NAMES): the options
+READ_NAMES = {"kind": "--kind", "time": "estimate the FRFs from it first (lumpdyn ema frf)",
+              "df": "--df (and --f0)", "df_given": "--df and --f0 are for files without one"}
 RIG_TOLERANCE_PCT = 5.0  #: default of --rig-tolerance [%]: 51.5 Hz is near a 50 Hz rig mode
 MIN_MPC = 0.5  #: default of --min-mpc
 UFF = (".uff", ".unv")
 OVERLAP_PCT = 50.0  #: default of ema frf --overlap [%]
-#: the estimator's words for what the command line calls an option
-FRF_WORDS = (("(convert volts with volts_to_si), or pass kind=", "(give --channels for signals in volts), or give --kind"),
-             ("; choose a band", "; check the force channels"))  # this command keeps every line: no band to choose
+#: what the estimator's messages advise (lumpdyn.ema.estimate.NAMES), in this command's options
+FRF_NAMES = {"kind": "(give --channels for signals in volts), or give --kind",
+             "singular": "check the force channels"}  # this command keeps every line: no band to choose
 MAX_FREQUENCY_ERROR_PCT = 25.0  #: default of --max-frequency-error [%], as lumpdyn.ema.correlate's
 MIN_MAC = 0.6  #: default of --min-mac, as lumpdyn.workflows.testing.MIN_MAC (one default with `update`)
 WHEEL_POINTS = "1,2,3,4"  #: default of --wheel-points (thesis Table 5.2.2: points 1-4 are the wheel centres)
@@ -93,10 +92,10 @@ def _read(a) -> list:
     out, k = [], 0
     for p in paths:
         if p.suffix.lower() not in TEXT_SUFFIXES:
-            out.append(read_frf(p, kind=a.kind))
+            out.append(read_frf(p, kind=a.kind, names=READ_NAMES))
             continue
         named = {"outputs": [labels[k]]} if labels and p.suffix.lower() == ".txt" else {}
-        out.append(read_frf(p, kind=a.kind, **options, **named))
+        out.append(read_frf(p, kind=a.kind, names=READ_NAMES, **options, **named))
         k += p.suffix.lower() == ".txt"
     if a.f0 is None and any(v.meta.get("input", {}).get("frequency_from") for v in out):
         warnings.warn(f"{text[0].name}: a .txt FRF has no frequency axis; assumed first line 0 Hz (give --f0)",
@@ -127,8 +126,7 @@ def identify(a) -> CommandRun:
     png = outs.file(a.png, "--png", (".png",)) if a.png else None
     uff = outs.file(a.uff, "--uff", UFF) if a.uff else None
     synthesis = outs.file(a.synthesis, "--synthesis", UFF) if a.synthesis else None
-    with reworded(READ_WORDS):
-        sets = _read(a)
+    sets = _read(a)
     band_words = (("band [", "--band ["),) if a.band else ()  # the library names the band it was given
     shown = []  # warned before the work (an order capped): printed at once, not again below
 
@@ -195,8 +193,7 @@ def estimate(a) -> CommandRun:
     check_unique_responses(data, refs)
     overlap = a.overlap / 100.0
     nperseg = segment_length(data.n_samples, a.averages, overlap, "--averages")
-    with reworded(FRF_WORDS):
-        run = run_estimate(data, refs, a.estimator, nperseg, overlap, a.window, a.kind)
+    run = run_estimate(data, refs, a.estimator, nperseg, overlap, a.window, a.kind, FRF_NAMES)
     frf, doc = run.frf, {"out": str(out), **run.to_dict(), "overlap_pct": a.overlap}
     if doc["n_averages"] == 1:
         print("lumpdyn: warning: one average: the coherence of a single average is 1 by construction and tells "
