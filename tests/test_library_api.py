@@ -120,6 +120,9 @@ def test_cli_messages_still_name_the_options(tmp_path):
     empty = tmp_path / "empty"
     empty.mkdir()
     html = tmp_path / "r.html"
+    result, frfs = tmp_path / "result.json", tmp_path / "frfs.npz"
+    result.write_text('{"modes": []}')
+    frfs.write_bytes(b"")
     cases = [
         (("sweep", spec, "--out", held), [f"--out {held}: it already holds sweep results; use --resume"]),
         (("sweep", spec, "--out", tmp_path / "o", "--workers", "0"), ["--workers"]),
@@ -132,6 +135,7 @@ def test_cli_messages_still_name_the_options(tmp_path):
         (("plan", "--targets", "wobble"), ["--targets: 'wobble' is not a mode"]),
         (("report", "--sweep", empty, "--out", html), [f"--sweep {empty}: no *.parquet"]),
         (("report", "--study", tmp_path / "none", "--out", html), [f"--study {tmp_path / 'none'}: no such directory"]),
+        (("report", "--ema", result, frfs, "--out", html), ["--ema: give one RESULT.json, or FRF files, not both"]),
     ]  # fmt: skip
     runs = [subprocess.Popen([sys.executable, "-m", "lumpdyn.cli.main", *map(str, argv)], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True) for argv, _ in cases]  # fmt: skip

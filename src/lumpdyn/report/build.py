@@ -40,7 +40,7 @@ def _folder(path, what: str) -> None:
 
 
 #: what messages call the report's inputs (``names=``: a front end passes its option names instead)
-NAMES = {"sweep": "sweep folder", "study": "study folder"}
+NAMES = {"sweep": "sweep folder", "study": "study folder", "ema": "EMA test"}
 
 
 def check_folders(sweep=None, study=None, names: dict | None = None) -> None:
@@ -85,7 +85,8 @@ def build_report(built, n_modes=None, *, ema=(), ema_options=None, ema_points=No
         A sweep folder (Parquet chunks, optional ``sobol.json``); a study folder (``springs.csv``,
         ``dh.csv``, ``tyres.csv``).
     names : dict, optional
-        What messages call ``sweep`` and ``study`` (:data:`NAMES`; a front end passes its option names).
+        What errors call ``sweep``, ``study`` and the ``ema`` test (:data:`NAMES`; a front end passes its
+        option names).
     png : bool
         Also render the figures as PNG (matplotlib).
     progress : lumpdyn.progress.Progress, optional
@@ -138,14 +139,14 @@ def _build(built, n_modes, ema, ema_options, ema_points, sweep, study, png, step
         from lumpdyn.report import ema_sections
 
         step("test")
-        test = ema_sections.load(ema, ema_options)
+        test = ema_sections.load(ema, ema_options, names["ema"])
         step("test sections")
         geo = None
         if ema_points is not None:
             from lumpdyn.ema.io.geometry import read_points_csv
 
             geo = read_points_csv(ema_points)
-        sections.extend(ema_sections.sections(test, vm, pngs if png else None, geo))
+        sections.extend(ema_sections.sections(test, vm, pngs if png else None, geo, names["ema"]))
     if png:
         from lumpdyn.vehicles.dynamics.plot import mode_figure, mode_file_name
 

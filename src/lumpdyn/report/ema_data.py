@@ -71,17 +71,18 @@ def _num(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
 
 
-def read_result_json(path) -> TestModes:
+def read_result_json(path, name: str = "EMA test") -> TestModes:
     """Modes of a mode JSON file (:func:`lumpdyn.updating.modes.read_modes`: ``lumpdyn ema identify
     --json``, ``lumpdyn modal --sensors --json``, or a table of labelled modes without shapes such
     as the shipped ``test4_modes.json``), with what else each mode says (``damping_ratio``,
-    ``mpc``, ``mpd_deg``, ``flags``, ``description``) and the file's ``reference`` block."""
+    ``mpc``, ``mpd_deg``, ``flags``, ``description``) and the file's ``reference`` block (``name``: what an
+    error calls the test; a front end passes its option)."""
     from lumpdyn.updating.modes import read_modes
 
     try:
         m = read_modes(path)
     except DataFileError as exc:
-        raise DataFileError(f"EMA test {exc}") from None
+        raise DataFileError(f"{name} {exc}") from None
     return from_modes(m, (str(path),))
 
 
@@ -116,8 +117,9 @@ def _reworded(note: str) -> str:
     return note
 
 
-def identify_files(paths, options=None) -> TestModes:
-    """Identify modes from FRF files (summed as one test), keeping the diagram and the FRFs."""
+def identify_files(paths, options=None, name: str = "EMA test") -> TestModes:
+    """Identify modes from FRF files (summed as one test), keeping the diagram and the FRFs (``name``: what
+    an error calls the test; the notes keep saying "EMA test")."""
     from lumpdyn.ema.data import combine_frf
     from lumpdyn.ema.identification.identify import AcquisitionWarning, OrderWarning, identify
     from lumpdyn.ema.io.read import read_frf
@@ -129,7 +131,7 @@ def identify_files(paths, options=None) -> TestModes:
     for note in res.warnings:  # on stderr too (the command's one-line warnings), not only in the HTML
         warnings.warn(f"EMA test: {_reworded(note)}", IdentificationNote, stacklevel=2)
     if len(res) == 0:
-        raise InputError(f"EMA test: {res.message or 'no physical pole found'}")
+        raise InputError(f"{name}: {res.message or 'no physical pole found'}")
     frf = sets[0] if len(sets) == 1 else combine_frf(sets)
     extra = {"mpc": list(res.mpc), "mpd_deg": list(res.mpd_deg), "flags": [",".join(fl) for fl in res.flags],
              "description": [""] * len(res)}  # fmt: skip
@@ -138,20 +140,21 @@ def identify_files(paths, options=None) -> TestModes:
                      extra, res, frf, notes)  # fmt: skip
 
 
-def load(paths, options=None) -> TestModes:
-    """A JSON result (one ``.json`` file) or FRF files to identify."""
+def load(paths, options=None, name: str = "EMA test") -> TestModes:
+    """A JSON result (one ``.json`` file) or FRF files to identify (``name``: what errors call the test)."""
     paths = [str(p) for p in paths]
     if any(p.lower().endswith(".json") for p in paths):
         if len(paths) != 1:
-            raise InputError("EMA test: give one RESULT.json, or FRF files, not both")
-        return read_result_json(paths[0])
-    return identify_files(paths, options)
+            raise InputError(f"{name}: give one RESULT.json, or FRF files, not both")
+        return read_result_json(paths[0], name)
+    return identify_files(paths, options, name)
 
 
-def sensor_layout(test: TestModes, geo=None):
+def sensor_layout(test: TestModes, geo=None, name: str = "EMA test"):
     """Points of the test's shapes: ``(point ids, xyz (m, 3), rows (p,), directions (p, 3), groups (m,))``.
 
-    ``rows[i]`` is the point of shape row ``i``; ``geo`` defaults to the thesis's points.
+    ``rows[i]`` is the point of shape row ``i``; ``geo`` defaults to the thesis's points; ``name`` is what
+    an error calls the test.
     """
     from lumpdyn.ema.io.geometry import parse_dof, thesis_points
 
@@ -160,7 +163,7 @@ def sensor_layout(test: TestModes, geo=None):
         idx = [geo.index(parse_dof(lab)[0]) for lab in test.outputs]
         dirs = geo.directions(test.outputs)
     except (InputError, KeyError) as exc:
-        raise InputError(f"EMA test: a shape point is not in the test geometry ({exc})") from None
+        raise InputError(f"{name}: a shape point is not in the test geometry ({exc})") from None
     used = sorted(set(idx))
     pos = {r: k for k, r in enumerate(used)}
     groups = list(geo.meta.get("group", ["chassis"] * geo.n_points))
@@ -194,7 +197,7 @@ def wireframe(xyz, groups) -> np.ndarray:
     return np.array(edges, dtype=int).reshape(-1, 2)
 
 
-def model_at_sensors(vm, test: TestModes, geo=None) -> np.ndarray:
+def model_at_sensors(vm, test: TestModes, geo=None, name: str = "EMA test") -> np.ndarray:
     """The model's shapes (p, k) at the test's DOFs, placed as ``lumpdyn modal --sensors`` places
     them (:func:`lumpdyn.updating.modes.place`: the test geometry moved onto the model by its
     wheel points, each sensor carried rigidly by its wheel centre or the chassis), along each
@@ -210,12 +213,12 @@ def model_at_sensors(vm, test: TestModes, geo=None) -> np.ndarray:
 
     geo = geo or thesis_points()
     if any(abs(parse_dof(lab)[1]) > 3 for lab in test.outputs):
-        raise InputError("EMA test: rotational DOFs cannot be correlated with the model")
+        raise InputError(f"{name}: rotational DOFs cannot be correlated with the model")
     try:
         points = [geo.point_ids[geo.index(parse_dof(lab)[0])] for lab in test.outputs]
         dirs = geo.directions(test.outputs)
     except (InputError, KeyError) as exc:
-        raise InputError(f"EMA test: a shape point is not in the test geometry ({exc})") from None
+        raise InputError(f"{name}: a shape point is not in the test geometry ({exc})") from None
     lay = place(vm.built, geo, points)
     return SensorLayout(tuple(test.outputs), lay.xyz, dirs, lay.carriers).response(vm.system.model, vm.modes.shapes)
 

@@ -167,7 +167,7 @@ def shape_figure(xyz, edges, u, title):
     return fig
 
 
-def sections(test, vm, pngs=None, geometry=None) -> list:
+def sections(test, vm, pngs=None, geometry=None, name: str = "EMA test") -> list:
     """The test's sections against the model ``vm`` (PNG bytes added to ``pngs`` when given).
 
     ``geometry`` (:class:`lumpdyn.ema.io.geometry.Geometry`) places the test's points; the thesis's
@@ -202,9 +202,9 @@ def sections(test, vm, pngs=None, geometry=None) -> list:
     if test.shapes is None:
         s.note("The file gives no mode shapes: no shapes to draw and no MAC; the modes are paired with the model "
                "by their labels.")  # fmt: skip
-        out.append(_correlation(test, vm, pngs, geometry))
+        out.append(_correlation(test, vm, pngs, geometry, name))
         return out
-    ids, xyz, rows_, dirs, groups = sensor_layout(test, geometry)
+    ids, xyz, rows_, dirs, groups = sensor_layout(test, geometry, name)
     u = point_shapes(test, rows_, dirs, len(ids))
     peak = np.abs(u).reshape(-1, u.shape[2]).max(axis=0)
     u = u / np.where(peak > 0, peak, 1.0)
@@ -221,7 +221,7 @@ def sections(test, vm, pngs=None, geometry=None) -> list:
     if pngs is not None:
         for k, (title, _, uk) in enumerate(modes):
             pngs[f"ema_shape_{k + 1:02d}.png"] = png_shape(xyz, edges, uk, f"identified mode {title}")
-    out.append(_correlation(test, vm, pngs, geometry))
+    out.append(_correlation(test, vm, pngs, geometry, name))
     return out
 
 
@@ -231,7 +231,7 @@ def _pairs_by_label(test, vm):
     return [(i, where[lab], None) for i, lab in enumerate(test.labels or ()) if lab in where]
 
 
-def _correlation(test, vm, pngs, geometry=None) -> Section:
+def _correlation(test, vm, pngs, geometry=None, name: str = "EMA test") -> Section:
     from lumpdyn.ema.correlate import correlate
 
     s = Section("Test against the model", "correlation")
@@ -240,7 +240,7 @@ def _correlation(test, vm, pngs, geometry=None) -> Section:
     fe_text, fn_text = frequency_texts(test.frequency_hz), frequency_texts(vm.frequencies_hz)
     c = None
     if test.shapes is not None:
-        c = correlate(test.frequency_hz, test.shapes, vm.frequencies_hz, model_at_sensors(vm, test, geometry))
+        c = correlate(test.frequency_hz, test.shapes, vm.frequencies_hz, model_at_sensors(vm, test, geometry, name))
         pairs = [(p.experimental, p.numerical, p.mac) for p in c.pairs]
         how = "pairs by MAC"
     else:

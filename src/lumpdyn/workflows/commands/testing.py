@@ -104,7 +104,7 @@ def report(a) -> CommandRun:
     run = run_report(setup, a.ema, a.order or 150, a.band, a.sensors, a.sweep, a.study, png is not None,
                      bool(a.json), method=a.method,
                      damping_max=None if a.damping_max is None else a.damping_max / 100,
-                     names={"sweep": "--sweep", "study": "--study"})  # fmt: skip
+                     names={"sweep": "--sweep", "study": "--study", "ema": "--ema"})  # fmt: skip
     rep = run.report
     for name, data in rep.pngs.items():
         outs.add(png / name, data, "--png")
@@ -184,6 +184,5 @@ COMMANDS = [
         description="One self-contained HTML file (plotly inlined, opens without network): the configuration and "
         "model summary, the modal table beside the thesis's, animated 3D mode shapes, and, where given, a study's "
         "or sweep's frequency curves and Sobol indices and a test's stabilization diagram, FRF synthesis, shapes, "
-        "MAC and comparison with the model.",
-        words=(("EMA test", "--ema"),)),
+        "MAC and comparison with the model."),
 ]
