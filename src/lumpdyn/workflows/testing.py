@@ -63,7 +63,8 @@ def hypotheses_section() -> dict:
     return {"discriminators": [d.to_dict() for d in discriminators()], "damping_comparison": damping_comparison()}
 
 
-def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None, hypotheses: bool = True) -> PlanRun:
+def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None, hypotheses: bool = True,
+             names: dict | None = None) -> PlanRun:
     """Pre-test planning: rank shaker points for the target modes, choose ``n_sensors`` sensors.
 
     Parameters
@@ -80,12 +81,15 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None, hy
     hypotheses : bool
         Add :func:`hypotheses_section` (``discriminators``, ``damping_comparison``; default): the
         measurements that tell the hypotheses of Tests 1-4 apart, which a test plan should include.
+    names : dict, optional
+        What messages call ``targets``, ``n_sensors`` and the way to choose fewer target modes
+        (:data:`lumpdyn.updating.planning.NAMES`; a front end passes its option names).
     """
     import numpy as np
 
     from lumpdyn.ema.io.geometry import thesis_points
     from lumpdyn.updating.modes import SENSOR_SETS, place
-    from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, plan, select_modes
+    from lumpdyn.updating.planning import DEFAULT_SHAKER_POINTS, NAMES, plan, select_modes
     from lumpdyn.vehicles.dynamics.analysis import analyse
 
     if band is not None and not band[0] < band[1]:
@@ -95,18 +99,19 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None, hy
     geo = read_candidates(candidates) if candidates else None  # read before the model is built; a wrong delimiter named
     built = setup.model.build()
     vm = analyse(built)
+    names = {**NAMES, **(names or {})}
     if targets:
-        idx = select_modes(vm.labels, vm.frequencies_hz, band, list(targets))
+        idx = select_modes(vm.labels, vm.frequencies_hz, band, list(targets), names["targets"])
     else:
-        idx = default_targets(vm.labels, select_modes(vm.labels, vm.frequencies_hz, band, None))
+        idx = default_targets(vm.labels, select_modes(vm.labels, vm.frequencies_hz, band, None, names["targets"]))
     labels = [vm.labels[i] for i in idx]
     shapes = vm.modes.shapes[:, :, idx]
     model = vm.system.model
     thesis = thesis_points()
     if geo is not None:
-        cands, names = place(built, geo, list(geo.point_ids), frame=thesis), list(geo.point_ids)
+        cands, points = place(built, geo, list(geo.point_ids), frame=thesis), list(geo.point_ids)
     else:
-        cands, names = place(built, thesis, list(DEFAULT_SHAKER_POINTS)), list(DEFAULT_SHAKER_POINTS)
+        cands, points = place(built, thesis, list(DEFAULT_SHAKER_POINTS)), list(DEFAULT_SHAKER_POINTS)
     groups = dict(zip(thesis.point_ids, thesis.meta["group"]))
     sensor_pts = list(SENSOR_SETS["test3"])
     chassis = place(built, thesis, [p for p in sensor_pts if groups[p] == "chassis"])
@@ -115,9 +120,9 @@ def run_plan(setup, targets=None, band=None, candidates=None, n_sensors=None, hy
     phi_ref = np.vstack([phi_c, chassis.response(model, shapes)])
     n = max(8, len(labels)) if n_sensors is None else n_sensors
     if n < 1:
-        raise InputError(f"number of sensors {n}: must be at least 1")
-    res = plan(names, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
-               vm.frequencies_hz[idx], n)  # fmt: skip
+        raise InputError(f"{names['sensors']} {n}: must be at least 1")
+    res = plan(points, phi_c, phi_ref, sensors.labels, sensors.response(model, shapes), labels,
+               vm.frequencies_hz[idx], n, names)  # fmt: skip
     doc = {"config": built.config.to_dict(), **res.to_dict(), **(hypotheses_section() if hypotheses else {})}
     return PlanRun(doc,
                    {"labels": labels, "frequencies_hz": vm.frequencies_hz[idx], "plan": res, "built": built})  # fmt: skip
@@ -196,14 +201,14 @@ def mac_png(run: CorrelationRun) -> bytes:
 # ------------------------------------------------------------------------------- updating
 
 
-def update_sensors(base, measured, sensors):
+def update_sensors(base, measured, sensors, name: str = "sensor set"):
     """Sensor layout of the measured points on ``base`` (test3 where the modes have no shapes and are
     paired by label); ``sensors`` a sensor set name, a points CSV or None (the thesis's points)."""
     from lumpdyn.ema.io.geometry import parse_dof, read_points_csv, thesis_points
     from lumpdyn.updating.modes import layout, place
 
     if measured.shapes is None:
-        return layout(base, sensors or "test3")
+        return layout(base, sensors or "test3", name=name)
     geo = thesis_points() if sensors in (None, "test1", "test3") else read_points_csv(sensors)
     bad = [lab for lab in measured.points if abs(parse_dof(lab)[1]) != 3]
     if bad:
@@ -238,14 +243,20 @@ class UpdateRun(RunResult):
     Setup, which ``lumpdyn modal --config`` reads back)."""
 
 
+#: what run_update's messages call its arguments (``said=``: a front end passes its option names)
+UPDATE_NAMES = {"sensors": "sensor set", "rig_point": "rig_point",
+                "regularisation": "a regularisation weight (regularisation > 0)"}
+
+
 def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: float = MIN_MAC,
                mac_weight: float = 0.0, regularisation: float = 0.0, frequency_std: float = 0.01,
-               on_solve=None, hypotheses: bool = True) -> UpdateRun:
+               on_solve=None, hypotheses: bool = True, said: dict | None = None) -> UpdateRun:
     """Fit the parameters ``names`` of ``setup``'s model to the modes of ``measured_path``.
 
-    ``on_solve`` is called once per model solve (progress).  The result's ``extra["setup"]`` is the
-    updated Setup: ``setup`` with the fitted values in ``[set]``.  ``hypotheses`` adds
-    :func:`hypotheses_section` to the document (default)."""
+    ``on_solve`` is called once per model solve (progress); ``said``: what messages call ``sensors``,
+    the rig point and ``regularisation`` (keys of :data:`UPDATE_NAMES`; a front end passes its options).  The
+    result's ``extra["setup"]`` is the updated Setup: ``setup`` with the fitted values in ``[set]``.
+    ``hypotheses`` adds :func:`hypotheses_section` to the document (default)."""
     from lumpdyn.updating.fit import inertia_checks, pairing_checks, update
     from lumpdyn.updating.modes import read_modes
     from lumpdyn.updating.sensitivity import Evaluator
@@ -256,13 +267,14 @@ def run_update(setup, measured_path, names, bounds=None, sensors=None, min_mac: 
     base = setup.model.base()
     rig_point, rig = setup.model.rig_point, setup.model.rig_values()
     n_modes = setup.solution.modes or default_mode_count(base)
-    ev = Evaluator(base, n_modes, rig_point, rig)
-    lay = update_sensors(base, measured, sensors)
+    said = {**UPDATE_NAMES, **(said or {})}
+    ev = Evaluator(base, n_modes, rig_point, rig, rig_name=said["rig_point"])
+    lay = update_sensors(base, measured, sensors, said["sensors"])
     if on_solve is not None:
         ev.on_solve = on_solve
     res = update(ev, measured, lay, names, bounds or {}, labels_of=lambda s: analyse(s.built, n_modes).labels,
                  min_mac=min_mac, mac_weight=mac_weight, regularisation=regularisation,
-                 frequency_std=frequency_std)  # fmt: skip
+                 frequency_std=frequency_std, regularisation_name=said["regularisation"])  # fmt: skip
     model_values = {**dict(base.values), **{p.name: p.fitted for p in res.parameters}}
     cautions = pairing_checks(res.pairs_before) + inertia_checks(model_values)
     doc = {"measured": str(measured_path), "config": base.config.to_dict(), "rig_point": rig_point, **res.to_dict(),
