@@ -25,7 +25,7 @@ def plan(a) -> CommandRun:
     wanted = [w.strip() for w in a.targets.split(",") if w.strip()] if a.targets else None
     setup = setup_from_args(a)
     run = run_plan(setup, wanted, a.band, candidates, a.sensor_count,
-                   {"targets": "--targets:", "sensors": "--sensor-count", "fewer": "with --targets or --band"})
+                   names={"targets": "--targets:", "sensors": "--sensor-count", "fewer": "with --targets or --band"})
 
     def text():
         from lumpdyn.workflows.text import plan_text
