@@ -185,7 +185,8 @@ def main():
 
 READ_SCRIPT = """
 import json, sys
-from lumpdyn.cli import ema, main
+from lumpdyn.cli import main
+from lumpdyn.workflows.commands import ema
 from lumpdyn.ema import identify
 from lumpdyn.ema.io.read import read_frf
 data = read_frf(sys.argv[1])
