@@ -190,6 +190,7 @@ def _info(state, doc) -> str:
 def tab(project):
     from dash import dcc, html
 
+    from lumpdyn.panel import correlation
     from lumpdyn.panel.workbench import MAX_UPLOAD_BYTES, basket
 
     lab = lab_of(project)
@@ -200,6 +201,11 @@ def tab(project):
     except LumpdynError as e:  # a file that no longer reads: the tab still opens
         error, state = str(e).splitlines()[0], dict(state, poles=[])
         shown = view(lab, {"file": None})
+    try:
+        mac, comparison, _ = correlation.view(project, shown["doc"])
+    except LumpdynError as e:  # the Model tab's menus do not make a setup: said there
+        mac, comparison = correlation.view(project, None)[:2]
+        comparison = html.Div(str(e).splitlines()[0], **{"data-testid": "comparison"})
     names = basket(project.folder)
     graph = {"displaylogo": False}
     return html.Div([
@@ -218,6 +224,15 @@ def tab(project):
         html.Div(dcc.Graph(id="stabilization-graph", figure=shown["diagram"], config=graph),
                  **{"data-testid": "stabilization"}),  # fmt: skip
         html.Div(shown["modes"], id="modes-result"),
+        html.Div(dcc.Graph(id="mac-graph", figure=mac, config=graph), **{"data-testid": "mac"}),
+        html.Div(comparison, id="comparison-result"),
+        html.Div([html.Label("parameters to update "),
+                  dcc.Input(id="update-parameters", type="text", value=correlation.DEFAULT_PARAMETERS, size="60"),
+                  html.Button("Update the model", id="update", n_clicks=0, **{"data-testid": "update"}),
+                  html.Span("", id="update-progress", **{"data-testid": "update-progress"})],
+                 **{"data-testid": "update-form"}),  # fmt: skip
+        html.Div(id="update-output"),
+        dcc.Interval(id="update-poll", interval=500, disabled=True),
         html.Div([dcc.Dropdown(id="synthesis-frf", options=shown["outputs"], value="sum", clearable=False),
                   dcc.Graph(id="synthesis-graph", figure=shown["synthesis"], config=graph)],
                  **{"data-testid": "synthesis"}),  # fmt: skip
@@ -232,11 +247,52 @@ def register(app, project) -> None:
     import dash
     from dash import Input, Output, Patch, State, ctx
 
+    from lumpdyn.panel import correlation, modeltab, picks, workbench
     from lumpdyn.panel import diagram as fig
-    from lumpdyn.panel import picks, workbench
     from lumpdyn.workflows.files import dumps
 
     lab = lab_of(project)
+    updates = correlation.Updates(project)
+    page = [Input(k, "value") for k in modeltab.PAGE_KEYS]
+
+    @app.callback(Output("mac-graph", "figure"), Output("comparison-result", "children"),
+                  Input("test-state", "data"), *page, prevent_initial_call=True)  # fmt: skip
+    def _compare(state, *args):
+        """The MAC and the pairs of the picks against the Model tab's menus' setup (as they change)."""
+        from dash import html
+
+        try:
+            setup = modeltab.setup_of_page(modeltab._values(args), project)
+            modes = _modes(lab, state or {})
+        except LumpdynError as e:
+            line = str(e).splitlines()[0]
+            return fig.empty_figure(line, 200), html.Div(line, **{"data-testid": "comparison"})
+        mac, comparison, _ = correlation.view(project, modes.to_dict() if modes is not None else None, setup)
+        return mac, comparison
+
+    @app.callback(Output("update-progress", "children"), Output("update-poll", "disabled"),
+                  Output("update-output", "children"), Input("update", "n_clicks"), Input("update-poll", "n_intervals"),
+                  State("update-parameters", "value"), *[State(k, "value") for k in modeltab.PAGE_KEYS],
+                  prevent_initial_call=True)  # fmt: skip
+    def _update(n, ticks, names, *args):
+        from dash import html
+
+        nu = dash.no_update
+        if ctx.triggered_id == "update":
+            try:
+                updates.start(names, modeltab.setup_of_page(modeltab._values(args), project))
+            except LumpdynError as e:
+                return "", True, html.Div(str(e).splitlines()[0], className="error", **{"data-testid": "update-error"})
+            return "updating: 0 solves", False, nu
+        if updates.running():
+            snap = updates.progress.snapshot()
+            return f"updating: {int(snap.get('done', 0) or 0)} solves", False, nu
+        if updates.error:
+            return "", True, html.Div(updates.error, className="error", **{"data-testid": "update-error"})
+        if updates.result is not None:
+            run, written = updates.result
+            return "", True, correlation.update_view(run, written)
+        return "", True, nu
 
     @app.callback(Output("basket-pick", "options"), Output("basket-pick", "value"),
                   Output("test-error", "children", allow_duplicate=True), Output("test-uploaded", "data"),
