@@ -182,7 +182,8 @@ def update_view(run, written):
                         className="results", **{"data-testid": "updated-parameters"})  # fmt: skip
     frow = []
     for b, a in zip(res.pairs_before, res.pairs_after):
-        frow.append(html.Tr([_cell(str(b.measured + 1)), _cell(str(a.model + 1)), _cell(a.label),
+        frow.append(html.Tr([_cell(str(b.measured + 1), b.measured + 1), _cell(str(a.model + 1), a.model + 1),
+                             _cell(a.label),
                              _cell(f"{b.frequency_measured_hz:.4f}", b.frequency_measured_hz),
                              _cell(f"{b.frequency_model_hz:.4f}", b.frequency_model_hz),
                              _cell(f"{a.frequency_model_hz:.4f}", a.frequency_model_hz),
