@@ -70,9 +70,9 @@ def mac_figure(run) -> dict:
     xs = [f"{j + 1} {lab} {f}" for j, (lab, f) in enumerate(zip(vm.labels, frequency_texts(vm.frequencies_hz, 3)))]
     text = [[f"{v:.2f}" for v in row] for row in mac]
     return {"data": [{"type": "heatmap", "z": np.round(mac, 6).tolist(), "x": xs, "y": ys, "zmin": 0, "zmax": 1,
-                      "colorscale": "Blues", "text": text, "texttemplate": "%{text}", "colorbar": {"title": {"text": "MAC"}},
+                      "colorscale": [[0, "#f7fbff"], [0.5, "#6baed6"], [1, "#08306b"]], "text": text, "texttemplate": "%{text}", "colorbar": {"title": {"text": "MAC"}},
                       "hovertemplate": "test %{y}<br>model %{x}<br>MAC %{z:.3f}<extra></extra>"}],
-            "layout": {"height": 140 + 40 * len(ys), "margin": {"l": 110, "r": 20, "t": 30, "b": 110},
+            "layout": {"height": 180 + 40 * len(ys), "margin": {"l": 110, "r": 20, "t": 30, "b": 150},
                        "title": {"text": "MAC: picked test modes against the model", "x": 0.01},
                        "xaxis": {"title": {"text": "model mode"}, "tickangle": -35},
                        "yaxis": {"title": {"text": "test mode"}, "autorange": "reversed"}}}  # fmt: skip
