@@ -111,6 +111,7 @@ def test_no_picks_is_one_line(tmp_path):
     assert not (proj.folder / correlation.MODES_FILE).exists()
 
 
+@pytest.mark.filterwarnings("ignore::lumpdyn.errors.PhysicalWarning")  # Iyy 0.58: the inertia triangle, said
 def test_update_equals_lumpdyn_update_and_its_setup_reads_back(picked):
     """The page's model with the chassis pitch inertia 20 % low: the update from the picks brings it
     back to the nominal model's, which made the test (within the identification's error), as
