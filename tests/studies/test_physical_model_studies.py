@@ -50,3 +50,11 @@ def test_a_study_takes_the_model_option(tmp_path, capsys):
     assert physical["rows"][0] != thesis["rows"][0]
     nominal = _modal(capsys, "--model", "physical", "--tyre", physical["rows"][0]["tyre"])
     assert any(abs(f - physical["rows"][0][key]) < 1e-9 * f for f in nominal)
+
+
+def test_study_figure_titles_say_which_model():
+    from lumpdyn.report.study_figures import _case_name
+    from lumpdyn.vehicles.config import VehicleConfig
+
+    assert _case_name(VehicleConfig()) == "Chassis case, no anti-roll bar"  # the thesis's figures, unchanged
+    assert _case_name(VehicleConfig(model="physical", arb="both")).endswith("both anti-roll bars; physical model")

@@ -22,9 +22,13 @@ MARKERS = "osD^v<>ph*"
 
 
 def _case_name(cfg) -> str:
-    bars = {"none": "no anti-roll bar", "front": "front anti-roll bar", "rear": "rear anti-roll bar",
-            "both": "both anti-roll bars"}[cfg.arb]  # fmt: skip
-    return f"{'Body' if cfg.body else 'Chassis'} case, {bars}"
+    """``"Chassis case, no anti-roll bar"`` (the names registry's words), and the model where it is not
+    the thesis's (every analysis beyond the thesis says which model it used)."""
+    from lumpdyn.vehicles.dynamics.labels import ARB_WORDS
+
+    model = getattr(cfg, "model", "thesis")
+    return f"{'Body' if cfg.body else 'Chassis'} case, {ARB_WORDS[cfg.arb]}" + ("" if model == "thesis" else
+                                                                              f"; {model} model")
 
 
 def _title(number: str | None, text: str, study: Study) -> str:
