@@ -34,29 +34,39 @@ def _mutated() -> None:
             return
 
 
+def _hold(item) -> None:
+    """Add the filter ``item`` (a warnings.filters tuple) for one more block; call under ``_lock``."""
+    if item not in _held:
+        _held[item] = [0, item in warnings.filters]  # a filter that was there already is left there
+        if not _held[item][1]:
+            warnings.filterwarnings(item[0], category=item[2])
+    _held[item][0] += 1
+
+
+def _release(item) -> None:
+    """One block fewer holds ``item``; the last one removes a filter it added; call under ``_lock``."""
+    _held[item][0] -= 1
+    if _held[item][0] == 0:
+        _, was_there = _held.pop(item)
+        if not was_there:
+            try:
+                warnings.filters.remove(item)
+            except ValueError:  # someone reset the filters meanwhile
+                pass
+            _mutated()
+
+
 @contextmanager
 def ignored(category: type[Warning] = Warning):
     """Ignore warnings of ``category`` (and its subclasses) while the block runs; thread-safe."""
     item = ("ignore", None, category, None, 0)  # the tuple warnings.filterwarnings builds
     with _lock:
-        if item not in _held:
-            _held[item] = [0, item in warnings.filters]  # a filter that was there already is left there
-            if not _held[item][1]:
-                warnings.filterwarnings("ignore", category=category)
-        _held[item][0] += 1
+        _hold(item)
     try:
         yield
     finally:
         with _lock:
-            _held[item][0] -= 1
-            if _held[item][0] == 0:
-                _, was_there = _held.pop(item)
-                if not was_there:
-                    try:
-                        warnings.filters.remove(item)
-                    except ValueError:  # someone reset the filters meanwhile
-                        pass
-                    _mutated()
+            _release(item)
 
 
 _local = threading.local()  # .blocks: this thread's open recorded() blocks, innermost last
@@ -89,17 +99,12 @@ def recorded(categories, callback):
     categories = categories if isinstance(categories, tuple) else (categories,)
     items = [("always", None, c, None, 0) for c in categories]
     with _lock:
-        if _dispatch["count"] == 0 or warnings.showwarning is not _show:
-            if warnings.showwarning is not _show:
-                _dispatch["before"] = warnings.showwarning
-                warnings.showwarning = _show
+        if warnings.showwarning is not _show:
+            _dispatch["before"] = warnings.showwarning
+            warnings.showwarning = _show
         _dispatch["count"] += 1
         for item in items:
-            if item not in _held:
-                _held[item] = [0, item in warnings.filters]
-                if not _held[item][1]:
-                    warnings.filterwarnings("always", category=item[2])
-            _held[item][0] += 1
+            _hold(item)
     blocks, entry = _blocks(), (categories, callback)
     blocks.append(entry)
     try:
@@ -108,15 +113,7 @@ def recorded(categories, callback):
         del blocks[max(i for i, b in enumerate(blocks) if b is entry)]
         with _lock:
             for item in items:
-                _held[item][0] -= 1
-                if _held[item][0] == 0:
-                    _, was_there = _held.pop(item)
-                    if not was_there:
-                        try:
-                            warnings.filters.remove(item)
-                        except ValueError:
-                            pass
-                        _mutated()
+                _release(item)
             _dispatch["count"] -= 1
             if _dispatch["count"] == 0:
                 if warnings.showwarning is _show:  # a hook someone set meanwhile is left in place
