@@ -215,18 +215,15 @@ def modes_at_force(cf: CarFriction, force_node, force_n: float, n_modes: int = 3
     InputError
         A force that is not positive.
     """
-    if not (np.isfinite(force_n) and force_n > 0):
-        raise InputError(f"force {force_n!r} N must be a positive number")
-    frow = chassis_point_row(cf, force_node) if np.ndim(force_node) else _row(cf.system, int(force_node), 3)
-    return _where(cf, grid, n_modes, lambda md: _response_ratio(cf, md, frow, force_n), 1.0)
+    return modes_at_forces(cf, force_node, [force_n], n_modes, grid)[0]
 
 
 def modes_at_forces(cf: CarFriction, force_node, forces_n, n_modes: int = 3, grid=None) -> list[list[SweepPoint]]:
     """:func:`modes_at_force` at each of ``forces_n`` [N], the modes' paths followed once for all."""
-    forces = [float(f) for f in forces_n]
-    for f in forces:
+    for f in forces_n:
         if not (np.isfinite(f) and f > 0):
             raise InputError(f"force {f!r} N must be a positive number")
+    forces = [float(f) for f in forces_n]
     frow = chassis_point_row(cf, force_node) if np.ndim(force_node) else _row(cf.system, int(force_node), 3)
     grid = GRID if grid is None else np.asarray(grid, float)
     paths = _paths(cf, grid, n_modes)
