@@ -15,25 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
-from lumpdyn.report.browser import ARGS, CHROMIUM
-
 SHOTS = os.environ.get("LUMPDYN_SCREENSHOTS")
-
-
-@pytest.fixture(scope="module")
-def browser():
-    from playwright.sync_api import sync_playwright
-
-    if not Path(CHROMIUM).exists():
-        raise RuntimeError(f"no Chromium at {CHROMIUM} (apt-get install chromium)")
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
-        try:
-            yield b
-        finally:
-            b.close()
 
 
 def _open(browser, panel):

@@ -17,28 +17,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lumpdyn.report.browser import ARGS, CHROMIUM
-
 SHOTS = os.environ.get("LUMPDYN_SCREENSHOTS")
 ORDER = 40
 WAIT = 180000  # ms: two cores shared by several engineers
 SRC = str(Path(__file__).parents[2] / "src")
 HEAT = "[data-testid=mac] .js-plotly-plot"
 LOW_IYY = 0.58  # the page's model with a pitch inertia 20 % below the nominal model's, which made the test
-
-
-@pytest.fixture(scope="module")
-def browser():
-    from playwright.sync_api import sync_playwright
-
-    if not Path(CHROMIUM).exists():
-        raise RuntimeError(f"no Chromium at {CHROMIUM} (apt-get install chromium)")
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
-        try:
-            yield b
-        finally:
-            b.close()
 
 
 def _cli(*args, cwd):
