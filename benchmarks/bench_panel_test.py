@@ -30,6 +30,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+from _timing import run_timed_cpu  # benchmarks/ is the script's folder
 
 DIAGRAM_TARGET_S = 1.0
 CLICK_TARGET_S = 0.3
@@ -44,25 +45,10 @@ def _uptime() -> str:
         return f"load average {os.getloadavg()}"
 
 
-CPU: dict = {}  # id(times) -> the process CPU times of the same calls
-
-
-def _timed(fn, repeat):
-    times, cpu, out = [], [], None
-    for _ in range(repeat):
-        t0, c0 = time.perf_counter(), time.process_time()
-        out = fn()
-        cpu.append(time.process_time() - c0)
-        times.append(time.perf_counter() - t0)
-    CPU[id(times)] = cpu
-    return times, out
-
-
-def _line(name, times, target=None):
+def _line(name, times, cpu=None, target=None):
     """One line: wall-clock median and fastest, and the median process CPU time (less load-sensitive
     on a shared machine: the wall clock of a busy box mostly measures the wait for a core)."""
     med, best = statistics.median(times), min(times)
-    cpu = CPU.get(id(times))
     verdict = "" if target is None else (f"  target < {target:g} s: {'reached' if med < target else 'NOT reached'}"
                                          f" (median)")  # fmt: skip
     print(f"{name:56s} median {med * 1000:7.1f} ms  fastest {best * 1000:7.1f} ms"
@@ -105,19 +91,20 @@ def main() -> int:
         _, data = lab.frf("car.uff")  # the file read once: the diagram's own time is measured
         testlab.view(lab, state)  # warm: imports, first diagram
         with blas_threads(1):
-            lib, d = _timed(lambda: stabilization_diagram(data, opts), args.repeat)
+            lib, lib_cpu, d = run_timed_cpu(lambda: stabilization_diagram(data, opts), args.repeat)
 
         def fresh():
             lab.diagrams.items.clear()
             v = testlab.view(lab, state)
             return send({k: v[k] for k in ("diagram", "synthesis", "shapes")})
 
-        tab, size = _timed(fresh, args.repeat)
-        hit, _ = _timed(lambda: send({k: v for k, v in testlab.view(lab, state).items() if k != "modes"}), args.repeat)
+        tab, tab_cpu, size = run_timed_cpu(fresh, args.repeat)
+        hit, hit_cpu, _ = run_timed_cpu(lambda: send({k: v for k, v in testlab.view(lab, state).items()
+                                                      if k != "modes"}), args.repeat)  # fmt: skip
         print(f"diagram: {len(d.poles.pole)} poles over {len(d.poles.orders)} orders; figure JSON {size / 1e3:.0f} kB")
-        med_d = _line("diagram, library call (stabilization_diagram)", lib, DIAGRAM_TARGET_S)
-        med_t = _line("diagram, the tab's file pick (diagram + figures + JSON)", tab, DIAGRAM_TARGET_S)
-        _line("the same, diagram cached (figures + JSON)", hit)
+        med_d = _line("diagram, library call (stabilization_diagram)", lib, lib_cpu, DIAGRAM_TARGET_S)
+        med_t = _line("diagram, the tab's file pick (diagram + figures + JSON)", tab, tab_cpu, DIAGRAM_TARGET_S)
+        _line("the same, diagram cached (figures + JSON)", hit, hit_cpu)
 
         auto = lab.auto("car.uff", opts)
         base = dict(state, poles=testlab._auto_poles(auto, d), how="auto")
@@ -132,10 +119,9 @@ def main() -> int:
             cpu.append(time.process_time() - c0)
             clicks.append(time.perf_counter() - t0)
             st = out["state"]
-        CPU[id(clicks)] = cpu
         print(f"pole click: {len(auto)} poles of identify's selection picked, one more picked or unpicked per click;"
               f" sent {statistics.median(sizes) / 1e3:.0f} kB")  # fmt: skip
-        med_c = _line("pole click -> shapes + synthesis (on_pick + JSON)", clicks, CLICK_TARGET_S)
+        med_c = _line("pole click -> shapes + synthesis (on_pick + JSON)", clicks, cpu, CLICK_TARGET_S)
     print("load after:", _uptime())
     print(f"summary: diagram warm {med_d:.3f} s (library), {med_t:.3f} s (tab) against < {DIAGRAM_TARGET_S:g} s: "
           f"{'reached' if max(med_d, med_t) < DIAGRAM_TARGET_S else 'NOT reached'}; pole click {med_c * 1000:.0f} ms "
